@@ -1,0 +1,1 @@
+# the sss-slam CLI

@@ -1,0 +1,39 @@
+#include "sss/core/sonar.h"
+
+#include <cmath>
+
+namespace sss {
+
+const char* ToString(Side side) { return side == Side::kPort ? "port" : "starboard"; }
+
+double SonarDescription::SlantRangeOfColumn(double column) const {
+  const double centre = bins_per_side - 0.5;
+  return std::abs(column - centre) * BinSizeM();
+}
+
+Side SonarDescription::SideOfColumn(double column) const {
+  return column < bins_per_side - 0.5 ? Side::kPort : Side::kStarboard;
+}
+
+double SonarDescription::ColumnOfSlantRange(double range_m, Side side) const {
+  const double centre = bins_per_side - 0.5;
+  const double offset = range_m / BinSizeM();
+  return side == Side::kPort ? centre - offset : centre + offset;
+}
+
+std::string SonarDescription::Check() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(frequency_hz)) return "frequency_hz must be > 0";
+  if (!positive(horizontal_beam_width_rad)) return "horizontal_beam_width_rad must be > 0";
+  if (!positive(vertical_beam_width_rad)) return "vertical_beam_width_rad must be > 0";
+  if (!std::isfinite(depression_angle_rad)) return "depression_angle_rad must be finite";
+  if (!positive(max_range_m)) return "max_range_m must be > 0";
+  if (bins_per_side < 1) return "bins_per_side must be >= 1";
+  if (!positive(sound_speed_mps)) return "sound_speed_mps must be > 0";
+  if (!positive(ping_rate_hz)) return "ping_rate_hz must be > 0";
+  if (!port_lever_arm_m.allFinite() || !starboard_lever_arm_m.allFinite())
+    return "lever arms must be finite";
+  return "";
+}
+
+}  // namespace sss

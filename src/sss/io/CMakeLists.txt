@@ -1,0 +1,1 @@
+# sss::io — filled in by the survey I/O work

@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# sss_add_test(name SOURCES ... DEPS ...): one GoogleTest binary, its tests registered in CTest.
+function(sss_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SSS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  sss_target_settings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sss_add_test(core_test
+  SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc
+  DEPS sss::core)
