@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(src/sss/core)
 add_subdirectory(src/sss/io)
 add_subdirectory(src/sss/sim)
+add_subdirectory(src/sss/viz)
 add_subdirectory(apps/sss_slam)
 
 if(SSS_BUILD_TESTS)

@@ -1,0 +1,150 @@
+#pragma once
+// Every parameter of the survey simulator, with its default and unit. Presets (presets.h) start
+// from these defaults and change what differs; a config file can override any field.
+
+#include <cstdint>
+#include <string>
+
+#include "sss/core/sonar.h"
+
+namespace sss::sim {
+
+struct SeabedOptions {
+  double cell_size_m = 0.25;       // bathymetry and reflectivity grid cell, m
+  double margin_m = 20.0;          // extra seabed beyond the farthest swath edge, m
+  double base_depth_m = 60.0;      // seabed depth at the world origin, m
+  double slope_north = 0.004;      // regional slope d depth / d north, m/m
+  double slope_east = -0.002;      // regional slope d depth / d east, m/m
+  double hill_amplitude_m = 1.0;   // amplitude of the low hills, m
+  double hill_wavelength_m = 250.0;  // size of the low hills, m
+  double rough_amplitude_m = 0.15;   // amplitude of the rough patches, m
+  double rough_wavelength_m = 4.0;   // size of the roughness bumps, m
+  double rough_fraction = 0.25;      // share of the area that is rough, 0..1
+  double ripple_amplitude_m = 0.04;  // half height of the sand ripples, m
+  double ripple_wavelength_m = 1.2;  // ripple crest spacing, m
+  double ripple_fraction = 0.3;      // share of the area with ripples, 0..1
+  double sediment_patch_m = 120.0;   // size of the sediment patches, m
+  double sediment_contrast = 0.6;    // reflectivity ratio spread between sediments, 0..1
+  double texture_contrast = 0.35;    // std of the fine log-reflectivity texture
+  double texture_scale_m = 0.6;      // correlation length of the fine texture, m
+  int trawl_marks = 14;              // number of trawl marks (pairs of grooves)
+  double trawl_width_m = 1.2;        // groove width (Gaussian 1/e half width x 2), m
+  double trawl_depth_m = 0.15;       // groove depth, m
+  double trawl_spacing_m = 3.0;      // distance between the two grooves of a mark, m
+  double trawl_darkening = 0.45;     // reflectivity factor in the groove centre, 0..1
+  double trawl_direction_rad = 0.6;  // mean direction of the marks from north, rad
+  double trawl_direction_spread_rad = 0.5;  // spread of directions around the mean, rad
+  double boulders_per_hectare = 3.0;  // boulder density, 1/ha
+  double boulder_radius_min_m = 0.4;  // boulder radius range, m
+  double boulder_radius_max_m = 1.4;
+  double boulder_reflectivity = 2.5;  // reflectivity factor of boulder surfaces
+  double debris_per_hectare = 0.15;   // rectangular debris (boxes) density, 1/ha
+  double debris_height_max_m = 1.5;   // tallest debris, m
+
+  std::string Check() const;
+};
+
+enum class AltitudeMode { kHoldAltitude, kConstantDepth };
+
+struct SurveyPlanOptions {
+  int lines = 5;                 // number of parallel survey lines
+  double line_length_m = 800.0;  // straight part of each line, m
+  double line_spacing_m = 50.0;  // distance between neighbouring lines, m
+  double line_heading_rad = 0.0;  // heading of line 0 (lines alternate direction), rad
+  double run_in_m = 50.0;         // straight run-in before and run-out after each line, m
+  // Turns are semicircles of radius line_spacing / 2 between the run-out and the next run-in.
+  // Each turn is split at its midpoint between the two lines it joins.
+
+  std::string Check() const;
+};
+
+struct VehicleOptions {
+  double speed_mps = 2.0;              // commanded speed through water, m/s
+  double speed_variation = 0.01;       // relative std of the speed through water, 1
+  double speed_correlation_s = 60.0;   // correlation time of speed changes, s
+  double current_north_mps = 0.0;      // mean water current, m/s
+  double current_east_mps = 0.03;
+  double current_variation_mps = 0.02;  // std of the slowly varying current, m/s
+  double current_correlation_s = 600.0;  // correlation time of the current, s
+  double cross_track_error_m = 0.3;    // std of the guidance error across the line, m
+  double cross_track_correlation_s = 40.0;
+  AltitudeMode altitude_mode = AltitudeMode::kHoldAltitude;
+  double altitude_m = 18.0;            // commanded altitude (kHoldAltitude), m
+  double depth_m = 40.0;               // commanded depth (kConstantDepth), m
+  double depth_response_s = 20.0;      // time constant of the depth controller, s
+  double roll_amplitude_rad = 0.01;    // roll oscillation amplitude, rad
+  double pitch_amplitude_rad = 0.008;  // pitch oscillation amplitude, rad
+  double yaw_amplitude_rad = 0.006;    // yaw oscillation amplitude, rad
+  double attitude_period_s = 9.0;      // period of the attitude oscillations, s
+
+  std::string Check() const;
+};
+
+struct DeadReckoningOptions {
+  // Expected horizontal DR error as a share of the distance travelled, in percent. Split between a
+  // slowly varying world-frame velocity error (share `world_error_share` of the error variance)
+  // and, equally, a constant heading bias and a constant speed-scale error: on a straight line
+  // the RMS error after distance d is drift_percent / 100 * d.
+  double drift_percent = 0.1;             // %
+  double world_error_share = 0.7;         // 0..1
+  double world_error_correlation_s = 3600.0;  // correlation time of the velocity error, s
+  double heading_random_walk_rad_per_sqrt_s = 0.0;  // extra heading random walk, rad/sqrt(s)
+  double heading_noise_rad = 0.0005;      // white noise on logged heading, rad
+  double roll_pitch_noise_rad = 0.0003;   // white noise on logged roll and pitch, rad
+  double velocity_noise_mps = 0.01;       // white noise on the DVL velocity, m/s per axis
+  double depth_noise_m = 0.02;            // white noise on the pressure depth, m
+  double altitude_noise_m = 0.05;         // white noise on the logged altitude, m
+
+  std::string Check() const;
+};
+
+enum class SpeckleModel {
+  kNone,   // no speckle (geometry tests)
+  kGamma,  // intensity ~ Gamma(looks, 1/looks); looks = 1 is Rayleigh amplitude speckle
+};
+
+struct ImagingOptions {
+  int along_track_rays = 3;            // rays across the along-track beam width per ping
+  double ground_samples_per_bin = 2.2;  // seabed samples per slant-range bin (at least)
+  double max_ground_step_m = 0.25;     // largest seabed sampling step, m
+  double sidelobe_level = 0.03;        // floor of the vertical beam pattern, 1
+  double spreading_exponent = 3.0;     // physical two-way loss r^-n (area-normalised), 1
+  double absorption_db_per_m = 0.1;    // one-way absorption, dB/m
+  double tvg_spreading_exponent = 2.7;  // time-varied gain r^n applied by the sonar, 1
+  double tvg_absorption_share = 0.85;  // share of the absorption the TVG compensates, 0..1
+  double reference_range_m = 40.0;     // range where gain is normalised to 1, m
+  SpeckleModel speckle = SpeckleModel::kGamma;
+  int speckle_looks = 2;               // independent looks averaged per bin, 1
+  double noise_level = 0.03;           // additive noise intensity at max range, x mean seabed
+  double glitch_probability = 0.0008;  // chance that a ping is a saturated glitch line, 1
+  double glitch_gain = 12.0;           // intensity factor of a glitch ping, 1
+
+  std::string Check() const;
+};
+
+struct OracleOptions {
+  double points_per_hectare = 40.0;    // candidate seabed points per hectare, 1/ha
+  double min_ground_range_m = 3.0;     // ignore points this close to nadir, m
+
+  std::string Check() const;
+};
+
+struct SimulatorOptions {
+  std::string name = "paper";
+  uint64_t seed = 1;
+  double origin_latitude_deg = 58.25;   // geodetic origin of the world frame (WGS84), deg
+  double origin_longitude_deg = 11.45;
+  SonarDescription sonar;
+  SeabedOptions seabed;
+  SurveyPlanOptions plan;
+  VehicleOptions vehicle;
+  DeadReckoningOptions dead_reckoning;
+  ImagingOptions imaging;
+  OracleOptions oracle;
+  int threads = 0;  // worker threads for image formation; 0 = all cores
+
+  // Empty when valid, else "section.field: what is wrong".
+  std::string Check() const;
+};
+
+}  // namespace sss::sim

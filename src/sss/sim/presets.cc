@@ -1,0 +1,138 @@
+// The built-in survey presets. Each starts from the option defaults and states what differs.
+#include <numbers>
+#include <stdexcept>
+
+#include "sss/sim/simulator.h"
+
+namespace sss::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The paper's dataset (Zhang et al. 2023, Table 1): 5 lawnmower lines over ~200 x 800 m,
+// EdgeTech 2205 at 410 kHz, ~160 m range, ~18 m altitude, 2 m/s at 4 pings/s, locally flat
+// seabed with trawl marks, navigation-grade DR (Hugin INS/DVL, ~0.08 % of distance).
+SimulatorOptions Paper() {
+  SimulatorOptions o;
+  o.name = "paper";
+  o.sonar.model = "simulated EdgeTech 2205 (410 kHz)";
+  o.sonar.frequency_hz = 410e3;
+  o.sonar.horizontal_beam_width_rad = 0.3 * kDeg;
+  o.sonar.vertical_beam_width_rad = 50.0 * kDeg;
+  o.sonar.depression_angle_rad = 20.0 * kDeg;
+  o.sonar.max_range_m = 160.0;
+  o.sonar.bins_per_side = 1301;
+  o.sonar.ping_rate_hz = 4.0;
+  o.sonar.port_lever_arm_m = {1.5, -0.25, 0.3};
+  o.sonar.starboard_lever_arm_m = {1.5, 0.25, 0.3};
+  o.plan.lines = 5;
+  o.plan.line_length_m = 800.0;
+  o.plan.line_spacing_m = 50.0;
+  o.plan.run_in_m = 50.0;
+  o.vehicle.speed_mps = 2.0;
+  o.vehicle.altitude_m = 18.0;
+  o.seabed.base_depth_m = 80.0;
+  o.seabed.rough_fraction = 0.1;
+  o.seabed.rough_amplitude_m = 0.08;
+  o.seabed.trawl_marks = 16;
+  o.dead_reckoning.drift_percent = 0.1;
+  o.imaging.absorption_db_per_m = 0.1;
+  o.imaging.reference_range_m = 50.0;
+  return o;
+}
+
+// A small, fast survey for tests: 3 short lines, 256 bins per side.
+SimulatorOptions Small() {
+  SimulatorOptions o = Paper();
+  o.name = "small";
+  o.sonar.model = "simulated 900 kHz";
+  o.sonar.frequency_hz = 900e3;
+  o.sonar.max_range_m = 40.0;
+  o.sonar.bins_per_side = 256;
+  o.sonar.ping_rate_hz = 5.0;
+  o.sonar.horizontal_beam_width_rad = 0.4 * kDeg;
+  o.sonar.port_lever_arm_m = {0.4, -0.08, 0.1};
+  o.sonar.starboard_lever_arm_m = {0.4, 0.08, 0.1};
+  o.plan.lines = 3;
+  o.plan.line_length_m = 70.0;
+  o.plan.line_spacing_m = 25.0;
+  o.plan.run_in_m = 10.0;
+  o.vehicle.speed_mps = 1.5;
+  o.vehicle.altitude_m = 6.0;
+  o.vehicle.depth_response_s = 10.0;
+  o.seabed.cell_size_m = 0.2;
+  o.seabed.margin_m = 10.0;
+  o.seabed.base_depth_m = 25.0;
+  o.seabed.hill_amplitude_m = 0.4;
+  o.seabed.hill_wavelength_m = 80.0;
+  o.seabed.sediment_patch_m = 40.0;
+  o.seabed.trawl_marks = 4;
+  o.seabed.boulders_per_hectare = 12.0;
+  o.seabed.debris_per_hectare = 1.0;
+  o.dead_reckoning.drift_percent = 0.5;
+  o.imaging.absorption_db_per_m = 0.25;
+  o.imaging.reference_range_m = 15.0;
+  o.oracle.points_per_hectare = 150.0;
+  return o;
+}
+
+// A small AUV with low-grade DR (~1 % of distance), lower altitude and range, rougher seabed,
+// noticeable current (crab angle and speed-over-ground changes between lines).
+SimulatorOptions MicroAuv() {
+  SimulatorOptions o = Paper();
+  o.name = "micro-auv";
+  o.sonar.model = "simulated 600 kHz micro-AUV sonar";
+  o.sonar.frequency_hz = 600e3;
+  o.sonar.max_range_m = 60.0;
+  o.sonar.bins_per_side = 600;
+  o.sonar.ping_rate_hz = 6.0;
+  o.sonar.horizontal_beam_width_rad = 0.5 * kDeg;
+  o.sonar.port_lever_arm_m = {0.3, -0.06, 0.08};
+  o.sonar.starboard_lever_arm_m = {0.3, 0.06, 0.08};
+  o.plan.lines = 5;
+  o.plan.line_length_m = 300.0;
+  o.plan.line_spacing_m = 25.0;
+  o.plan.run_in_m = 20.0;
+  o.vehicle.speed_mps = 1.5;
+  o.vehicle.speed_variation = 0.03;
+  o.vehicle.current_east_mps = 0.06;
+  o.vehicle.current_north_mps = 0.04;
+  o.vehicle.current_variation_mps = 0.04;
+  o.vehicle.cross_track_error_m = 0.5;
+  o.vehicle.altitude_m = 8.0;
+  o.vehicle.depth_response_s = 8.0;
+  o.vehicle.roll_amplitude_rad = 0.03;
+  o.vehicle.pitch_amplitude_rad = 0.02;
+  o.vehicle.yaw_amplitude_rad = 0.015;
+  o.seabed.cell_size_m = 0.2;
+  o.seabed.base_depth_m = 30.0;
+  o.seabed.hill_amplitude_m = 2.0;
+  o.seabed.hill_wavelength_m = 120.0;
+  o.seabed.rough_fraction = 0.45;
+  o.seabed.rough_amplitude_m = 0.3;
+  o.seabed.ripple_fraction = 0.4;
+  o.seabed.ripple_amplitude_m = 0.06;
+  o.seabed.sediment_patch_m = 60.0;
+  o.seabed.trawl_marks = 6;
+  o.seabed.boulders_per_hectare = 8.0;
+  o.seabed.debris_per_hectare = 0.5;
+  o.dead_reckoning.drift_percent = 1.0;
+  o.dead_reckoning.heading_random_walk_rad_per_sqrt_s = 0.0002;
+  o.imaging.absorption_db_per_m = 0.18;
+  o.imaging.reference_range_m = 20.0;
+  o.oracle.points_per_hectare = 100.0;
+  return o;
+}
+
+}  // namespace
+
+std::vector<std::string> PresetNames() { return {"small", "paper", "micro-auv"}; }
+
+SimulatorOptions PresetOptions(const std::string& name) {
+  if (name == "paper") return Paper();
+  if (name == "small") return Small();
+  if (name == "micro-auv") return MicroAuv();
+  throw std::invalid_argument("unknown preset '" + name + "' (expected small, paper or micro-auv)");
+}
+
+}  // namespace sss::sim

@@ -1,0 +1,256 @@
+#include "sss/sim/vehicle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sss/core/pose.h"
+#include "sss/sim/random.h"
+
+namespace sss::sim {
+namespace {
+
+enum Stream : int64_t { kSpeed = 101, kCurrentNorth, kCurrentEast, kCrossTrack, kPhases, kDr };
+constexpr double kGravity = 9.81;
+
+Eigen::Vector2d Direction(double heading_rad) {
+  return {std::cos(heading_rad), std::sin(heading_rad)};
+}
+// Unit vector 90 degrees clockwise (to starboard) of heading.
+Eigen::Vector2d RightOf(double heading_rad) {
+  return {-std::sin(heading_rad), std::cos(heading_rad)};
+}
+
+}  // namespace
+
+SurveyPath::SurveyPath(const SurveyPlanOptions& plan) {
+  const double radius = 0.5 * plan.line_spacing_m;
+  const Eigen::Vector2d across = RightOf(plan.line_heading_rad);
+  double s = 0.0;
+  for (int line = 0; line < plan.lines; ++line) {
+    const bool reversed = line % 2 == 1;
+    const double heading = plan.line_heading_rad + (reversed ? std::numbers::pi : 0.0);
+    const double along_start = reversed ? plan.line_length_m + plan.run_in_m : -plan.run_in_m;
+    const Eigen::Vector2d start = along_start * Direction(plan.line_heading_rad) +
+                                  line * plan.line_spacing_m * across;
+    const double straight = plan.line_length_m + 2.0 * plan.run_in_m;
+    pieces_.push_back({s, straight, start, heading, 0.0, line, line});
+    s += straight;
+    if (line + 1 < plan.lines) {
+      // Even lines turn right (towards the next line), odd lines turn left.
+      const double curvature = (reversed ? -1.0 : 1.0) / radius;
+      const Eigen::Vector2d end = start + straight * Direction(heading);
+      pieces_.push_back({s, std::numbers::pi * radius, end, heading, curvature, line, line + 1});
+      s += std::numbers::pi * radius;
+    }
+  }
+  length_m_ = s;
+}
+
+const SurveyPath::Piece& SurveyPath::PieceAt(double s_m) const {
+  auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s_m,
+                             [](double s, const Piece& p) { return s < p.s0_m; });
+  return it == pieces_.begin() ? pieces_.front() : *(it - 1);
+}
+
+Eigen::Vector2d SurveyPath::PositionAt(double s_m) const {
+  const Piece& p = PieceAt(s_m);
+  const double ds = s_m - p.s0_m;
+  if (p.curvature_per_m == 0.0) return p.start + ds * Direction(p.heading_rad);
+  const double inv = 1.0 / p.curvature_per_m;
+  const Eigen::Vector2d centre = p.start + inv * RightOf(p.heading_rad);
+  return centre - inv * RightOf(p.heading_rad + p.curvature_per_m * ds);
+}
+
+double SurveyPath::HeadingAt(double s_m) const {
+  const Piece& p = PieceAt(s_m);
+  return WrapAngle(p.heading_rad + p.curvature_per_m * (s_m - p.s0_m));
+}
+
+double SurveyPath::CurvatureAt(double s_m) const { return PieceAt(s_m).curvature_per_m; }
+
+int SurveyPath::SwathAt(double s_m) const {
+  const Piece& p = PieceAt(s_m);
+  return s_m - p.s0_m < 0.5 * p.length_m ? p.swath : p.swath_second;
+}
+
+Extent SurveyPath::Bounds() const {
+  Extent e{1e300, -1e300, 1e300, -1e300};
+  for (double s = 0.0; s <= length_m_; s += 1.0) {
+    const Eigen::Vector2d p = PositionAt(std::min(s, length_m_));
+    e.north_min_m = std::min(e.north_min_m, p.x());
+    e.north_max_m = std::max(e.north_max_m, p.x());
+    e.east_min_m = std::min(e.east_min_m, p.y());
+    e.east_max_m = std::max(e.east_max_m, p.y());
+  }
+  return e;
+}
+
+VehicleTracks SimulateVehicle(const SurveyPath& path, const VehicleOptions& v,
+                              const DeadReckoningOptions& dr, double ping_rate_hz,
+                              const BathymetryGrid& seabed, uint64_t seed) {
+  const double dt = 1.0 / ping_rate_hz;
+  Rng rng(HashSeed(seed, {kSpeed}));
+  GaussMarkov speed(dt, v.speed_correlation_s, rng);
+  GaussMarkov current_north(dt, v.current_correlation_s, rng);
+  GaussMarkov current_east(dt, v.current_correlation_s, rng);
+  GaussMarkov cross_track(dt, v.cross_track_correlation_s, rng);
+  Rng phases(HashSeed(seed, {kPhases}));
+  const double roll_phase = phases.Uniform(0.0, 2 * std::numbers::pi);
+  const double pitch_phase = phases.Uniform(0.0, 2 * std::numbers::pi);
+  const double yaw_phase = phases.Uniform(0.0, 2 * std::numbers::pi);
+  const double omega = 2.0 * std::numbers::pi / v.attitude_period_s;
+
+  VehicleTracks tracks;
+  double s = 0.0;
+  Eigen::Vector2d start = path.PositionAt(0.0);
+  double depth = v.altitude_mode == AltitudeMode::kHoldAltitude
+                     ? seabed.DepthAt(start.x(), start.y()) - v.altitude_m
+                     : v.depth_m;
+  const double depth_gain = 1.0 - std::exp(-dt / v.depth_response_s);
+  for (int k = 0; s <= path.LengthM(); ++k) {
+    const double t = k * dt;
+    const double heading = path.HeadingAt(s);
+    const Eigen::Vector2d tangent = Direction(heading), right = RightOf(heading);
+    const Eigen::Vector2d current(v.current_north_mps + v.current_variation_mps * current_north.Value(),
+                                  v.current_east_mps + v.current_variation_mps * current_east.Value());
+    const double water_speed = v.speed_mps * (1.0 + v.speed_variation * speed.Value());
+    // Crab into the current so that the ground track follows the line.
+    const double cross = -current.dot(right);
+    const double forward = std::sqrt(std::max(water_speed * water_speed - cross * cross,
+                                              0.1 * water_speed * water_speed));
+    const Eigen::Vector2d through_water = forward * tangent + cross * right;
+    const double ground_speed = forward + current.dot(tangent);
+    const double yaw = std::atan2(through_water.y(), through_water.x()) +
+                       v.yaw_amplitude_rad * std::sin(omega * t + yaw_phase);
+
+    const Eigen::Vector2d horizontal =
+        path.PositionAt(s) + v.cross_track_error_m * cross_track.Value() * right;
+    const double seabed_depth = seabed.DepthAt(horizontal.x(), horizontal.y());
+    const double next_depth =
+        v.altitude_mode == AltitudeMode::kHoldAltitude
+            ? depth + (seabed_depth - v.altitude_m - depth) * depth_gain
+            : v.depth_m;
+    const double climb_pitch = std::atan2(-(next_depth - depth), std::max(ground_speed * dt, 1e-6));
+    const double bank = std::atan(ground_speed * ground_speed * path.CurvatureAt(s) / kGravity);
+
+    const int swath = path.SwathAt(s);
+    if (swath >= static_cast<int>(tracks.truth.size())) tracks.truth.resize(swath + 1);
+    PingNav ping;
+    ping.time_s = t;
+    ping.position_m = Eigen::Vector3d(horizontal.x(), horizontal.y(), depth);
+    ping.rpy_rad = Eigen::Vector3d(bank + v.roll_amplitude_rad * std::sin(0.7 * omega * t + roll_phase),
+                                   climb_pitch + v.pitch_amplitude_rad * std::sin(omega * t + pitch_phase),
+                                   WrapAngle(yaw));
+    ping.altitude_m = seabed_depth - depth;
+    ping.speed_mps = ground_speed;
+    tracks.truth[swath].push_back(ping);
+
+    s += ground_speed * dt;
+    depth = next_depth;
+    speed.Step(rng);
+    current_north.Step(rng);
+    current_east.Step(rng);
+    cross_track.Step(rng);
+  }
+  // Speed over ground from the actual motion (guidance error included).
+  const PingNav* previous = nullptr;
+  for (Trajectory& swath : tracks.truth)
+    for (PingNav& ping : swath) {
+      if (previous) {
+        const double moved = (ping.position_m - previous->position_m).head<2>().norm();
+        ping.speed_mps = moved / (ping.time_s - previous->time_s);
+      }
+      previous = &ping;
+    }
+  tracks.dead_reckoning = IntegrateDeadReckoning(tracks.truth, dr, seed);
+  tracks.distance_m = MeasureDrift(tracks.truth, tracks.dead_reckoning).distance_m;
+  return tracks;
+}
+
+std::vector<Trajectory> IntegrateDeadReckoning(const std::vector<Trajectory>& truth,
+                                               const DeadReckoningOptions& dr, uint64_t seed) {
+  std::vector<Trajectory> out(truth.size());
+  Rng rng(HashSeed(seed, {kDr}));
+  const double k = dr.drift_percent / 100.0;
+  const double bias_sigma = k * std::sqrt((1.0 - dr.world_error_share) / 2.0);
+  const double heading_bias = bias_sigma * rng.Normal();
+  const double speed_scale = bias_sigma * rng.Normal();
+  // World-frame velocity error per axis: |error| RMS = k * speed * sqrt(world share).
+  const double world_rate_per_axis = k * std::sqrt(dr.world_error_share / 2.0);
+
+  // The Gauss-Markov velocity error is stepped once per ping at the nominal ping interval.
+  double nominal_dt = 1.0;
+  for (const Trajectory& swath : truth)
+    if (swath.size() >= 2) {
+      nominal_dt = swath[1].time_s - swath[0].time_s;
+      break;
+    }
+  GaussMarkov world_north(nominal_dt, dr.world_error_correlation_s, rng);
+  GaussMarkov world_east(nominal_dt, dr.world_error_correlation_s, rng);
+
+  const PingNav* previous_truth = nullptr;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading_walk = 0.0;
+  for (size_t w = 0; w < truth.size(); ++w) {
+    for (const PingNav& ping : truth[w]) {
+      PingNav logged = ping;
+      if (!previous_truth) {
+        position = ping.position_m.head<2>();  // DR starts at the true first pose
+      } else {
+        const double dt = ping.time_s - previous_truth->time_s;
+        const Eigen::Vector2d moved = (ping.position_m - previous_truth->position_m).head<2>();
+        const double speed = moved.norm() / dt;
+        // The DVL measures the true velocity in the body frame; the INS rotates it with its
+        // (biased) heading; both carry scale error and noise.
+        const double true_yaw = previous_truth->rpy_rad.z();
+        const Eigen::Rotation2Dd to_body(-true_yaw);
+        const Eigen::Vector2d body_velocity = to_body * (moved / dt);
+        const Eigen::Rotation2Dd to_world(true_yaw + heading_bias + heading_walk);
+        Eigen::Vector2d velocity = to_world * (body_velocity * (1.0 + speed_scale));
+        velocity += Eigen::Vector2d(rng.Normal(), rng.Normal()) * dr.velocity_noise_mps;
+        velocity += speed * world_rate_per_axis *
+                    Eigen::Vector2d(world_north.Value(), world_east.Value());
+        position += velocity * dt;
+        logged.speed_mps = velocity.norm();
+        world_north.Step(rng);
+        world_east.Step(rng);
+        heading_walk += dr.heading_random_walk_rad_per_sqrt_s * std::sqrt(dt) * rng.Normal();
+      }
+      logged.position_m.head<2>() = position;
+      logged.position_m.z() += dr.depth_noise_m * rng.Normal();
+      logged.rpy_rad.x() += dr.roll_pitch_noise_rad * rng.Normal();
+      logged.rpy_rad.y() += dr.roll_pitch_noise_rad * rng.Normal();
+      logged.rpy_rad.z() = WrapAngle(logged.rpy_rad.z() + heading_bias + heading_walk +
+                                     dr.heading_noise_rad * rng.Normal());
+      logged.altitude_m += dr.altitude_noise_m * rng.Normal();
+      out[w].push_back(logged);
+      previous_truth = &ping;
+    }
+  }
+  return out;
+}
+
+DriftStatistics MeasureDrift(const std::vector<Trajectory>& truth,
+                             const std::vector<Trajectory>& dead_reckoning) {
+  DriftStatistics stats;
+  double sum_sq = 0.0;
+  int count = 0;
+  const PingNav* previous = nullptr;
+  for (size_t w = 0; w < truth.size(); ++w)
+    for (size_t p = 0; p < truth[w].size(); ++p) {
+      const PingNav& ping = truth[w][p];
+      if (previous) stats.distance_m += (ping.position_m - previous->position_m).head<2>().norm();
+      previous = &ping;
+      const double error = (dead_reckoning[w][p].position_m - ping.position_m).head<2>().norm();
+      sum_sq += error * error;
+      ++count;
+      stats.max_error_m = std::max(stats.max_error_m, error);
+      stats.final_error_m = error;
+    }
+  stats.rms_error_m = count ? std::sqrt(sum_sq / count) : 0.0;
+  stats.final_error_percent = stats.distance_m > 0 ? 100.0 * stats.final_error_m / stats.distance_m : 0;
+  return stats;
+}
+
+}  // namespace sss::sim

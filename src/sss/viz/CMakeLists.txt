@@ -1,0 +1,3 @@
+sss_add_library(viz
+  SOURCES preview.cc
+  DEPS sss::core opencv_imgproc)
