@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src/sss/core)
 add_subdirectory(src/sss/io)
+add_subdirectory(src/sss/xtf)
 add_subdirectory(src/sss/sim)
 add_subdirectory(apps/sss_slam)
 

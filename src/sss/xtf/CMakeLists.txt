@@ -1,0 +1,3 @@
+sss_add_library(xtf
+  SOURCES xtf_reader.cc xtf_waterfall.cc
+  DEPS sss::core opencv_core)
