@@ -13,3 +13,7 @@ endfunction()
 sss_add_test(core_test
   SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc
   DEPS sss::core)
+
+sss_add_test(xtf_test
+  SOURCES xtf/xtf_reader_test.cc xtf/xtf_waterfall_test.cc
+  DEPS sss::xtf)
