@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numeric>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -322,6 +325,29 @@ TEST(XtfReaderTest, SkipsHiddenSonarDuplicates) {
   ASSERT_EQ(file.pings.size(), 2u);
   EXPECT_EQ(file.packet_counts.at(8), 1);
   EXPECT_EQ(file.pings[1].record_index, 2);
+}
+
+TEST(XtfReaderTest, SurvivesRandomCorruptionOfRealPackets) {
+  std::ifstream in(kScotsman, std::ios::binary);
+  const ByteVector original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t size = 1024 + 40 * 4480;  // header and the first 40 pings
+  ASSERT_GE(original.size(), size);
+  std::mt19937 random(7);
+  std::uniform_int_distribution<std::size_t> offset(1024, size - 1);
+  std::uniform_int_distribution<int> value(0, 255);
+  for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE(trial);
+    ByteVector bytes(original.begin(), original.begin() + size);
+    for (int k = 0; k < 200; ++k) bytes[offset(random)] = static_cast<std::uint8_t>(value(random));
+    const XtfFile file = ReadXtf(WriteTemp(bytes, std::to_string(trial)));
+    EXPECT_LE(file.pings.size(), 40u);
+    EXPECT_GE(file.pings.size(), 10u);  // 200 hits in 40 packets leave most pings readable
+    for (const XtfSonarPing& ping : file.pings) {
+      for (const XtfPingChannel& channel : ping.channels) {
+        EXPECT_EQ(channel.samples.size(), channel.num_samples);
+      }
+    }
+  }
 }
 
 TEST(XtfReaderTest, RejectsIbmFloatSamples) {
