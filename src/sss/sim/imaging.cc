@@ -135,7 +135,7 @@ cv::Mat_<float> RenderWaterfall(const Seabed& seabed, const Trajectory& truth,
   // Additive noise follows the TVG: weak in the water column, strongest at max range.
   std::vector<double> noise_shape(n);
   for (int k = 0; k < n; ++k)
-    noise_shape[k] = Tvg((k + 0.5) * bin_size, o) / Tvg(sonar.max_range_m, o);
+    noise_shape[k] = std::max(o.tvg_floor, Tvg((k + 0.5) * bin_size, o) / Tvg(sonar.max_range_m, o));
 
   ParallelFor(0, static_cast<int>(truth.size()), [&](int ping) {
     Rng rng(HashSeed(seed, {swath, ping}));
@@ -161,6 +161,8 @@ cv::Mat_<float> RenderWaterfall(const Seabed& seabed, const Trajectory& truth,
         }
         double value = mean[k] * speckle;
         if (o.noise_level > 0.0) value += o.noise_level * far_signal * noise_shape[k] * rng.Exponential();
+        // The transmit pulse saturates the first bins (the bright line at nadir in real data).
+        if (k < o.transmit_pulse_bins) value += o.transmit_pulse_level;
         const int column = side == Side::kPort ? n - 1 - k : n + k;
         waterfall(ping, column) = static_cast<float>(value * glitch);
       }

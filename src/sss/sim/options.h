@@ -112,10 +112,13 @@ struct ImagingOptions {
   double absorption_db_per_m = 0.1;    // one-way absorption, dB/m
   double tvg_spreading_exponent = 2.7;  // time-varied gain r^n applied by the sonar, 1
   double tvg_absorption_share = 0.85;  // share of the absorption the TVG compensates, 0..1
+  double tvg_floor = 0.2;              // smallest TVG relative to max range (noise floor), 0..1
   double reference_range_m = 40.0;     // range where gain is normalised to 1, m
   SpeckleModel speckle = SpeckleModel::kGamma;
   int speckle_looks = 2;               // independent looks averaged per bin, 1
-  double noise_level = 0.03;           // additive noise intensity at max range, x mean seabed
+  double noise_level = 0.03;           // additive noise at max range / unit flat-seabed signal
+  int transmit_pulse_bins = 2;         // bins at range 0 that carry the transmit pulse
+  double transmit_pulse_level = 5.0;   // its intensity (1 = unit seabed at the reference range)
   double glitch_probability = 0.0008;  // chance that a ping is a saturated glitch line, 1
   double glitch_gain = 12.0;           // intensity factor of a glitch ping, 1
 

@@ -1,0 +1,16 @@
+#pragma once
+// The sss-slam subcommands. Each registers its options on a CLI11 subcommand and returns the
+// function that runs it (exit code 0 on success; errors are thrown and mapped in main).
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace sss::app {
+
+using CommandRunner = std::function<int()>;
+
+CommandRunner RegisterSimulate(CLI::App& app);
+CommandRunner RegisterPreview(CLI::App& app);
+
+}  // namespace sss::app

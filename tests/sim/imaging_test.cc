@@ -1,0 +1,122 @@
+// Geometry of image formation on hand-built seabeds with known answers.
+#include "sss/sim/imaging.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sss/sim/seabed.h"
+
+namespace sss::sim {
+namespace {
+
+constexpr double kSeabedDepth = 30.0;
+
+SonarDescription TestSonar() {
+  SonarDescription sonar;
+  sonar.max_range_m = 50.0;
+  sonar.bins_per_side = 500;  // 0.1 m bins
+  sonar.vertical_beam_width_rad = 1.2;
+  return sonar;
+}
+
+ImagingOptions NoiseFree() {
+  ImagingOptions o;
+  o.speckle = SpeckleModel::kNone;
+  o.noise_level = 0.0;
+  o.glitch_probability = 0.0;
+  o.transmit_pulse_bins = 0;
+  o.along_track_rays = 1;
+  return o;
+}
+
+Eigen::Isometry3d LevelSensorAt(double altitude_m) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // heading north, level
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, kSeabedDepth - altitude_m);
+  return pose;
+}
+
+int FirstNonZero(const std::vector<double>& bins) {
+  for (size_t k = 0; k < bins.size(); ++k)
+    if (bins[k] > 0.0) return static_cast<int>(k);
+  return -1;
+}
+
+TEST(ImagingTest, FirstBottomReturnIsAtTheAltitude) {
+  const Seabed seabed = FlatSeabed({-80, 80, -80, 80}, 0.25, kSeabedDepth);
+  const SonarDescription sonar = TestSonar();
+  for (double altitude : {6.0, 12.3, 20.0}) {
+    for (Side side : {Side::kPort, Side::kStarboard}) {
+      const std::vector<double> bins =
+          RenderPingSide(seabed, LevelSensorAt(altitude), side, sonar, NoiseFree());
+      const int first = FirstNonZero(bins);
+      // The bin holding slant range == altitude (bin k covers [k, k+1) * 0.1 m).
+      EXPECT_EQ(first, static_cast<int>(altitude / sonar.BinSizeM())) << "altitude " << altitude;
+    }
+  }
+}
+
+TEST(ImagingTest, WaterColumnIsDarkAndSeabedBright) {
+  const Seabed seabed = FlatSeabed({-80, 80, -80, 80}, 0.25, kSeabedDepth);
+  const std::vector<double> bins =
+      RenderPingSide(seabed, LevelSensorAt(10.0), Side::kStarboard, TestSonar(), NoiseFree());
+  for (int k = 0; k < 99; ++k) EXPECT_EQ(bins[k], 0.0);
+  for (int k = 101; k < 495; ++k) EXPECT_GT(bins[k], 0.0) << k;
+}
+
+TEST(ImagingTest, BoxCastsTheShadowTheGeometryPredicts) {
+  // A box 1.5 m high whose far edge is 20 m starboard of the track; sensor 10 m above seabed.
+  const double altitude = 10.0, height = 1.5, near_edge = 18.0, far_edge = 20.0;
+  Seabed seabed = FlatSeabed({-80, 80, -80, 80}, 0.05, kSeabedDepth);
+  AddBox(seabed, 0.0, 0.5 * (near_edge + far_edge), 6.0, far_edge - near_edge, height, 1.0);
+  const SonarDescription sonar = TestSonar();
+  const std::vector<double> bins =
+      RenderPingSide(seabed, LevelSensorAt(altitude), Side::kStarboard, sonar, NoiseFree());
+
+  // Shadow: from the box's far top edge to where the grazing ray over it meets the seabed.
+  const double shadow_start = std::hypot(far_edge, altitude - height);
+  const double shadow_ground_end = far_edge * altitude / (altitude - height);
+  const double shadow_end = std::hypot(shadow_ground_end, altitude);
+  // Longest run of dark bins beyond the box.
+  int best_start = -1, best_length = 0;
+  for (int k = static_cast<int>(15.0 / sonar.BinSizeM()), run = 0; k < sonar.bins_per_side; ++k) {
+    run = bins[k] == 0.0 ? run + 1 : 0;
+    if (run > best_length) {
+      best_length = run;
+      best_start = k - run + 1;
+    }
+  }
+  const double measured_start = best_start * sonar.BinSizeM();
+  const double measured_end = (best_start + best_length) * sonar.BinSizeM();
+  EXPECT_NEAR(measured_start, shadow_start, 2 * sonar.BinSizeM());
+  EXPECT_NEAR(measured_end, shadow_end, 2 * sonar.BinSizeM());
+  EXPECT_NEAR(measured_end - measured_start, shadow_end - shadow_start, 2 * sonar.BinSizeM());
+  // The box face towards the sonar is brighter than the seabed just before it (steeper incidence).
+  const int face_bin = static_cast<int>(std::hypot(near_edge, altitude - 0.5 * height) / sonar.BinSizeM());
+  const int before_bin = static_cast<int>(std::hypot(near_edge - 2.0, altitude) / sonar.BinSizeM());
+  EXPECT_GT(bins[face_bin], 2.0 * bins[before_bin]);
+}
+
+TEST(ImagingTest, IntensityFallsWithIncidenceOnAFlatSeabed) {
+  // Lambertian: cos^2(incidence) = sin^2(depression); with the beam pattern and TVG flat
+  // (wide beam, TVG exponent = loss exponent, no absorption) the ratio between two ranges is
+  // the ratio of sin^2 of their depression angles.
+  ImagingOptions o = NoiseFree();
+  o.tvg_spreading_exponent = o.spreading_exponent;
+  o.absorption_db_per_m = 0.0;
+  SonarDescription sonar = TestSonar();
+  sonar.vertical_beam_width_rad = 100.0;  // effectively omnidirectional
+  const Seabed seabed = FlatSeabed({-80, 80, -80, 80}, 0.25, kSeabedDepth);
+  const double altitude = 10.0;
+  const std::vector<double> bins =
+      RenderPingSide(seabed, LevelSensorAt(altitude), Side::kStarboard, sonar, o);
+  for (double r : {15.0, 25.0, 45.0}) {
+    const int k = static_cast<int>(r / sonar.BinSizeM());
+    const double centre = (k + 0.5) * sonar.BinSizeM();
+    const double expected = std::pow(altitude / centre, 2.0);
+    EXPECT_NEAR(bins[k], expected, 0.02 * expected) << r;
+  }
+}
+
+}  // namespace
+}  // namespace sss::sim

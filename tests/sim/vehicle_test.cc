@@ -1,0 +1,100 @@
+#include "sss/sim/vehicle.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sss/sim/seabed.h"
+#include "sss/sim/simulator.h"
+
+namespace sss::sim {
+namespace {
+
+TEST(SurveyPathTest, LawnmowerGeometry) {
+  SurveyPlanOptions plan;
+  plan.lines = 3;
+  plan.line_length_m = 100.0;
+  plan.line_spacing_m = 20.0;
+  plan.run_in_m = 10.0;
+  const SurveyPath path(plan);
+  // Straights of 120 m and two semicircles of radius 10 m.
+  EXPECT_NEAR(path.LengthM(), 3 * 120.0 + 2 * M_PI * 10.0, 1e-9);
+  EXPECT_TRUE(path.PositionAt(0.0).isApprox(Eigen::Vector2d(-10.0, 0.0)));
+  // End of the first turn is the start of line 1, 20 m east, heading south.
+  const double s1 = 120.0 + M_PI * 10.0;
+  EXPECT_NEAR((path.PositionAt(s1) - Eigen::Vector2d(110.0, 20.0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(path.HeadingAt(s1 + 1.0)), M_PI, 1e-9);
+  // Turns are split at their middle.
+  EXPECT_EQ(path.SwathAt(120.0 + 0.49 * M_PI * 10.0), 0);
+  EXPECT_EQ(path.SwathAt(120.0 + 0.51 * M_PI * 10.0), 1);
+  EXPECT_EQ(path.SwathAt(path.LengthM()), 2);
+}
+
+// Straight-line DR error statistics over many seeds: the RMS final error is the configured
+// percentage of the distance travelled.
+TEST(DeadReckoningTest, DriftMatchesConfiguredPercentOfDistance) {
+  SurveyPlanOptions plan;
+  plan.lines = 1;
+  plan.line_length_m = 1000.0;
+  plan.run_in_m = 0.0;
+  VehicleOptions vehicle;
+  vehicle.altitude_mode = AltitudeMode::kConstantDepth;
+  vehicle.current_east_mps = 0.0;
+  vehicle.current_variation_mps = 0.0;
+  const Seabed flat = FlatSeabed({-10, 10, -10, 10}, 1.0, 50.0);
+  const SurveyPath path(plan);
+  for (double percent : {0.1, 1.0}) {
+    DeadReckoningOptions dr;
+    dr.drift_percent = percent;
+    double sum_sq = 0.0, distance = 0.0;
+    constexpr int kSeeds = 300;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      const VehicleTracks tracks = SimulateVehicle(path, vehicle, dr, 2.0, flat.bathymetry, seed);
+      const DriftStatistics stats = MeasureDrift(tracks.truth, tracks.dead_reckoning);
+      sum_sq += stats.final_error_m * stats.final_error_m;
+      distance += stats.distance_m;
+    }
+    const double rms_percent = 100.0 * std::sqrt(sum_sq / kSeeds) / (distance / kSeeds);
+    // 300 seeds: the estimate's own spread is ~4 %; allow 12 %.
+    EXPECT_NEAR(rms_percent, percent, 0.12 * percent) << "configured " << percent << " %";
+  }
+}
+
+TEST(DeadReckoningTest, StartsAtTruthAndGrowsWithDistance) {
+  const SimulatorOptions o = PresetOptions("small");
+  const SurveyPath path(o.plan);
+  const Seabed flat = FlatSeabed({-100, 200, -100, 200}, 1.0, 25.0);
+  const VehicleTracks tracks =
+      SimulateVehicle(path, o.vehicle, o.dead_reckoning, o.sonar.ping_rate_hz, flat.bathymetry, 5);
+  const PingNav& t0 = tracks.truth.front().front();
+  const PingNav& d0 = tracks.dead_reckoning.front().front();
+  EXPECT_NEAR((t0.position_m - d0.position_m).head<2>().norm(), 0.0, 1e-12);
+  // Altitude holding: the true altitude stays near the commanded one.
+  for (const Trajectory& swath : tracks.truth)
+    for (const PingNav& ping : swath) EXPECT_NEAR(ping.altitude_m, o.vehicle.altitude_m, 0.5);
+}
+
+TEST(VehicleTest, CurrentMakesCrabAngleAndSpeedChange) {
+  SimulatorOptions o = PresetOptions("small");
+  o.vehicle.current_east_mps = 0.3;  // across the north-south lines
+  o.vehicle.current_north_mps = 0.2;  // along them
+  o.vehicle.current_variation_mps = 0.0;
+  o.vehicle.speed_variation = 0.0;
+  o.vehicle.yaw_amplitude_rad = 0.0;
+  o.vehicle.cross_track_error_m = 0.0;
+  const Seabed flat = FlatSeabed({-100, 200, -100, 200}, 1.0, 25.0);
+  const VehicleTracks tracks = SimulateVehicle(SurveyPath(o.plan), o.vehicle, o.dead_reckoning,
+                                               o.sonar.ping_rate_hz, flat.bathymetry, 1);
+  // Mid-line pings: northbound line 0 is faster than southbound line 1; both crab into the current.
+  const PingNav& north = tracks.truth[0][tracks.truth[0].size() / 2];
+  const PingNav& south = tracks.truth[1][tracks.truth[1].size() / 2];
+  const double crab = std::asin(0.3 / o.vehicle.speed_mps);
+  EXPECT_NEAR(north.rpy_rad.z(), -crab, 1e-3);
+  EXPECT_NEAR(std::abs(south.rpy_rad.z()), M_PI - crab, 1e-3);
+  const double forward = std::sqrt(o.vehicle.speed_mps * o.vehicle.speed_mps - 0.09);
+  EXPECT_NEAR(north.speed_mps, forward + 0.2, 2e-3);
+  EXPECT_NEAR(south.speed_mps, forward - 0.2, 2e-3);
+}
+
+}  // namespace
+}  // namespace sss::sim
