@@ -1,1 +1,3 @@
-# sss::io — filled in by the survey I/O work
+sss_add_library(io
+  SOURCES atomic_file.cc csv.cc trajectory_csv.cc correspondences_csv.cc survey_io.cc
+  DEPS sss::core opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
