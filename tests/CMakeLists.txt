@@ -13,3 +13,7 @@ endfunction()
 sss_add_test(core_test
   SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc
   DEPS sss::core)
+
+sss_add_test(io_test
+  SOURCES io/io_test_util.cc io/csv_test.cc io/trajectory_csv_test.cc io/survey_io_test.cc
+  DEPS sss::io)

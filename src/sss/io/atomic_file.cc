@@ -1,6 +1,7 @@
 #include "sss/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -9,8 +10,6 @@
 #include <random>
 #include <string>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "sss/core/error.h"
 
@@ -26,7 +25,8 @@ std::string ErrnoText(int error) { return std::generic_category().message(error)
 // Errors name `destination`, not the temporary file the user never asked for.
 void SyncFile(const fs::path& temp_path, const fs::path& destination) {
   const int fd = ::open(temp_path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(destination.string(), "", "cannot reopen to flush: " + ErrnoText(errno));
+  if (fd < 0)
+    throw InputError(destination.string(), "", "cannot reopen to flush: " + ErrnoText(errno));
   const int result = ::fsync(fd);
   const int error = errno;
   ::close(fd);

@@ -16,8 +16,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 // Like WriteFileAtomically, but the content is produced by `write`, which receives the temporary
 // path and must create that file (returning false, or throwing, on failure). The temporary path
 // keeps `path`'s extension, so encoders that choose the format by extension (cv::imwrite) work.
-void WriteFileAtomicallyWith(const std::filesystem::path& path,
-                             const std::function<bool(const std::filesystem::path& temp_path)>& write);
+void WriteFileAtomicallyWith(
+    const std::filesystem::path& path,
+    const std::function<bool(const std::filesystem::path& temp_path)>& write);
 
 // A path in the same directory as `path` that no other call (in any process) returns, of the form
 // "<dir>/.<filename>.<tag>-<unique><extension>". Nothing is created.

@@ -27,9 +27,8 @@ int SwathIndex(const CsvTable& table, const CsvRow& row, int column,
 }  // namespace
 
 const std::vector<std::string>& CorrespondencesCsvColumns() {
-  static const std::vector<std::string> columns = {"swath_a", "ping_a", "bin_a", "swath_b",
-                                                   "ping_b",  "bin_b",  "x",     "y",
-                                                   "z"};
+  static const std::vector<std::string> columns = {
+      "swath_a", "ping_a", "bin_a", "swath_b", "ping_b", "bin_b", "x", "y", "z"};
   return columns;
 }
 

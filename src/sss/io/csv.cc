@@ -1,13 +1,13 @@
 #include "sss/io/csv.h"
 
+#include <fmt/format.h>
+
 #include <cassert>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "sss/core/error.h"
 
@@ -115,13 +115,14 @@ double CsvTable::FiniteDouble(const CsvRow& row, int column) const {
   const char* end = cell.data() + cell.size();
   const auto [ptr, error] = std::from_chars(cell.data(), end, value);
   if (error != std::errc() || ptr != end) {
-    throw InputError(file_, Line(row.line),
-                     fmt::format("column '{}': expected a number, got '{}'", header_[column], cell));
+    throw InputError(
+        file_, Line(row.line),
+        fmt::format("column '{}': expected a number, got '{}'", header_[column], cell));
   }
   if (!std::isfinite(value)) {
-    throw InputError(file_, Line(row.line),
-                     fmt::format("column '{}': expected a finite number, got '{}'",
-                                 header_[column], cell));
+    throw InputError(
+        file_, Line(row.line),
+        fmt::format("column '{}': expected a finite number, got '{}'", header_[column], cell));
   }
   return value;
 }
@@ -133,9 +134,9 @@ int CsvTable::Int(const CsvRow& row, int column) const {
   const char* end = cell.data() + cell.size();
   const auto [ptr, error] = std::from_chars(cell.data(), end, value);
   if (error != std::errc() || ptr != end) {
-    throw InputError(file_, Line(row.line),
-                     fmt::format("column '{}': expected an integer, got '{}'", header_[column],
-                                 cell));
+    throw InputError(
+        file_, Line(row.line),
+        fmt::format("column '{}': expected an integer, got '{}'", header_[column], cell));
   }
   return value;
 }

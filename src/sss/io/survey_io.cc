@@ -1,20 +1,19 @@
 #include "sss/io/survey_io.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/check.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <system_error>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/core/check.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <spdlog/spdlog.h>
 
 #include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
@@ -91,7 +90,8 @@ void CheckTrajectory(const Trajectory& trajectory, const std::string& what) {
 }
 
 void CheckWritable(const Survey& survey) {
-  if (const std::string problem = survey.sonar.Check(); !problem.empty()) Invalid("sonar." + problem);
+  if (const std::string problem = survey.sonar.Check(); !problem.empty())
+    Invalid("sonar." + problem);
   std::set<std::string> names;
   for (std::size_t k = 0; k < survey.swaths.size(); ++k) {
     const Swath& swath = survey.swaths[k];
@@ -101,8 +101,8 @@ void CheckWritable(const Survey& survey) {
     if (swath.nav.empty()) Invalid(what + ": has no pings");
     if (swath.waterfall.rows != swath.NumPings() ||
         swath.waterfall.cols != survey.sonar.NumColumns()) {
-      Invalid(fmt::format("{}: waterfall is {}x{}, expected {}x{} (pings x 2*bins_per_side)",
-                          what, swath.waterfall.rows, swath.waterfall.cols, swath.NumPings(),
+      Invalid(fmt::format("{}: waterfall is {}x{}, expected {}x{} (pings x 2*bins_per_side)", what,
+                          swath.waterfall.rows, swath.waterfall.cols, swath.NumPings(),
                           survey.sonar.NumColumns()));
     }
     if (FirstNonFinite(swath.waterfall).first >= 0) Invalid(what + ": non-finite waterfall sample");
@@ -148,9 +148,10 @@ void CheckWritable(const Survey& survey) {
       };
       if (!inside(c.swath_a, c.ping_a, c.bin_a) || !inside(c.swath_b, c.ping_b, c.bin_b) ||
           !c.point_world_m.allFinite()) {
-        Invalid(fmt::format("truth.correspondences[{}]: unknown swath, pixel outside the "
-                            "waterfall or non-finite point",
-                            i));
+        Invalid(
+            fmt::format("truth.correspondences[{}]: unknown swath, pixel outside the "
+                        "waterfall or non-finite point",
+                        i));
       }
     }
   }
@@ -282,7 +283,8 @@ void SwapIn(const fs::path& temp_dir, const fs::path& dir) {
   std::error_code error;
   if (!fs::exists(fs::symlink_status(dir, error))) {
     fs::rename(temp_dir, dir, error);
-    if (error) throw InputError(dir.string(), "", "cannot move survey into place: " + error.message());
+    if (error)
+      throw InputError(dir.string(), "", "cannot move survey into place: " + error.message());
     return;
   }
   fs::path old_dir = temp_dir;
@@ -299,8 +301,8 @@ void SwapIn(const fs::path& temp_dir, const fs::path& dir) {
     }
   }
   fs::remove_all(old_dir, error);
-  if (error) spdlog::warn("could not remove the old survey at {}: {}", old_dir.string(),
-                          error.message());
+  if (error)
+    spdlog::warn("could not remove the old survey at {}: {}", old_dir.string(), error.message());
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -413,7 +415,8 @@ Json ParseJsonFile(const fs::path& path) {
   if (file == nullptr) throw InputError(path.string(), "", "cannot open file");
   std::string text;
   char buffer[65536];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), file)) > 0;) text.append(buffer, n);
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), file)) > 0;)
+    text.append(buffer, n);
   const bool failed = std::ferror(file) != 0;
   std::fclose(file);
   if (failed) throw InputError(path.string(), "", "cannot read file");
@@ -425,17 +428,18 @@ Json ParseJsonFile(const fs::path& path) {
   }
 }
 
+// Types are checked here; ranges by SonarDescription::Check(), so the rules live in one place.
 SonarDescription ReadSonar(const JsonValue& j) {
   SonarDescription sonar;
   sonar.model = j.At("model").String();
-  sonar.frequency_hz = j.At("frequency_hz").PositiveNumber();
-  sonar.horizontal_beam_width_rad = j.At("horizontal_beam_width_rad").PositiveNumber();
-  sonar.vertical_beam_width_rad = j.At("vertical_beam_width_rad").PositiveNumber();
+  sonar.frequency_hz = j.At("frequency_hz").Number();
+  sonar.horizontal_beam_width_rad = j.At("horizontal_beam_width_rad").Number();
+  sonar.vertical_beam_width_rad = j.At("vertical_beam_width_rad").Number();
   sonar.depression_angle_rad = j.At("depression_angle_rad").Number();
-  sonar.max_range_m = j.At("max_range_m").PositiveNumber();
+  sonar.max_range_m = j.At("max_range_m").Number();
   sonar.bins_per_side = j.At("bins_per_side").PositiveInt();
-  sonar.sound_speed_mps = j.At("sound_speed_mps").PositiveNumber();
-  sonar.ping_rate_hz = j.At("ping_rate_hz").PositiveNumber();
+  sonar.sound_speed_mps = j.At("sound_speed_mps").Number();
+  sonar.ping_rate_hz = j.At("ping_rate_hz").Number();
   sonar.port_lever_arm_m = j.At("port_lever_arm_m").Vector3();
   sonar.starboard_lever_arm_m = j.At("starboard_lever_arm_m").Vector3();
   if (const std::string problem = sonar.Check(); !problem.empty()) j.Fail(problem);
@@ -460,9 +464,9 @@ Manifest ReadManifest(const fs::path& path) {
   manifest.sonar = ReadSonar(root.At("sonar"));
   if (root.Has("origin")) {
     const JsonValue origin = root.At("origin");
-    manifest.origin = GeodeticOrigin{origin.At("latitude_deg").Number(),
-                                     origin.At("longitude_deg").Number(),
-                                     origin.At("height_m").Number()};
+    manifest.origin =
+        GeodeticOrigin{origin.At("latitude_deg").Number(), origin.At("longitude_deg").Number(),
+                       origin.At("height_m").Number()};
   }
   std::set<std::string> names;
   for (const JsonValue& entry : root.At("swaths").Array()) {
@@ -491,8 +495,8 @@ Manifest ReadManifest(const fs::path& path) {
   }
   if (root.Has("truth")) {
     const JsonValue t = root.At("truth");
-    manifest.truth = TruthEntry{t.At("trajectory").RelativePath(),
-                                t.At("correspondences").RelativePath()};
+    manifest.truth =
+        TruthEntry{t.At("trajectory").RelativePath(), t.At("correspondences").RelativePath()};
   }
   return manifest;
 }
@@ -573,10 +577,10 @@ GroundTruth ReadTruth(const fs::path& dir, const TruthEntry& entry, const Survey
   truth.trajectory = ReadTrajectoryCsv(trajectory_path, trajectory_options);
   for (int k = 0; k < num_swaths; ++k) {
     if (truth.trajectory[k].size() != survey.swaths[k].nav.size()) {
-      throw InputError(trajectory_path.string(), fmt::format("swath {}", k),
-                       fmt::format("{} pings, but {} has {} for swath {} ('{}')",
-                                   truth.trajectory[k].size(), navigation.string(),
-                                   survey.swaths[k].nav.size(), k, survey.swaths[k].name));
+      throw InputError(
+          trajectory_path.string(), fmt::format("swath {}", k),
+          fmt::format("{} pings, but {} has {} for swath {} ('{}')", truth.trajectory[k].size(),
+                      navigation.string(), survey.swaths[k].nav.size(), k, survey.swaths[k].name));
     }
   }
   const fs::path correspondences_path =
@@ -589,7 +593,8 @@ GroundTruth ReadTruth(const fs::path& dir, const TruthEntry& entry, const Survey
     const auto check = [&](int swath, double ping, double bin, const char* suffix) {
       const cv::Mat_<float>& waterfall = survey.swaths[swath].waterfall;
       if (ping < -0.5 || ping > waterfall.rows - 0.5 || bin < -0.5 || bin > waterfall.cols - 0.5) {
-        throw InputError(correspondences_path.string(), fmt::format("line {}", table.rows()[i].line),
+        throw InputError(correspondences_path.string(),
+                         fmt::format("line {}", table.rows()[i].line),
                          fmt::format("pixel (ping_{0} {1}, bin_{0} {2}) is outside swath {3}'s "
                                      "waterfall (pings [-0.5, {4}], bins [-0.5, {5}])",
                                      suffix, FormatCsvNumber(ping), FormatCsvNumber(bin), swath,
@@ -640,10 +645,10 @@ Survey ReadSurvey(const fs::path& dir) {
   for (int k = 0; k < num_swaths; ++k) {
     const SwathEntry& entry = manifest.swaths[k];
     if (static_cast<int>(navigation[k].size()) != entry.pings) {
-      throw InputError((dir / kSurveyJson).string(), entry.key + ".pings",
-                       fmt::format("{} pings listed, but {} has {} for swath {} ('{}')",
-                                   entry.pings, manifest.navigation.string(),
-                                   navigation[k].size(), k, entry.name));
+      throw InputError(
+          (dir / kSurveyJson).string(), entry.key + ".pings",
+          fmt::format("{} pings listed, but {} has {} for swath {} ('{}')", entry.pings,
+                      manifest.navigation.string(), navigation[k].size(), k, entry.name));
     }
     Swath swath;
     swath.name = entry.name;

@@ -52,8 +52,7 @@ void CheckChronological(const CsvTable& table, const std::vector<Trajectory>& pe
           table.file(), Line(lines[k].first),
           fmt::format("swath {} starts at {} s, not after swath {} ended at {} s (line {})", k,
                       FormatCsvNumber(per_swath[k].front().time_s), previous,
-                      FormatCsvNumber(per_swath[previous].back().time_s),
-                      lines[previous].last));
+                      FormatCsvNumber(per_swath[previous].back().time_s), lines[previous].last));
     }
     previous = static_cast<int>(k);
   }
@@ -62,9 +61,8 @@ void CheckChronological(const CsvTable& table, const std::vector<Trajectory>& pe
 }  // namespace
 
 const std::vector<std::string>& TrajectoryCsvColumns() {
-  static const std::vector<std::string> columns = {"swath", "ping",  "time",  "x",
-                                                   "y",     "z",     "roll",  "pitch",
-                                                   "yaw",   "altitude", "speed"};
+  static const std::vector<std::string> columns = {
+      "swath", "ping", "time", "x", "y", "z", "roll", "pitch", "yaw", "altitude", "speed"};
   return columns;
 }
 
@@ -102,9 +100,9 @@ std::vector<Trajectory> ParseTrajectoryCsv(const CsvTable& table,
                        fmt::format("column 'swath': expected an index >= 0, got {}", swath));
     }
     if (options.expected_swaths >= 0 && swath >= options.expected_swaths) {
-      throw InputError(table.file(), Line(row.line),
-                       fmt::format("unknown swath {} (the survey has {})", swath,
-                                   options.expected_swaths));
+      throw InputError(
+          table.file(), Line(row.line),
+          fmt::format("unknown swath {} (the survey has {})", swath, options.expected_swaths));
     }
     if (swath >= static_cast<int>(per_swath.size())) {
       per_swath.resize(swath + 1);
@@ -127,10 +125,10 @@ std::vector<Trajectory> ParseTrajectoryCsv(const CsvTable& table,
     nav.altitude_m = c.altitude >= 0 ? table.FiniteDouble(row, c.altitude) : 0.0;
     nav.speed_mps = c.speed >= 0 ? table.FiniteDouble(row, c.speed) : 0.0;
     if (!trajectory.empty() && nav.time_s <= trajectory.back().time_s) {
-      throw InputError(table.file(), Line(row.line),
-                       fmt::format("time {} s is not after the previous ping's {} s",
-                                   FormatCsvNumber(nav.time_s),
-                                   FormatCsvNumber(trajectory.back().time_s)));
+      throw InputError(
+          table.file(), Line(row.line),
+          fmt::format("time {} s is not after the previous ping's {} s",
+                      FormatCsvNumber(nav.time_s), FormatCsvNumber(trajectory.back().time_s)));
     }
     if (trajectory.empty()) lines[swath].first = row.line;
     lines[swath].last = row.line;
