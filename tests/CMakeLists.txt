@@ -21,3 +21,7 @@ sss_add_test(xtf_test
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc
   DEPS sss::sim)
+
+sss_add_test(io_test
+  SOURCES io/io_test_util.cc io/csv_test.cc io/trajectory_csv_test.cc io/survey_io_test.cc
+  DEPS sss::io)
