@@ -91,10 +91,14 @@ TEST(ImagingTest, BoxCastsTheShadowTheGeometryPredicts) {
   EXPECT_NEAR(measured_start, shadow_start, 2 * sonar.BinSizeM());
   EXPECT_NEAR(measured_end, shadow_end, 2 * sonar.BinSizeM());
   EXPECT_NEAR(measured_end - measured_start, shadow_end - shadow_start, 2 * sonar.BinSizeM());
-  // The box face towards the sonar is brighter than the seabed just before it (steeper incidence).
-  const int face_bin = static_cast<int>(std::hypot(near_edge, altitude - 0.5 * height) / sonar.BinSizeM());
+  // The box face towards the sonar returns more than the seabed just before it (it faces the
+  // sonar: small incidence angle, and much surface per bin).
+  double face = 0.0;
+  for (int k = static_cast<int>(std::hypot(near_edge, altitude - height) / sonar.BinSizeM());
+       k <= static_cast<int>(std::hypot(near_edge, altitude) / sonar.BinSizeM()); ++k)
+    face = std::max(face, bins[k]);
   const int before_bin = static_cast<int>(std::hypot(near_edge - 2.0, altitude) / sonar.BinSizeM());
-  EXPECT_GT(bins[face_bin], 2.0 * bins[before_bin]);
+  EXPECT_GT(face, 2.0 * bins[before_bin]);
 }
 
 TEST(ImagingTest, IntensityFallsWithIncidenceOnAFlatSeabed) {

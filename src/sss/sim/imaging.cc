@@ -95,8 +95,12 @@ std::vector<double> RenderPingSide(const Seabed& seabed, const Eigen::Isometry3d
       min_depression = std::min(min_depression, depression);
 
       double intensity = 0.0;
+      const Eigen::Vector2d gradient = grid.GradientAt(p.x(), p.y());
+      // Seabed surface length per unit of horizontal step: steep faces hold more area.
+      const double slope_across =
+          gradient.x() * axes.across.x() + gradient.y() * axes.across.y();
+      const double surface_factor = std::sqrt(1.0 + slope_across * slope_across);
       if (visible) {
-        const Eigen::Vector2d gradient = grid.GradientAt(p.x(), p.y());
         const Eigen::Vector3d up_normal =
             Eigen::Vector3d(gradient.x(), gradient.y(), -1.0).normalized();
         const double cos_incidence = -ray.dot(up_normal) / range;
@@ -105,7 +109,7 @@ std::vector<double> RenderPingSide(const Seabed& seabed, const Eigen::Isometry3d
                       BeamPattern(depression, sonar, o.sidelobe_level);
       }
       const int bin = static_cast<int>(range / bin_size);
-      const double w = step * ray_weight;
+      const double w = step * surface_factor * ray_weight;
       if (bin < bins) {
         sum[bin] += w * intensity;
         weight[bin] += w;

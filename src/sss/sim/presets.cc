@@ -72,7 +72,7 @@ SimulatorOptions Small() {
   o.dead_reckoning.drift_percent = 0.5;
   o.imaging.absorption_db_per_m = 0.25;
   o.imaging.reference_range_m = 15.0;
-  o.oracle.points_per_hectare = 150.0;
+  o.oracle.points_per_hectare = 1500.0;
   return o;
 }
 
