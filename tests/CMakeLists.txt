@@ -25,3 +25,11 @@ sss_add_test(sim_test
 sss_add_test(io_test
   SOURCES io/io_test_util.cc io/csv_test.cc io/trajectory_csv_test.cc io/survey_io_test.cc
   DEPS sss::io)
+
+sss_add_test(app_test
+  SOURCES app/sim_config_test.cc
+  DEPS sss_app_config)
+
+add_test(NAME cli_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:sss_slam_cli>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,9 +1,16 @@
-// sss-slam preview INPUT --out PATH: waterfall previews of an XTF file or a survey folder.
+// sss-slam preview INPUT... --out PATH
+//   one survey folder, no --swath: --out is a folder with one PNG per swath;
+//   otherwise: --out is one PNG with each input's waterfall side by side (XTF files, or the
+//   survey folder's --swath), captioned with the input's name.
 
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
+#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
@@ -20,10 +27,13 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PreviewArgs {
-  std::string input;
+  std::vector<std::string> inputs;
   std::string out;
+  std::optional<int> swath;
+  std::string pings;  // "START:COUNT"
   int bins_per_side = 0;
   int max_width_px = 1600;
+  int height_px = 900;
 };
 
 void WritePng(const fs::path& path, const cv::Mat& image) {
@@ -32,39 +42,82 @@ void WritePng(const fs::path& path, const cv::Mat& image) {
   io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
 }
 
-int RunPreview(const PreviewArgs& args) {
-  viz::WaterfallPreviewOptions options;
-  options.max_width_px = args.max_width_px;
-  const fs::path input(args.input);
-  if (fs::is_directory(input)) {
-    const Survey survey = io::ReadSurvey(input);
-    fs::create_directories(args.out);
-    for (const Swath& swath : survey.swaths)
-      WritePng(fs::path(args.out) / (swath.name + ".png"),
-               viz::RenderWaterfallPreview(swath.waterfall, options));
-    std::printf("preview: wrote %zu waterfall previews of %s to %s/\n", survey.swaths.size(),
-                args.input.c_str(), args.out.c_str());
-    return 0;
-  }
-  const xtf::XtfFile file = xtf::ReadXtf(input);
-  for (const std::string& warning : file.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
-  xtf::XtfWaterfallOptions waterfall_options;
-  if (args.bins_per_side > 0) {
-    waterfall_options.bins_per_side = args.bins_per_side;
-  } else {
-    // Native resolution: the largest sample count of any channel.
-    int samples = 0;
+// Rows [start, start + count) of `waterfall`, as given by --pings.
+cv::Mat_<float> SelectPings(const cv::Mat_<float>& waterfall, const std::string& spec,
+                            const std::string& input) {
+  if (spec.empty()) return waterfall;
+  int start = 0, count = 0;
+  const size_t colon = spec.find(':');
+  const char* begin = spec.data();
+  const char* end = spec.data() + spec.size();
+  if (colon == std::string::npos ||
+      std::from_chars(begin, begin + colon, start).ptr != begin + colon ||
+      std::from_chars(begin + colon + 1, end, count).ptr != end || start < 0 || count <= 0)
+    throw InputError("", "--pings", "expected START:COUNT with START >= 0 and COUNT > 0, got '" + spec + "'");
+  if (start >= waterfall.rows)
+    throw InputError(input, "--pings", fmt::format("start ping {} is past the last ping {}", start,
+                                                    waterfall.rows - 1));
+  return waterfall.rowRange(start, std::min(start + count, waterfall.rows));
+}
+
+cv::Mat_<float> XtfInput(const fs::path& path, int bins_per_side) {
+  const xtf::XtfFile file = xtf::ReadXtf(path);
+  for (const std::string& warning : file.warnings)
+    std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), warning.c_str());
+  xtf::XtfWaterfallOptions options;
+  if (bins_per_side > 0) {
+    options.bins_per_side = bins_per_side;
+  } else {  // native resolution: the largest sample count of any channel
+    int samples = 1;
     for (const xtf::XtfSonarPing& ping : file.pings)
       for (const xtf::XtfPingChannel& channel : ping.channels)
         samples = std::max(samples, static_cast<int>(channel.samples.size()));
-    waterfall_options.bins_per_side = std::max(samples, 1);
+    options.bins_per_side = samples;
   }
-  xtf::XtfWaterfallSummary summary;
-  const cv::Mat_<float> waterfall = xtf::XtfWaterfall(file, waterfall_options, &summary);
-  WritePng(args.out, viz::RenderWaterfallPreview(waterfall, options));
-  std::printf("preview: wrote %s (%d pings x %d bins per side, %.2f m range, %lld pings skipped)\n",
-              args.out.c_str(), waterfall.rows, waterfall_options.bins_per_side, summary.max_range_m,
-              static_cast<long long>(summary.pings_skipped));
+  return xtf::XtfWaterfall(file, options);
+}
+
+int RunPreview(const PreviewArgs& args) {
+  viz::WaterfallPreviewOptions options;
+  options.max_width_px = args.max_width_px;
+  if (args.inputs.size() == 1 && fs::is_directory(args.inputs[0]) && !args.swath) {
+    const Survey survey = io::ReadSurvey(args.inputs[0]);
+    fs::create_directories(args.out);
+    for (const Swath& swath : survey.swaths)
+      WritePng(fs::path(args.out) / (swath.name + ".png"),
+               viz::RenderWaterfallPreview(SelectPings(swath.waterfall, args.pings, swath.name), options));
+    std::printf("preview: wrote %zu waterfall previews of %s to %s/\n", survey.swaths.size(),
+                args.inputs[0].c_str(), args.out.c_str());
+    return 0;
+  }
+  std::vector<cv::Mat> images;
+  std::vector<std::string> captions;
+  for (const std::string& input : args.inputs) {
+    cv::Mat_<float> waterfall;
+    std::string caption = fs::path(input).filename().string();
+    if (fs::is_directory(input)) {
+      const Survey survey = io::ReadSurvey(input);
+      const int index = args.swath.value_or(0);
+      if (index < 0 || index >= static_cast<int>(survey.swaths.size()))
+        throw InputError(input, "--swath", fmt::format("expected a swath index in [0, {}], got {}",
+                                                        survey.swaths.size() - 1, index));
+      waterfall = SelectPings(survey.swaths[index].waterfall, args.pings, input);
+      caption = fmt::format("{} ({}, {})", survey.name, survey.swaths[index].name, survey.sonar.model);
+    } else {
+      waterfall = XtfInput(input, args.bins_per_side);
+    }
+    images.push_back(viz::RenderWaterfallPreview(waterfall, options));
+    captions.push_back(fmt::format("{}: {} pings", caption, waterfall.rows));
+  }
+  // Wide waterfalls (few pings) stack better one above the other.
+  viz::MontageOptions montage;
+  const bool wide = std::all_of(images.begin(), images.end(), [](const cv::Mat& m) { return m.cols > m.rows; });
+  montage.layout = wide ? viz::MontageLayout::kColumn : viz::MontageLayout::kRow;
+  montage.size_px = wide ? args.max_width_px : args.height_px;
+  const cv::Mat picture = images.size() == 1 ? images[0] : viz::Montage(images, captions, montage);
+  WritePng(args.out, picture);
+  std::printf("preview: wrote %s (%zu input%s, %d x %d px)\n", args.out.c_str(), args.inputs.size(),
+              args.inputs.size() == 1 ? "" : "s side by side", picture.cols, picture.rows);
   return 0;
 }
 
@@ -72,12 +125,20 @@ int RunPreview(const PreviewArgs& args) {
 
 CommandRunner RegisterPreview(CLI::App& app) {
   auto args = std::make_shared<PreviewArgs>();
-  app.add_option("input", args->input, "an XTF file or a survey folder")->required()->check(CLI::ExistingPath);
-  app.add_option("--out", args->out, "PNG file (XTF input) or folder (survey input)")->required();
+  app.add_option("inputs", args->inputs, "XTF files and/or survey folders")
+      ->required()
+      ->check(CLI::ExistingPath);
+  app.add_option("--out", args->out,
+                 "PNG file; or a folder when the only input is a survey folder and --swath is not given")
+      ->required();
+  app.add_option("--swath", args->swath, "survey folders: the swath index to draw; default: all (one input) or 0");
+  app.add_option("--pings", args->pings, "survey folders: draw only pings START:COUNT of each swath; default: all");
   app.add_option("--bins", args->bins_per_side,
                  "XTF: bins per side of the waterfall; default 0 = the file's own sample count")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--max-width", args->max_width_px, "largest preview width, px; default 1600")
+  app.add_option("--max-width", args->max_width_px, "largest width of one preview, px; default 1600")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--height", args->height_px, "height of side-by-side pictures of tall waterfalls, px; default 900")
       ->check(CLI::PositiveNumber);
   return [args] { return RunPreview(*args); };
 }

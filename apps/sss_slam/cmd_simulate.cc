@@ -45,7 +45,8 @@ std::map<std::string, int> PairCounts(const Survey& survey) {
   return counts;
 }
 
-nlohmann::json ReportJson(const sim::SimulationResult& result, double total_s) {
+// What the simulation produced; deterministic (no timings), so identical runs give identical files.
+nlohmann::json ReportJson(const sim::SimulationResult& result) {
   const sim::SimulationReport& r = result.report;
   nlohmann::json j;
   j["pings"] = r.pings;
@@ -60,8 +61,6 @@ nlohmann::json ReportJson(const sim::SimulationResult& result, double total_s) {
                          {"rms_error_m", r.drift.rms_error_m},
                          {"max_error_m", r.drift.max_error_m}};
   j["correspondences_per_pair"] = PairCounts(result.survey);
-  for (const sim::StageTime& t : r.timings) j["timings_s"][t.stage] = t.seconds;
-  j["timings_s"]["total"] = total_s;
   return j;
 }
 
@@ -99,9 +98,7 @@ int RunSimulate(const SimulateArgs& args) {
     write.extra_text_files["previews/seabed_map.png"] = EncodePng(map, "seabed map");
   }
   progress.Update("writing", 0.97);
-  const double total_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write.extra_text_files["truth/simulation_report.json"] = ReportJson(result, total_s).dump(2) + "\n";
+  write.extra_text_files["truth/simulation_report.json"] = ReportJson(result).dump(2) + "\n";
   io::WriteSurvey(result.survey, args.out, write);
   progress.Done();
 
@@ -116,8 +113,11 @@ int RunSimulate(const SimulateArgs& args) {
               drift.final_error_m, drift.distance_m, drift.final_error_percent, drift.rms_error_m,
               drift.max_error_m);
   if (args.previews) std::printf("  previews: %s/previews/*.png\n", args.out.c_str());
-  std::printf("  time: %.1f s\n",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::string stages;
+  for (const sim::StageTime& t : result.report.timings) stages += fmt::format(", {} {:.1f} s", t.stage, t.seconds);
+  std::printf("  time: %.1f s (%s)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+              stages.substr(2).c_str());
   return 0;
 }
 

@@ -43,7 +43,6 @@ std::vector<Field> Fields(SimulatorOptions& o) {
       {"", "seed", &o.seed, "random seed; same config + seed = identical files"},
       {"", "origin_latitude_deg", &o.origin_latitude_deg, "deg, WGS84 latitude of the world origin"},
       {"", "origin_longitude_deg", &o.origin_longitude_deg, "deg, WGS84 longitude of the world origin"},
-      {"", "threads", &o.threads, "worker threads; 0 = all cores (results do not depend on it)"},
       {"sonar", "model", &s.model, "free text"},
       {"sonar", "frequency_hz", &s.frequency_hz, "Hz, centre frequency"},
       {"sonar", "horizontal_beam_width_rad", &s.horizontal_beam_width_rad, "rad, along-track -3 dB width"},

@@ -209,7 +209,7 @@ TEST_F(SurveyReadErrorTest, SonarCheckFailure) {
   nlohmann::json json = Json();
   json["sonar"]["frequency_hz"] = -1.0;
   SetJson(json);
-  EXPECT_TRUE(Contains(ReadError(), "survey.json: sonar: frequency_hz must be > 0"));
+  EXPECT_TRUE(Contains(ReadError(), "survey.json: sonar: frequency_hz: expected a number > 0"));
 }
 
 TEST_F(SurveyReadErrorTest, WaterfallWrongSizeOrType) {

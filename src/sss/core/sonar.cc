@@ -23,16 +23,16 @@ double SonarDescription::ColumnOfSlantRange(double range_m, Side side) const {
 
 std::string SonarDescription::Check() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(frequency_hz)) return "frequency_hz must be > 0";
-  if (!positive(horizontal_beam_width_rad)) return "horizontal_beam_width_rad must be > 0";
-  if (!positive(vertical_beam_width_rad)) return "vertical_beam_width_rad must be > 0";
-  if (!std::isfinite(depression_angle_rad)) return "depression_angle_rad must be finite";
-  if (!positive(max_range_m)) return "max_range_m must be > 0";
-  if (bins_per_side < 1) return "bins_per_side must be >= 1";
-  if (!positive(sound_speed_mps)) return "sound_speed_mps must be > 0";
-  if (!positive(ping_rate_hz)) return "ping_rate_hz must be > 0";
+  if (!positive(frequency_hz)) return "frequency_hz: expected a number > 0";
+  if (!positive(horizontal_beam_width_rad)) return "horizontal_beam_width_rad: expected a number > 0";
+  if (!positive(vertical_beam_width_rad)) return "vertical_beam_width_rad: expected a number > 0";
+  if (!std::isfinite(depression_angle_rad)) return "depression_angle_rad: expected a finite number";
+  if (!positive(max_range_m)) return "max_range_m: expected a number > 0";
+  if (bins_per_side < 1) return "bins_per_side: expected an integer >= 1";
+  if (!positive(sound_speed_mps)) return "sound_speed_mps: expected a number > 0";
+  if (!positive(ping_rate_hz)) return "ping_rate_hz: expected a number > 0";
   if (!port_lever_arm_m.allFinite() || !starboard_lever_arm_m.allFinite())
-    return "lever arms must be finite";
+    return "port_lever_arm_m/starboard_lever_arm_m: expected finite numbers";
   return "";
 }
 

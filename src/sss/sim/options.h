@@ -112,7 +112,7 @@ struct ImagingOptions {
   double absorption_db_per_m = 0.1;    // one-way absorption, dB/m
   double tvg_spreading_exponent = 2.7;  // time-varied gain r^n applied by the sonar, 1
   double tvg_absorption_share = 0.85;  // share of the absorption the TVG compensates, 0..1
-  double tvg_floor = 0.2;              // smallest TVG relative to max range (noise floor), 0..1
+  double tvg_floor = 0.5;              // smallest TVG relative to max range (noise floor), 0..1
   double reference_range_m = 40.0;     // range where gain is normalised to 1, m
   SpeckleModel speckle = SpeckleModel::kGamma;
   int speckle_looks = 2;               // independent looks averaged per bin, 1

@@ -107,30 +107,34 @@ cv::Mat RenderSeabedMap(const BathymetryGrid& bathymetry, const cv::Mat_<float>&
   return map;
 }
 
-cv::Mat SideBySide(const std::vector<cv::Mat>& images, const std::vector<std::string>& captions,
-                   int height_px) {
+cv::Mat Montage(const std::vector<cv::Mat>& images, const std::vector<std::string>& captions,
+                const MontageOptions& options) {
   constexpr int kGap = 20, kCaption = 40;
+  const bool row = options.layout == MontageLayout::kRow;
   std::vector<cv::Mat> scaled;
-  int width = kGap;
+  int width = row ? kGap : options.size_px + 2 * kGap;
+  int height = row ? options.size_px + kCaption + kGap : kGap;
   for (const cv::Mat& image : images) {
     cv::Mat colour, resized;
     if (image.channels() == 1)
       cv::cvtColor(image, colour, cv::COLOR_GRAY2BGR);
     else
       colour = image;
-    const double s = static_cast<double>(height_px) / colour.rows;
+    const double s = static_cast<double>(options.size_px) / (row ? colour.rows : colour.cols);
     cv::resize(colour, resized, cv::Size(), s, s, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    width += resized.cols + kGap;
+    if (row) width += resized.cols + kGap;
+    else height += kCaption + resized.rows + kGap;
     scaled.push_back(resized);
   }
-  cv::Mat canvas(height_px + kCaption + kGap, width, CV_8UC3, cv::Scalar(30, 30, 30));
-  int x = kGap;
+  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(30, 30, 30));
+  int x = kGap, y = 0;
   for (size_t i = 0; i < scaled.size(); ++i) {
-    scaled[i].copyTo(canvas(cv::Rect(x, kCaption, scaled[i].cols, scaled[i].rows)));
     if (i < captions.size())
-      cv::putText(canvas, captions[i], cv::Point(x, 28), cv::FONT_HERSHEY_SIMPLEX, 0.8,
+      cv::putText(canvas, captions[i], cv::Point(x, y + 28), cv::FONT_HERSHEY_SIMPLEX, 0.8,
                   cv::Scalar(235, 235, 235), 2, cv::LINE_AA);
-    x += scaled[i].cols + kGap;
+    scaled[i].copyTo(canvas(cv::Rect(x, y + kCaption, scaled[i].cols, scaled[i].rows)));
+    if (row) x += scaled[i].cols + kGap;
+    else y += kCaption + scaled[i].rows + kGap;
   }
   return canvas;
 }

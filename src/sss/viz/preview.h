@@ -41,8 +41,18 @@ struct SeabedMapOptions {
 cv::Mat RenderSeabedMap(const BathymetryGrid& bathymetry, const cv::Mat_<float>& reflectivity,
                         const std::vector<Track>& tracks, const SeabedMapOptions& options = {});
 
-// Places images side by side on a dark background, scaled to a common height, with captions.
-cv::Mat SideBySide(const std::vector<cv::Mat>& images, const std::vector<std::string>& captions,
-                   int height_px = 900);
+enum class MontageLayout {
+  kRow,     // side by side, scaled to a common height
+  kColumn,  // one above the other, scaled to a common width
+};
+
+struct MontageOptions {
+  MontageLayout layout = MontageLayout::kRow;
+  int size_px = 900;  // the common height (kRow) or width (kColumn), px
+};
+
+// Places images on a dark background with a caption above each.
+cv::Mat Montage(const std::vector<cv::Mat>& images, const std::vector<std::string>& captions,
+                const MontageOptions& options = {});
 
 }  // namespace sss::viz

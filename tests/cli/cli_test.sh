@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# End-to-end checks of the sss-slam binary: exit codes, one-line errors, determinism of files.
+# Usage: cli_test.sh SSS_SLAM_BINARY TEST_DATA_DIR
+set -u
+bin="$1"
+data="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect CODE PATTERN -- command...: exit code and a stderr line matching PATTERN.
+expect() {
+  local code="$1" pattern="$2"
+  shift 3
+  "$@" > "$work/out" 2> "$work/err"
+  local got=$?
+  [ "$got" -eq "$code" ] || fail "$* exited $got, expected $code ($(head -c 300 "$work/err"))"
+  if [ -n "$pattern" ]; then
+    grep -qE "$pattern" "$work/err" || fail "$*: stderr does not match '$pattern': $(head -c 300 "$work/err")"
+    [ "$(wc -l < "$work/err")" -le 1 ] || fail "$*: error is not one line: $(cat "$work/err")"
+  fi
+}
+
+expect 0 "" -- "$bin" --help
+expect 0 "" -- "$bin" simulate --help
+expect 2 "" -- "$bin"
+expect 2 "" -- "$bin" simulate --preset nope --out "$work/x"
+expect 2 "" -- "$bin" simulate --config "$work/missing.yaml" --out "$work/x"
+printf 'sonar:\n  max_range_m: -3\n' > "$work/bad.yaml"
+expect 2 "bad.yaml: sonar.max_range_m: expected a number > 0" -- "$bin" simulate --config "$work/bad.yaml" --out "$work/x"
+printf 'plan:\n  lanes: 3\n' > "$work/typo.yaml"
+expect 2 "typo.yaml: line 2: unknown key 'plan.lanes'" -- "$bin" simulate --config "$work/typo.yaml" --out "$work/x"
+expect 2 "1024-byte header" -- "$bin" preview "$work/typo.yaml" --out "$work/p.png"
+expect 2 "survey.json" -- "$bin" preview "$work" --swath 0 --out "$work/p.png"
+[ -e "$work/x" ] && fail "a failed simulate left $work/x behind"
+
+# A simulate run writes a complete survey; the same seed gives byte-identical files.
+expect 0 "" -- "$bin" simulate --preset small --seed 3 --out "$work/a"
+grep -q "wrote survey 'small'" "$work/out" || fail "simulate did not say what it wrote: $(cat "$work/out")"
+expect 0 "" -- "$bin" simulate --preset small --seed 3 --threads 1 --out "$work/b"
+diff -r "$work/a" "$work/b" > /dev/null || fail "same seed gave different files: $(diff -rq "$work/a" "$work/b" | head -3)"
+expect 0 "" -- "$bin" simulate --preset small --seed 4 --out "$work/c"
+cmp -s "$work/a/waterfalls/line_00.tif" "$work/c/waterfalls/line_00.tif" && fail "different seeds gave the same waterfall"
+for f in survey.json navigation.csv simulation.yaml truth/trajectory.csv truth/correspondences.csv \
+         truth/bathymetry.tif waterfalls/line_00.tif previews/line_00.png previews/seabed_map.png; do
+  [ -s "$work/a/$f" ] || fail "simulate did not write $f"
+done
+# The written config reproduces the run.
+expect 0 "" -- "$bin" simulate --config "$work/a/simulation.yaml" --preset small --out "$work/d"
+cmp -s "$work/a/navigation.csv" "$work/d/navigation.csv" || fail "simulation.yaml does not reproduce the survey"
+# Previews of a survey folder and of the real XTF file.
+expect 0 "" -- "$bin" preview "$work/a" --out "$work/previews"
+[ -s "$work/previews/line_02.png" ] || fail "preview of a survey folder wrote no line_02.png"
+expect 0 "" -- "$bin" preview "$data/real/opensidescan/scotsman-iver2.xtf" "$work/a" --out "$work/side.png"
+[ -s "$work/side.png" ] || fail "side-by-side preview missing"
+expect 2 "no side-scan" -- "$bin" preview "$data/real/mbes-lib/r2sonic-qinsy-bathy.xtf" --out "$work/m.png"
+# A folder that is not a survey is never overwritten.
+mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
+expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
+[ -f "$work/precious/file.txt" ] || fail "simulate deleted a folder that was not a survey"
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures CLI check(s) failed"
+  exit 1
+fi
+echo "all CLI checks passed"
