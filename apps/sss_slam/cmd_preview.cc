@@ -36,9 +36,15 @@ struct PreviewArgs {
   int height_px = 900;
 };
 
-void WritePng(const fs::path& path, const cv::Mat& image) {
+// Writes a PNG or JPEG, chosen by the file's extension.
+void WriteImage(const fs::path& path, const cv::Mat& image) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg")
+    throw InputError(path.string(), "--out", "expected a .png or .jpg file name");
   std::vector<uchar> buffer;
-  if (!cv::imencode(".png", image, buffer)) throw std::runtime_error("cannot encode " + path.string());
+  if (!cv::imencode(extension, image, buffer, {cv::IMWRITE_JPEG_QUALITY, 90}))
+    throw std::runtime_error("cannot encode " + path.string());
   io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
 }
 
@@ -84,7 +90,7 @@ int RunPreview(const PreviewArgs& args) {
     const Survey survey = io::ReadSurvey(args.inputs[0]);
     fs::create_directories(args.out);
     for (const Swath& swath : survey.swaths)
-      WritePng(fs::path(args.out) / (swath.name + ".png"),
+      WriteImage(fs::path(args.out) / (swath.name + ".png"),
                viz::RenderWaterfallPreview(SelectPings(swath.waterfall, args.pings, swath.name), options));
     std::printf("preview: wrote %zu waterfall previews of %s to %s/\n", survey.swaths.size(),
                 args.inputs[0].c_str(), args.out.c_str());
@@ -115,7 +121,7 @@ int RunPreview(const PreviewArgs& args) {
   montage.layout = wide ? viz::MontageLayout::kColumn : viz::MontageLayout::kRow;
   montage.size_px = wide ? args.max_width_px : args.height_px;
   const cv::Mat picture = images.size() == 1 ? images[0] : viz::Montage(images, captions, montage);
-  WritePng(args.out, picture);
+  WriteImage(args.out, picture);
   std::printf("preview: wrote %s (%zu input%s, %d x %d px)\n", args.out.c_str(), args.inputs.size(),
               args.inputs.size() == 1 ? "" : "s side by side", picture.cols, picture.rows);
   return 0;
@@ -129,7 +135,7 @@ CommandRunner RegisterPreview(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   app.add_option("--out", args->out,
-                 "PNG file; or a folder when the only input is a survey folder and --swath is not given")
+                 "PNG or JPEG file; or a folder when the only input is a survey folder and --swath is not given")
       ->required();
   app.add_option("--swath", args->swath, "survey folders: the swath index to draw; default: all (one input) or 0");
   app.add_option("--pings", args->pings, "survey folders: draw only pings START:COUNT of each swath; default: all");

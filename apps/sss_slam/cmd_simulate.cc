@@ -28,6 +28,7 @@ struct SimulateArgs {
   std::string out;
   bool print_config = false;
   bool previews = true;
+  int map_size_px = 1600;
 };
 
 std::string EncodePng(const cv::Mat& image, const std::string& what) {
@@ -91,10 +92,13 @@ int RunSimulate(const SimulateArgs& args) {
           EncodePng(viz::RenderWaterfallPreview(swath.waterfall), swath.name);
     std::vector<Trajectory> dead_reckoning;
     for (const Swath& swath : result.survey.swaths) dead_reckoning.push_back(swath.nav);
+    viz::SeabedMapOptions map_options;
+    map_options.max_size_px = args.map_size_px;
     const cv::Mat map = viz::RenderSeabedMap(
         result.seabed.bathymetry, result.seabed.reflectivity,
         {{"truth", cv::Scalar(60, 200, 60), result.survey.truth->trajectory},
-         {"dead reckoning", cv::Scalar(40, 40, 230), dead_reckoning}});
+         {"dead reckoning", cv::Scalar(40, 40, 230), dead_reckoning}},
+        map_options);
     write.extra_text_files["previews/seabed_map.png"] = EncodePng(map, "seabed map");
   }
   progress.Update("writing", 0.97);
@@ -140,6 +144,9 @@ CommandRunner RegisterSimulate(CLI::App& app) {
   app.add_flag("--print-config", args->print_config,
                "print the effective config (every key, unit and meaning) and exit");
   app.add_flag("!--no-previews", args->previews, "do not write previews/*.png");
+  app.add_option("--map-size", args->map_size_px,
+                 "longest side of previews/seabed_map.png, px; default 1600")
+      ->check(CLI::Range(64, 20000));
   return [args] { return RunSimulate(*args); };
 }
 

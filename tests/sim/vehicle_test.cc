@@ -46,17 +46,41 @@ TEST(DeadReckoningTest, DriftMatchesConfiguredPercentOfDistance) {
   for (double percent : {0.1, 1.0}) {
     DeadReckoningOptions dr;
     dr.drift_percent = percent;
-    double sum_sq = 0.0, distance = 0.0;
+    double sum_sq = 0.0, distance = 0.0, min_percent = 1e9, max_percent = 0.0;
     constexpr int kSeeds = 300;
     for (int seed = 0; seed < kSeeds; ++seed) {
       const VehicleTracks tracks = SimulateVehicle(path, vehicle, dr, 2.0, flat.bathymetry, seed);
       const DriftStatistics stats = MeasureDrift(tracks.truth, tracks.dead_reckoning);
       sum_sq += stats.final_error_m * stats.final_error_m;
+      min_percent = std::min(min_percent, stats.final_error_percent);
+      max_percent = std::max(max_percent, stats.final_error_percent);
       distance += stats.distance_m;
     }
     const double rms_percent = 100.0 * std::sqrt(sum_sq / kSeeds) / (distance / kSeeds);
-    // 300 seeds: the estimate's own spread is ~4 %; allow 12 %.
-    EXPECT_NEAR(rms_percent, percent, 0.12 * percent) << "configured " << percent << " %";
+    // 300 seeds: the estimate's own spread is ~3 %; allow 10 %.
+    EXPECT_NEAR(rms_percent, percent, 0.10 * percent) << "configured " << percent << " %";
+    // The magnitude is fixed, only directions are random: every seed drifts between about
+    // (sqrt(0.7) - sqrt(0.3)) k d and (sqrt(0.7) + sqrt(0.3)) k d on a straight line (less as the
+    // world error turns). At 0.1 % the white DVL noise (~0.16 m after 1 km) blurs these bounds.
+    if (percent >= 1.0) {
+      EXPECT_GT(min_percent, 0.15 * percent);
+      EXPECT_LT(max_percent, 1.45 * percent);
+    }
+  }
+}
+
+// On lawnmower lines every seed reaches "a few metres" at navigation grade, as in the paper.
+TEST(DeadReckoningTest, PaperPresetDriftsAFewMetresForEverySeed) {
+  const SimulatorOptions o = PresetOptions("paper");
+  const SurveyPath path(o.plan);
+  const Seabed flat = FlatSeabed({-300, 1200, -300, 600}, 2.0, 80.0);
+  for (int seed = 1; seed <= 20; ++seed) {
+    const VehicleTracks tracks =
+        SimulateVehicle(path, o.vehicle, o.dead_reckoning, o.sonar.ping_rate_hz, flat.bathymetry, seed);
+    const DriftStatistics stats = MeasureDrift(tracks.truth, tracks.dead_reckoning);
+    EXPECT_GT(stats.final_error_percent, 0.5 * o.dead_reckoning.drift_percent) << "seed " << seed;
+    EXPECT_LT(stats.final_error_percent, 1.3 * o.dead_reckoning.drift_percent) << "seed " << seed;
+    EXPECT_GT(stats.rms_error_m, 1.0) << "seed " << seed;
   }
 }
 

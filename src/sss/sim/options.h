@@ -81,13 +81,16 @@ struct VehicleOptions {
 };
 
 struct DeadReckoningOptions {
-  // Expected horizontal DR error as a share of the distance travelled, in percent. Split between a
-  // slowly varying world-frame velocity error (share `world_error_share` of the error variance)
-  // and, equally, a constant heading bias and a constant speed-scale error: on a straight line
-  // the RMS error after distance d is drift_percent / 100 * d.
+  // Horizontal DR error as a share of the distance travelled, in percent. Its magnitude is fixed
+  // by this value; only directions and signs are random, so every seed drifts by about this much.
+  // The error variance is split between a world-frame velocity error of fixed magnitude whose
+  // direction turns slowly (share `world_error_share`) and, equally, a constant heading bias and
+  // a constant speed-scale error (random signs). On a straight line the RMS over seeds of the
+  // error after distance d is drift_percent / 100 * d; on lawnmower lines the body-frame parts
+  // cancel between opposite lines and the world-frame part remains.
   double drift_percent = 0.1;             // %
   double world_error_share = 0.7;         // 0..1
-  double world_error_correlation_s = 3600.0;  // correlation time of the velocity error, s
+  double world_error_correlation_s = 3600.0;  // time for the error direction to turn ~1 rad, s
   double heading_random_walk_rad_per_sqrt_s = 0.0;  // extra heading random walk, rad/sqrt(s)
   double heading_noise_rad = 0.0005;      // white noise on logged heading, rad
   double roll_pitch_noise_rad = 0.0003;   // white noise on logged roll and pitch, rad

@@ -173,21 +173,15 @@ std::vector<Trajectory> IntegrateDeadReckoning(const std::vector<Trajectory>& tr
   std::vector<Trajectory> out(truth.size());
   Rng rng(HashSeed(seed, {kDr}));
   const double k = dr.drift_percent / 100.0;
-  const double bias_sigma = k * std::sqrt((1.0 - dr.world_error_share) / 2.0);
-  const double heading_bias = bias_sigma * rng.Normal();
-  const double speed_scale = bias_sigma * rng.Normal();
-  // World-frame velocity error per axis: |error| RMS = k * speed * sqrt(world share).
-  const double world_rate_per_axis = k * std::sqrt(dr.world_error_share / 2.0);
-
-  // The Gauss-Markov velocity error is stepped once per ping at the nominal ping interval.
-  double nominal_dt = 1.0;
-  for (const Trajectory& swath : truth)
-    if (swath.size() >= 2) {
-      nominal_dt = swath[1].time_s - swath[0].time_s;
-      break;
-    }
-  GaussMarkov world_north(nominal_dt, dr.world_error_correlation_s, rng);
-  GaussMarkov world_east(nominal_dt, dr.world_error_correlation_s, rng);
+  auto random_sign = [&rng]() { return rng.Uniform() < 0.5 ? -1.0 : 1.0; };
+  const double bias_magnitude = k * std::sqrt((1.0 - dr.world_error_share) / 2.0);
+  const double heading_bias = bias_magnitude * random_sign();
+  const double speed_scale = bias_magnitude * random_sign();
+  // World-frame velocity error: |error| = k * speed * sqrt(world share), direction turning as a
+  // random walk of ~1 rad per correlation time.
+  const double world_rate = k * std::sqrt(dr.world_error_share);
+  double world_direction = rng.Uniform(0.0, 2.0 * std::numbers::pi);
+  const double direction_walk = 1.0 / std::sqrt(dr.world_error_correlation_s);  // rad/sqrt(s)
 
   const PingNav* previous_truth = nullptr;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
@@ -209,12 +203,11 @@ std::vector<Trajectory> IntegrateDeadReckoning(const std::vector<Trajectory>& tr
         const Eigen::Rotation2Dd to_world(true_yaw + heading_bias + heading_walk);
         Eigen::Vector2d velocity = to_world * (body_velocity * (1.0 + speed_scale));
         velocity += Eigen::Vector2d(rng.Normal(), rng.Normal()) * dr.velocity_noise_mps;
-        velocity += speed * world_rate_per_axis *
-                    Eigen::Vector2d(world_north.Value(), world_east.Value());
+        velocity += speed * world_rate *
+                    Eigen::Vector2d(std::cos(world_direction), std::sin(world_direction));
         position += velocity * dt;
         logged.speed_mps = velocity.norm();
-        world_north.Step(rng);
-        world_east.Step(rng);
+        world_direction += direction_walk * std::sqrt(dt) * rng.Normal();
         heading_walk += dr.heading_random_walk_rad_per_sqrt_s * std::sqrt(dt) * rng.Normal();
       }
       logged.position_m.head<2>() = position;

@@ -94,15 +94,16 @@ cv::Mat RenderSeabedMap(const BathymetryGrid& bathymetry, const cv::Mat_<float>&
     return cv::Point(static_cast<int>(std::lround(col)),
                      static_cast<int>(std::lround(map.rows - 1 - row)));
   };
-  int legend_row = 30;
+  const double font = std::clamp(std::max(map.rows, map.cols) / 2000.0, 0.4, 0.8);
+  int legend_row = static_cast<int>(40 * font);
   for (const Track& track : tracks) {
     for (const Trajectory& swath : track.swaths)
       for (size_t i = 1; i < swath.size(); ++i)
         cv::line(map, to_pixel(swath[i - 1].position_m), to_pixel(swath[i].position_m),
                  track.colour_bgr, options.track_thickness_px, cv::LINE_AA);
-    cv::putText(map, track.label, cv::Point(15, legend_row), cv::FONT_HERSHEY_SIMPLEX, 0.8,
-                track.colour_bgr, 2, cv::LINE_AA);
-    legend_row += 32;
+    cv::putText(map, track.label, cv::Point(10, legend_row), cv::FONT_HERSHEY_SIMPLEX, font,
+                track.colour_bgr, font > 0.5 ? 2 : 1, cv::LINE_AA);
+    legend_row += static_cast<int>(40 * font);
   }
   return map;
 }
