@@ -30,6 +30,7 @@ add_subdirectory(src/sss/core)
 add_subdirectory(src/sss/io)
 add_subdirectory(src/sss/xtf)
 add_subdirectory(src/sss/sim)
+add_subdirectory(src/sss/image)
 add_subdirectory(src/sss/viz)
 add_subdirectory(apps/sss_slam)
 

@@ -6,19 +6,28 @@ namespace sss {
 
 const char* ToString(Side side) { return side == Side::kPort ? "port" : "starboard"; }
 
-double SonarDescription::SlantRangeOfColumn(double column) const {
-  const double centre = bins_per_side - 0.5;
-  return std::abs(column - centre) * BinSizeM();
+double RangeAxis::RangeOfColumn(double column) const {
+  return std::abs(column - (bins_per_side - 0.5)) * bin_size_m;
 }
 
-Side SonarDescription::SideOfColumn(double column) const {
+Side RangeAxis::SideOfColumn(double column) const {
   return column < bins_per_side - 0.5 ? Side::kPort : Side::kStarboard;
 }
 
-double SonarDescription::ColumnOfSlantRange(double range_m, Side side) const {
+double RangeAxis::ColumnOfRange(double range_m, Side side) const {
   const double centre = bins_per_side - 0.5;
-  const double offset = range_m / BinSizeM();
+  const double offset = range_m / bin_size_m;
   return side == Side::kPort ? centre - offset : centre + offset;
+}
+
+double SonarDescription::SlantRangeOfColumn(double column) const {
+  return SlantAxis().RangeOfColumn(column);
+}
+
+Side SonarDescription::SideOfColumn(double column) const { return SlantAxis().SideOfColumn(column); }
+
+double SonarDescription::ColumnOfSlantRange(double range_m, Side side) const {
+  return SlantAxis().ColumnOfRange(range_m, side);
 }
 
 std::string SonarDescription::Check() const {

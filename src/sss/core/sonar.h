@@ -16,6 +16,24 @@ enum class Side { kPort = 0, kStarboard = 1 };
 
 const char* ToString(Side side);
 
+// The column <-> range geometry of a waterfall whose bins have a fixed size in some range
+// (slant range for raw waterfalls, horizontal ground range for canonical images).
+struct RangeAxis {
+  int bins_per_side = 1;
+  double bin_size_m = 1.0;
+
+  int NumColumns() const { return 2 * bins_per_side; }
+  // Range (m, >= 0) at a (fractional) column, and its side.
+  double RangeOfColumn(double column) const;
+  Side SideOfColumn(double column) const;
+  // The (fractional) column showing `range_m` on `side`.
+  double ColumnOfRange(double range_m, Side side) const;
+  // Column of bin `bin` (0 = nearest nadir) on `side`.
+  int ColumnOfBin(int bin, Side side) const {
+    return side == Side::kPort ? bins_per_side - 1 - bin : bins_per_side + bin;
+  }
+};
+
 struct SonarDescription {
   std::string model = "simulated";  // free text, e.g. "EdgeTech 2205"
   double frequency_hz = 410e3;      // centre frequency, Hz
@@ -34,6 +52,7 @@ struct SonarDescription {
   // Slant-range size of one bin, m.
   double BinSizeM() const { return max_range_m / bins_per_side; }
   int NumColumns() const { return 2 * bins_per_side; }
+  RangeAxis SlantAxis() const { return {bins_per_side, BinSizeM()}; }
   const Eigen::Vector3d& LeverArm(Side side) const {
     return side == Side::kPort ? port_lever_arm_m : starboard_lever_arm_m;
   }

@@ -167,7 +167,7 @@ cv::Mat_<float> RenderWaterfall(const Seabed& seabed, const Trajectory& truth,
         if (o.noise_level > 0.0) value += o.noise_level * far_signal * noise_shape[k] * rng.Exponential();
         // The transmit pulse saturates the first bins (the bright line at nadir in real data).
         if (k < o.transmit_pulse_bins) value += o.transmit_pulse_level;
-        const int column = side == Side::kPort ? n - 1 - k : n + k;
+        const int column = sonar.SlantAxis().ColumnOfBin(k, side);
         waterfall(ping, column) = static_cast<float>(value * glitch);
       }
     }

@@ -1,0 +1,183 @@
+#include "sss/image/canonical.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "sss/core/parallel.h"
+
+namespace sss::image {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+double Median(std::vector<float>& values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const size_t k = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+double Percentile(std::vector<float> values, double p) {
+  if (values.empty()) return 0.0;
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(p / 100.0 * (values.size() - 1)));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+// Linear interpolation of one raw ping at a fractional column; NaN outside the row.
+float SampleRow(const float* row, int columns, double column) {
+  if (!(column >= 0.0) || column > columns - 1) return kNaN;
+  const int c0 = std::min(static_cast<int>(column), columns - 2);
+  const double t = column - c0;
+  return static_cast<float>((1.0 - t) * row[c0] + t * row[c0 + 1]);
+}
+
+// Median of each column over usable rows, smoothed by a moving average, normalised to median 1.
+std::vector<double> GainCurve(const cv::Mat_<float>& corrected, const cv::Mat_<uchar>& mask,
+                              int smoothing_bins) {
+  const int cols = corrected.cols;
+  std::vector<double> raw(cols, std::numeric_limits<double>::quiet_NaN());
+  std::vector<float> column_values;
+  for (int c = 0; c < cols; ++c) {
+    column_values.clear();
+    for (int r = 0; r < corrected.rows; ++r)
+      if (mask(r, c) && std::isfinite(corrected(r, c))) column_values.push_back(corrected(r, c));
+    if (column_values.size() >= 8) raw[c] = Median(column_values);
+  }
+  // Smooth log(gain) with a local quadratic least-squares fit over +-smoothing_bins columns on
+  // the same side: unlike a moving average it does not flatten the steep, curved gain near nadir.
+  std::vector<double> smooth(cols, std::numeric_limits<double>::quiet_NaN());
+  const int half = cols / 2;
+  for (int c = 0; c < cols; ++c) {
+    if (!std::isfinite(raw[c]) || raw[c] <= 0.0) continue;
+    const int lo = c < half ? 0 : half, hi = c < half ? half - 1 : cols - 1;
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int k = std::max(lo, c - smoothing_bins); k <= std::min(hi, c + smoothing_bins); ++k) {
+      if (!std::isfinite(raw[k]) || raw[k] <= 0.0) continue;
+      const double x = k - c;
+      const Eigen::Vector3d basis(1.0, x, x * x);
+      normal += basis * basis.transpose();
+      rhs += basis * std::log(raw[k]);
+      ++count;
+    }
+    smooth[c] = count >= 5 ? std::exp(normal.ldlt().solve(rhs)(0)) : raw[c];
+  }
+  std::vector<float> finite;
+  for (double g : smooth)
+    if (std::isfinite(g) && g > 0.0) finite.push_back(static_cast<float>(g));
+  const double median = finite.empty() ? 1.0 : Median(finite);
+  // Columns without enough usable data keep the nearest valid gain on their side.
+  for (int side = 0; side < 2; ++side) {
+    const int lo = side == 0 ? 0 : half, hi = side == 0 ? half : cols;
+    double last = median;
+    for (int c = (side == 0 ? hi - 1 : lo); side == 0 ? c >= lo : c < hi; c += (side == 0 ? -1 : 1)) {
+      if (std::isfinite(smooth[c]) && smooth[c] > 0.0) last = smooth[c];
+      else smooth[c] = last;
+    }
+  }
+  for (double& g : smooth) g /= median;
+  return smooth;
+}
+
+}  // namespace
+
+std::string CanonicalOptions::Check() const {
+  if (!(ground_bin_m >= 0.0) || !std::isfinite(ground_bin_m)) return "ground_bin_m: expected a number >= 0";
+  if (ground_bins_per_side < 0) return "ground_bins_per_side: expected an integer >= 0";
+  if (!(min_cos_incidence > 0.0 && min_cos_incidence <= 1.0)) return "min_cos_incidence: expected a number in (0, 1]";
+  if (gain_smoothing_bins < 0) return "gain_smoothing_bins: expected an integer >= 0";
+  if (!(black_spreads > 0.0) || !(white_spreads > 0.0)) return "black_spreads/white_spreads: expected numbers > 0";
+  if (threads < 0) return "threads: expected an integer >= 0";
+  if (const std::string m = masks.Check(); !m.empty()) return "masks." + m;
+  return "";
+}
+
+RangeAxis CanonicalGroundAxis(const SonarDescription& sonar, const CanonicalOptions& o) {
+  const double bin = o.ground_bin_m > 0.0 ? o.ground_bin_m : sonar.BinSizeM();
+  const int bins = o.ground_bins_per_side > 0 ? o.ground_bins_per_side
+                                              : static_cast<int>(std::ceil(sonar.max_range_m / bin));
+  return {bins, bin};
+}
+
+SwathGeoreference MakeCanonicalGeoreference(const Trajectory& trajectory, const SonarDescription& sonar,
+                                            const CanonicalOptions& options,
+                                            const BathymetryGrid* bathymetry) {
+  return SwathGeoreference(trajectory, sonar, CanonicalGroundAxis(sonar, options), options.seabed,
+                           bathymetry);
+}
+
+CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
+                             const SwathGeoreference& geo, const CanonicalOptions& o) {
+  if (geo.NumPings() != swath.waterfall.rows)
+    throw std::invalid_argument("MakeCanonical: trajectory and waterfall have different ping counts");
+  CanonicalSwath out;
+  out.ground_axis = geo.ground_axis();
+  const RangeAxis& axis = out.ground_axis;
+  const int rows = swath.waterfall.rows, cols = axis.NumColumns();
+  const int raw_cols = swath.waterfall.cols;
+  out.intensity.create(rows, cols);
+  out.mask.create(rows, cols);
+  out.turn_pings = TurnPings(geo.trajectory(), o.masks);
+  out.glitch_pings = GlitchPings(swath.waterfall, o.masks);
+  const double min_cos2 = o.min_cos_incidence * o.min_cos_incidence;
+  const bool lambertian = o.correction != IntensityCorrection::kNone;
+
+  // Resample slant -> ground and divide out cos^2(incidence).
+  const int nadir_bins = o.masks.nadir_mask_bins;
+  const int outer_start = axis.bins_per_side - o.masks.outer_mask_bins;
+  ParallelFor(0, rows, [&](int p) {
+    const float* raw = swath.waterfall[p];
+    const bool row_masked = out.turn_pings[p] || out.glitch_pings[p];
+    for (Side side : {Side::kPort, Side::kStarboard}) {
+      const GroundSample nadir = geo.SampleGround(p, side, 0.0);
+      const double first_usable_range =
+          nadir.slant_range_m + o.masks.first_return_margin_bins * sonar.BinSizeM();
+      for (int bin = 0; bin < axis.bins_per_side; ++bin) {
+        const int col = axis.ColumnOfBin(bin, side);
+        const GroundSample g = geo.SampleGround(p, side, (bin + 0.5) * axis.bin_size_m);
+        float value = SampleRow(raw, raw_cols, sonar.ColumnOfSlantRange(g.slant_range_m, side));
+        if (lambertian && std::isfinite(value)) {
+          const double c = std::max(g.cos_incidence, 0.0);
+          value = static_cast<float>(value / std::max(c * c, min_cos2));
+        }
+        const bool usable = std::isfinite(value) && !row_masked && bin >= nadir_bins &&
+                            bin < outer_start && g.slant_range_m >= first_usable_range;
+        out.intensity(p, col) = value;
+        out.mask(p, col) = usable ? 255 : 0;
+      }
+    }
+  }, o.threads, 16);
+
+  out.gain.assign(cols, 1.0);
+  if (o.correction == IntensityCorrection::kLambertianAndGain) {
+    out.gain = GainCurve(out.intensity, out.mask, o.gain_smoothing_bins);
+    for (int p = 0; p < rows; ++p)
+      for (int c = 0; c < cols; ++c) out.intensity(p, c) = static_cast<float>(out.intensity(p, c) / out.gain[c]);
+  }
+
+  // 8-bit image: log intensity, robust stretch from the usable pixels.
+  std::vector<float> logs;
+  logs.reserve(static_cast<size_t>(rows) * cols / 4);
+  for (int p = 0; p < rows; p += 2)
+    for (int c = 0; c < cols; ++c)
+      if (out.mask(p, c) && out.intensity(p, c) > 0.0f) logs.push_back(std::log(out.intensity(p, c)));
+  const double median = Percentile(logs, 50.0);
+  const double spread = std::max((Percentile(logs, 75.0) - Percentile(logs, 25.0)) / 1.349, 1e-6);
+  const double lo = median - o.black_spreads * spread, hi = median + o.white_spreads * spread;
+  out.image8.create(rows, cols);
+  for (int p = 0; p < rows; ++p)
+    for (int c = 0; c < cols; ++c) {
+      const float v = out.intensity(p, c);
+      const double level = std::isfinite(v) ? (std::log(std::max(v, 1e-12f)) - lo) / (hi - lo) : 0.0;
+      out.image8(p, c) = static_cast<uchar>(std::clamp(level, 0.0, 1.0) * 255.0 + 0.5);
+    }
+  return out;
+}
+
+}  // namespace sss::image
