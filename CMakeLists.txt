@@ -25,8 +25,13 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Debian 12: PROJ 9 ships proj-config.cmake (target PROJ::proj); GDAL 3.6 ships GDALConfig.cmake
+# (target GDAL::GDAL).
+find_package(PROJ REQUIRED CONFIG)
+find_package(GDAL REQUIRED)
 
 add_subdirectory(src/sss/core)
+add_subdirectory(src/sss/geo)
 add_subdirectory(src/sss/io)
 add_subdirectory(src/sss/xtf)
 add_subdirectory(src/sss/sim)

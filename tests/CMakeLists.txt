@@ -33,3 +33,7 @@ sss_add_test(app_test
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:sss_slam_cli>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+sss_add_test(geo_test
+  SOURCES geo/local_frame_test.cc
+  DEPS sss::geo GDAL::GDAL)
