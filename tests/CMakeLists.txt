@@ -24,7 +24,8 @@ sss_add_test(sim_test
 
 sss_add_test(io_test
   SOURCES io/io_test_util.cc io/csv_test.cc io/trajectory_csv_test.cc io/survey_io_test.cc
-  DEPS sss::io)
+          io/geotiff_test.cc
+  DEPS sss::io sss::geo)
 
 sss_add_test(app_test
   SOURCES app/sim_config_test.cc

@@ -1,0 +1,42 @@
+#pragma once
+// Single-band GeoTIFF rasters (GDAL): north-up grids in the survey's world frame, e.g. mosaics.
+// See docs/formats.md "GeoTIFF rasters".
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace sss::io {
+
+// Georeference of a north-up raster in the world frame: the top-left corner of pixel (0, 0) is
+// at (north_max_m, east_min_m); pixels are cell_size_m square; row r runs south, column c east.
+// So the centre of pixel (r, c) is at north = north_max_m - (r + 0.5) * cell_size_m,
+// east = east_min_m + (c + 0.5) * cell_size_m. In CRS coordinates (x = easting = world y,
+// y = northing = world x) the GDAL geotransform is
+// [east_min_m, cell_size_m, 0, north_max_m, 0, -cell_size_m].
+struct RasterGeoreference {
+  double north_max_m = 0.0;  // world x (northing) of the raster's top edge, m
+  double east_min_m = 0.0;   // world y (easting) of the raster's left edge, m
+  double cell_size_m = 1.0;  // pixel side, m
+  std::string crs_wkt;       // CRS as WKT (sss::geo::LocalFrame::CrsWkt()); empty = no CRS
+};
+
+// Writes `image` (1 channel, CV_8U, CV_16U or CV_32F, non-empty) as a tiled, deflate-compressed
+// GeoTIFF at `path`, atomically (temporary sibling + rename). `nodata` (may be NaN for float
+// rasters) marks pixels without data. Throws std::invalid_argument for an unsupported image or a
+// non-finite / non-positive georeference, sss::InputError naming `path` when GDAL cannot write
+// it (missing directory, invalid CRS, ...).
+void WriteGeoTiff(const std::filesystem::path& path, const cv::Mat& image,
+                  const RasterGeoreference& georef, std::optional<double> nodata = std::nullopt);
+
+// Reads the first band of the GeoTIFF (or any GDAL raster) at `path` as a 1-channel CV_8U, CV_16U
+// or CV_32F image. When given, `georef` receives the georeference (crs_wkt as WKT2, empty when
+// the file has none) and `nodata` the band's nodata value (nullopt when unset). Throws
+// sss::InputError naming `path` when the file cannot be opened, has another pixel type, or is
+// not north-up with square pixels.
+cv::Mat ReadGeoTiff(const std::filesystem::path& path, RasterGeoreference* georef,
+                    std::optional<double>* nodata = nullptr);
+
+}  // namespace sss::io

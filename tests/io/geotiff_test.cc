@@ -1,0 +1,187 @@
+#include "sss/io/geotiff.h"
+
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <ogr_spatialref.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "io_test_util.h"
+#include "sss/geo/local_frame.h"
+
+namespace sss::io {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Contains;
+using testing::InputErrorMessage;
+
+std::string ScotsmanCrs() {
+  GeodeticOrigin origin;
+  origin.latitude_deg = 48.4455;
+  origin.longitude_deg = -68.828;
+  return geo::LocalFrame(origin).CrsWkt();
+}
+
+// 300 x 270 (more than one 256 x 256 tile), values varying per pixel, with a NaN stripe.
+cv::Mat_<float> FloatRaster() {
+  cv::Mat_<float> image(300, 270);
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      image(r, c) = (r % 7 == 3 && c > 100) ? std::numeric_limits<float>::quiet_NaN()
+                                             : 0.001f * static_cast<float>(r * 1000 + c) - 17.0f;
+    }
+  }
+  return image;
+}
+
+bool SameCrs(const std::string& a, const std::string& b) {
+  OGRSpatialReference srs_a;
+  OGRSpatialReference srs_b;
+  return srs_a.importFromWkt(a.c_str()) == OGRERR_NONE &&
+         srs_b.importFromWkt(b.c_str()) == OGRERR_NONE && srs_a.IsSame(&srs_b);
+}
+
+TEST(GeoTiffTest, FloatRasterWithNanNodataAndCrsRoundTrips) {
+  const testing::ScratchDir scratch;
+  const fs::path path = scratch.path() / "mosaic.tif";
+  const cv::Mat_<float> image = FloatRaster();
+  RasterGeoreference georef;
+  georef.north_max_m = 125.25;
+  georef.east_min_m = -60.5;
+  georef.cell_size_m = 0.1;
+  georef.crs_wkt = ScotsmanCrs();
+  WriteGeoTiff(path, image, georef, std::numeric_limits<double>::quiet_NaN());
+
+  // Only the destination exists: the temporary sibling was renamed.
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(scratch.path())) ++files;
+  EXPECT_EQ(files, 1);
+
+  RasterGeoreference read_georef;
+  std::optional<double> nodata;
+  const cv::Mat read = ReadGeoTiff(path, &read_georef, &nodata);
+  ASSERT_EQ(read.type(), CV_32FC1);
+  ASSERT_EQ(read.rows, image.rows);
+  ASSERT_EQ(read.cols, image.cols);
+  int nans = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      const float expected = image(r, c);
+      const float actual = read.at<float>(r, c);
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(actual)) << r << ", " << c;
+        ++nans;
+      } else {
+        ASSERT_EQ(actual, expected) << r << ", " << c;
+      }
+    }
+  }
+  EXPECT_GT(nans, 0);
+  ASSERT_TRUE(nodata.has_value());
+  EXPECT_TRUE(std::isnan(*nodata));
+  EXPECT_EQ(read_georef.north_max_m, 125.25);
+  EXPECT_EQ(read_georef.east_min_m, -60.5);
+  EXPECT_EQ(read_georef.cell_size_m, 0.1);
+  EXPECT_TRUE(SameCrs(read_georef.crs_wkt, georef.crs_wkt)) << read_georef.crs_wkt;
+}
+
+TEST(GeoTiffTest, WritesTiledDeflateWithTheDocumentedGeotransform) {
+  const testing::ScratchDir scratch;
+  const fs::path path = scratch.path() / "mosaic.tif";
+  RasterGeoreference georef;
+  georef.north_max_m = 10.0;
+  georef.east_min_m = 20.0;
+  georef.cell_size_m = 0.5;
+  WriteGeoTiff(path, FloatRaster(), georef);
+
+  GDALDataset* dataset = GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY);
+  ASSERT_NE(dataset, nullptr);
+  double geotransform[6];
+  ASSERT_EQ(dataset->GetGeoTransform(geotransform), CE_None);
+  EXPECT_EQ(geotransform[0], 20.0);
+  EXPECT_EQ(geotransform[1], 0.5);
+  EXPECT_EQ(geotransform[2], 0.0);
+  EXPECT_EQ(geotransform[3], 10.0);
+  EXPECT_EQ(geotransform[4], 0.0);
+  EXPECT_EQ(geotransform[5], -0.5);
+  const char* compression = dataset->GetMetadataItem("COMPRESSION", "IMAGE_STRUCTURE");
+  EXPECT_STREQ(compression, "DEFLATE");
+  int block_x = 0;
+  int block_y = 0;
+  dataset->GetRasterBand(1)->GetBlockSize(&block_x, &block_y);
+  EXPECT_EQ(block_x, 256);  // tiled: square blocks, not strips of the image width
+  EXPECT_EQ(block_y, 256);
+  EXPECT_EQ(dataset->GetSpatialRef(), nullptr);  // no CRS given, none written
+  GDALClose(GDALDataset::ToHandle(dataset));
+
+  RasterGeoreference read_georef;
+  std::optional<double> nodata = 5.0;
+  ReadGeoTiff(path, &read_georef, &nodata);
+  EXPECT_TRUE(read_georef.crs_wkt.empty());
+  EXPECT_FALSE(nodata.has_value());
+}
+
+TEST(GeoTiffTest, EightAndSixteenBitRastersRoundTrip) {
+  const testing::ScratchDir scratch;
+  cv::Mat_<std::uint8_t> bytes(37, 41);
+  cv::Mat_<std::uint16_t> words(37, 41);
+  for (int r = 0; r < bytes.rows; ++r) {
+    for (int c = 0; c < bytes.cols; ++c) {
+      bytes(r, c) = static_cast<std::uint8_t>((r * 31 + c * 7) % 256);
+      words(r, c) = static_cast<std::uint16_t>(r * 1500 + c);
+    }
+  }
+  RasterGeoreference georef;
+  georef.crs_wkt = ScotsmanCrs();
+  WriteGeoTiff(scratch.path() / "bytes.tif", bytes, georef, 0.0);
+  WriteGeoTiff(scratch.path() / "words.tif", words, georef);
+
+  std::optional<double> nodata;
+  const cv::Mat read_bytes = ReadGeoTiff(scratch.path() / "bytes.tif", nullptr, &nodata);
+  ASSERT_EQ(read_bytes.type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(read_bytes, bytes, cv::NORM_INF), 0.0);
+  EXPECT_EQ(nodata, 0.0);
+  const cv::Mat read_words = ReadGeoTiff(scratch.path() / "words.tif", nullptr);
+  ASSERT_EQ(read_words.type(), CV_16UC1);
+  EXPECT_EQ(cv::norm(read_words, words, cv::NORM_INF), 0.0);
+}
+
+TEST(GeoTiffTest, ReportsUnwritableAndUnreadablePaths) {
+  const testing::ScratchDir scratch;
+  const fs::path missing_dir = scratch.path() / "no_such_dir" / "mosaic.tif";
+  const std::string message =
+      InputErrorMessage([&] { WriteGeoTiff(missing_dir, FloatRaster(), RasterGeoreference{}); });
+  EXPECT_TRUE(Contains(message, missing_dir.string()));
+  EXPECT_FALSE(fs::exists(scratch.path() / "no_such_dir"));
+
+  const fs::path missing_file = scratch.path() / "absent.tif";
+  EXPECT_TRUE(Contains(InputErrorMessage([&] { ReadGeoTiff(missing_file, nullptr); }),
+                       missing_file.string()));
+
+  RasterGeoreference bad_crs;
+  bad_crs.crs_wkt = "not a CRS";
+  EXPECT_TRUE(Contains(InputErrorMessage([&] {
+                         WriteGeoTiff(scratch.path() / "bad.tif", FloatRaster(), bad_crs);
+                       }),
+                       "CRS"));
+  EXPECT_FALSE(fs::exists(scratch.path() / "bad.tif"));
+}
+
+TEST(GeoTiffTest, RejectsUnsupportedImages) {
+  const testing::ScratchDir scratch;
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "a.tif", cv::Mat(), {}), std::invalid_argument);
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "b.tif", cv::Mat(4, 4, CV_8UC3), {}),
+               std::invalid_argument);
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "c.tif", cv::Mat(4, 4, CV_64FC1), {}),
+               std::invalid_argument);
+  RasterGeoreference zero_cell;
+  zero_cell.cell_size_m = 0.0;
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "d.tif", cv::Mat(4, 4, CV_8UC1), zero_cell),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sss::io
