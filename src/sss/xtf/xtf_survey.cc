@@ -1,0 +1,405 @@
+#include "sss/xtf/xtf_survey.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+#include "sss/core/error.h"
+#include "sss/core/pose.h"
+#include "sss/geo/local_frame.h"
+
+namespace sss::xtf {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kKnotsToMps = 1852.0 / 3600.0;
+constexpr int kNavUnitsMetres = 0;
+constexpr int kNavUnitsDegrees = 3;
+
+bool HasNavigation(const XtfSonarPing& ping) {
+  const bool lat_lon_valid = std::isfinite(ping.sensor_y) && std::isfinite(ping.sensor_x) &&
+                             std::abs(ping.sensor_y) <= 90.0 && std::abs(ping.sensor_x) <= 180.0 &&
+                             !(ping.sensor_y == 0.0 && ping.sensor_x == 0.0);
+  return lat_lon_valid && std::isfinite(ping.sensor_depth_m) &&
+         std::isfinite(ping.sensor_primary_altitude_m) && std::isfinite(ping.sensor_roll_deg) &&
+         std::isfinite(ping.sensor_pitch_deg) && std::isfinite(ping.sensor_heading_deg) &&
+         std::isfinite(ping.sensor_speed_knots);
+}
+
+double Median(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// The waterfall options with bins_per_side 0 resolved to the largest sample count of the
+// channels XtfWaterfall draws (found by a 1-bin probe, which also checks the channels exist).
+XtfWaterfallOptions ResolveWaterfallOptions(const XtfFile& file, XtfWaterfallOptions options) {
+  if (options.bins_per_side > 0) return options;
+  XtfWaterfallOptions probe = options;
+  probe.bins_per_side = 1;
+  XtfWaterfallSummary summary;
+  XtfWaterfall(file, probe, &summary);
+  std::size_t largest = 1;
+  for (const std::int64_t p : summary.ping_of_row) {
+    for (const XtfPingChannel& channel : file.pings[p].channels) {
+      if (channel.channel_number == summary.port_channel ||
+          channel.channel_number == summary.starboard_channel) {
+        largest = std::max(largest, channel.samples.size());
+      }
+    }
+  }
+  options.bins_per_side = static_cast<int>(largest);
+  return options;
+}
+
+void CheckNavUnits(const XtfFile& file) {
+  const int units = file.header.nav_units;
+  if (units == kNavUnitsDegrees) return;
+  if (units == kNavUnitsMetres) {
+    throw InputError(file.path.string(), "file header",
+                     "easting/northing navigation (NavUnits 0) needs a CRS, which is not "
+                     "supported yet");
+  }
+  throw InputError(file.path.string(), "file header",
+                   fmt::format("NavUnits {}: expected 3 (latitude/longitude in degrees)", units));
+}
+
+// Indices into the waterfall rows of the pings kept: strictly increasing valid time, trimmed to
+// the first and last ping with navigation.
+std::vector<int> SelectRows(const XtfFile& file, const XtfWaterfallSummary& summary,
+                            XtfSurveyReport* report) {
+  std::vector<int> rows;
+  int bad_time = 0;
+  std::string first_bad_time;
+  for (int r = 0; r < static_cast<int>(summary.ping_of_row.size()); ++r) {
+    const XtfSonarPing& ping = file.pings[summary.ping_of_row[r]];
+    const bool increasing =
+        std::isfinite(ping.time_s) &&
+        (rows.empty() || ping.time_s > file.pings[summary.ping_of_row[rows.back()]].time_s);
+    if (increasing) {
+      rows.push_back(r);
+    } else if (bad_time++ == 0) {
+      first_bad_time = fmt::format("ping {} (record {}, time {:.2f} s)", summary.ping_of_row[r],
+                                   ping.record_index, ping.time_s);
+    }
+  }
+  if (bad_time > 0) {
+    report->notes.push_back(fmt::format(
+        "dropped {} ping(s) whose timestamp is invalid or not after the previous ping's, the "
+        "first being {}",
+        bad_time, first_bad_time));
+  }
+
+  auto has_nav = [&](int r) { return HasNavigation(file.pings[summary.ping_of_row[r]]); };
+  for (const int r : rows) report->pings_without_navigation += has_nav(r) ? 0 : 1;
+  const auto first = std::find_if(rows.begin(), rows.end(), has_nav);
+  const auto last = std::find_if(rows.rbegin(), rows.rend(), has_nav);
+  if (first == rows.end()) return {};
+  const std::vector<int> kept(first, last.base());
+  const int dropped = static_cast<int>(rows.size() - kept.size());
+  if (dropped > 0) {
+    report->notes.push_back(fmt::format(
+        "dropped {} ping(s) without navigation (all-zero or invalid) at the start or end", dropped));
+  }
+  report->pings_interpolated = report->pings_without_navigation - dropped;
+  if (report->pings_interpolated > 0) {
+    report->notes.push_back(fmt::format(
+        "interpolated the navigation of {} ping(s) without navigation between valid pings",
+        report->pings_interpolated));
+  }
+  return kept;
+}
+
+// The navigation fields of a ping as logged, position still geodetic.
+struct RawNav {
+  double time_s = 0.0;
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double depth_m = 0.0;
+  double altitude_m = 0.0;
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+};
+
+RawNav RawNavOf(const XtfSonarPing& ping) {
+  RawNav nav;
+  nav.time_s = ping.time_s;
+  nav.latitude_deg = ping.sensor_y;
+  nav.longitude_deg = ping.sensor_x;
+  nav.depth_m = ping.sensor_depth_m;
+  nav.altitude_m = ping.sensor_primary_altitude_m;
+  nav.roll_rad = ping.sensor_roll_deg * kDegToRad;
+  nav.pitch_rad = ping.sensor_pitch_deg * kDegToRad;
+  nav.heading_rad = ping.sensor_heading_deg * kDegToRad;
+  nav.speed_mps = ping.sensor_speed_knots * kKnotsToMps;
+  return nav;
+}
+
+// Linear interpolation of everything but the position between two navigated pings at `time_s`.
+RawNav InterpolateRawNav(const RawNav& a, const RawNav& b, double time_s) {
+  const double t = (time_s - a.time_s) / (b.time_s - a.time_s);
+  auto lerp = [t](double x, double y) { return x + t * (y - x); };
+  RawNav nav = a;
+  nav.time_s = time_s;
+  nav.depth_m = lerp(a.depth_m, b.depth_m);
+  nav.altitude_m = lerp(a.altitude_m, b.altitude_m);
+  nav.roll_rad = lerp(a.roll_rad, b.roll_rad);
+  nav.pitch_rad = lerp(a.pitch_rad, b.pitch_rad);
+  nav.heading_rad = a.heading_rad + t * WrapAngle(b.heading_rad - a.heading_rad);
+  nav.speed_mps = lerp(a.speed_mps, b.speed_mps);
+  return nav;
+}
+
+// A fix and the time of the first ping that carried it.
+struct FixKnot {
+  double time_s;
+  Eigen::Vector2d north_east_m;
+};
+
+// World north/east at `time_s`: linear between knots, the last knot's value after it.
+Eigen::Vector2d PositionAt(const std::vector<FixKnot>& knots, double time_s) {
+  const auto next = std::upper_bound(knots.begin(), knots.end(), time_s,
+                                     [](double t, const FixKnot& k) { return t < k.time_s; });
+  if (next == knots.begin()) return knots.front().north_east_m;
+  if (next == knots.end()) return knots.back().north_east_m;
+  const FixKnot& a = *(next - 1);
+  const double t = (time_s - a.time_s) / (next->time_s - a.time_s);
+  return a.north_east_m + t * (next->north_east_m - a.north_east_m);
+}
+
+// The per-ping navigation of the kept pings in the world frame of `frame`.
+Trajectory BuildTrajectory(const std::vector<const XtfSonarPing*>& pings,
+                           const geo::LocalFrame& frame, XtfSurveyReport* report) {
+  // Logged values of navigated pings; others interpolated from their navigated neighbours (the
+  // first and last ping are navigated, see SelectRows).
+  std::vector<RawNav> raw(pings.size());
+  std::vector<bool> navigated(pings.size());
+  for (std::size_t i = 0; i < pings.size(); ++i) {
+    navigated[i] = HasNavigation(*pings[i]);
+    raw[i] = RawNavOf(*pings[i]);
+  }
+  std::size_t previous = 0;
+  for (std::size_t i = 1; i < pings.size(); ++i) {
+    if (navigated[i]) {
+      for (std::size_t j = previous + 1; j < i; ++j) {
+        raw[j] = InterpolateRawNav(raw[previous], raw[i], raw[j].time_s);
+      }
+      previous = i;
+    }
+  }
+
+  std::vector<FixKnot> knots;
+  std::size_t last_knot_ping = 0;
+  for (std::size_t i = 0; i < pings.size(); ++i) {
+    if (!navigated[i]) continue;
+    const bool new_fix = knots.empty() || raw[i].latitude_deg != raw[last_knot_ping].latitude_deg ||
+                         raw[i].longitude_deg != raw[last_knot_ping].longitude_deg;
+    if (!new_fix) continue;
+    const Eigen::Vector3d world = frame.ToWorld(raw[i].latitude_deg, raw[i].longitude_deg, 0.0);
+    knots.push_back({raw[i].time_s, world.head<2>()});
+    last_knot_ping = i;
+  }
+  report->distinct_fixes = static_cast<int>(knots.size());
+  const std::size_t held = pings.size() - 1 - last_knot_ping;
+  if (held > 0) {
+    report->notes.push_back(fmt::format(
+        "the last {} ping(s) come after the last fix change and keep its position", held));
+  }
+
+  Trajectory trajectory(pings.size());
+  for (std::size_t i = 0; i < pings.size(); ++i) {
+    PingNav& nav = trajectory[i];
+    nav.time_s = raw[i].time_s;
+    nav.position_m << PositionAt(knots, raw[i].time_s), raw[i].depth_m;
+    nav.rpy_rad = {raw[i].roll_rad, raw[i].pitch_rad, WrapAngle(raw[i].heading_rad)};
+    nav.altitude_m = raw[i].altitude_m;
+    nav.speed_mps = raw[i].speed_mps;
+  }
+  return trajectory;
+}
+
+// The recorded one-way sound speed: XTF files usually store half of it (750 m/s) so that
+// SlantRange = SoundVelocity * TimeDuration with a two-way time.
+double SoundSpeed(const std::vector<const XtfSonarPing*>& pings, const XtfSurveyOptions& options,
+                  XtfSurveyReport* report) {
+  std::vector<double> recorded;
+  for (const XtfSonarPing* ping : pings) recorded.push_back(ping->sound_velocity_mps);
+  const double median = Median(recorded);
+  if (median >= 650.0 && median <= 850.0) return 2.0 * median;
+  if (median >= 1300.0 && median <= 1700.0) return median;
+  report->notes.push_back(fmt::format(
+      "SoundVelocity {} m/s is neither half nor full sound speed; using {} m/s", median,
+      options.default_sound_speed_mps));
+  return options.default_sound_speed_mps;
+}
+
+SonarDescription DescribeSonar(const XtfFile& file, const XtfWaterfallSummary& summary,
+                               const XtfWaterfallOptions& waterfall,
+                               const std::vector<const XtfSonarPing*>& pings,
+                               const Trajectory& trajectory, const XtfSurveyOptions& options,
+                               XtfSurveyReport* report) {
+  const XtfChannelInfo& port = file.header.channels[summary.port_channel];
+  SonarDescription sonar;
+  sonar.model = file.header.sonar_name;
+  if (port.frequency_khz > 0.0f) {
+    sonar.frequency_hz = port.frequency_khz * 1e3;
+  } else {
+    std::vector<double> frequencies;
+    for (const XtfSonarPing* ping : pings) {
+      for (const XtfPingChannel& channel : ping->channels) {
+        if (channel.channel_number == summary.port_channel) {
+          frequencies.push_back(channel.frequency_khz);
+        }
+      }
+    }
+    const double median_khz = frequencies.empty() ? 0.0 : Median(frequencies);
+    if (median_khz <= 0.0) {
+      throw InputError(file.path.string(), "file header",
+                       "no sonar frequency: ChanInfo Frequency and the ping channels' Frequency "
+                       "are 0");
+    }
+    sonar.frequency_hz = median_khz * 1e3;
+    report->notes.push_back("ChanInfo Frequency is 0; used the ping channels' Frequency");
+  }
+  sonar.vertical_beam_width_rad = port.beam_width_deg > 0.0f
+                                      ? port.beam_width_deg * kDegToRad
+                                      : options.default_vertical_beam_width_rad;
+  sonar.horizontal_beam_width_rad = port.horiz_beam_angle_deg > 0.0f
+                                        ? port.horiz_beam_angle_deg * kDegToRad
+                                        : options.default_horizontal_beam_width_rad;
+  sonar.depression_angle_rad = port.tilt_angle_deg > 0.0f && port.tilt_angle_deg < 90.0f
+                                   ? port.tilt_angle_deg * kDegToRad
+                                   : options.default_depression_angle_rad;
+  if (port.beam_width_deg <= 0.0f || port.horiz_beam_angle_deg <= 0.0f ||
+      !(port.tilt_angle_deg > 0.0f && port.tilt_angle_deg < 90.0f)) {
+    report->notes.push_back(fmt::format(
+        "ChanInfo BeamWidth {} deg, HorizBeamAngle {} deg, TiltAngle {} deg: unset values "
+        "replaced by the option defaults",
+        port.beam_width_deg, port.horiz_beam_angle_deg, port.tilt_angle_deg));
+  }
+  sonar.max_range_m = summary.max_range_m;
+  sonar.bins_per_side = waterfall.bins_per_side;
+  sonar.sound_speed_mps = SoundSpeed(pings, options, report);
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < trajectory.size(); ++i) {
+    intervals.push_back(trajectory[i].time_s - trajectory[i - 1].time_s);
+  }
+  sonar.ping_rate_hz = 1.0 / Median(intervals);
+  sonar.port_lever_arm_m.setZero();
+  sonar.starboard_lever_arm_m.setZero();
+  report->notes.push_back(fmt::format(
+      "lever arms set to zero: XTF channel offsets (port {}, {}, {} m) use vendor-specific axes",
+      port.offset_x, port.offset_y, port.offset_z));
+  return sonar;
+}
+
+// Everything ReadSurvey/WriteSurvey will require of the result; a violation other than a
+// non-finite sample is a bug here.
+void ValidateSurvey(const Survey& survey, const XtfFile& file) {
+  auto bug = [](const std::string& what) {
+    throw std::logic_error("SurveyFromXtf produced an inconsistent survey: " + what);
+  };
+  if (const std::string problem = survey.sonar.Check(); !problem.empty()) bug("sonar " + problem);
+  for (const Swath& swath : survey.swaths) {
+    if (swath.waterfall.rows != swath.NumPings()) bug("waterfall rows != navigation size");
+    if (swath.waterfall.cols != survey.sonar.NumColumns()) bug("waterfall columns != 2 N");
+    for (int r = 0; r < swath.waterfall.rows; ++r) {
+      if (!cv::checkRange(swath.waterfall.row(r))) {
+        throw InputError(file.path.string(), fmt::format("swath row {}", r),
+                         "non-finite sonar samples");
+      }
+    }
+    for (int i = 0; i < swath.NumPings(); ++i) {
+      const PingNav& nav = swath.nav[i];
+      if (!std::isfinite(nav.time_s) || !nav.position_m.allFinite() || !nav.rpy_rad.allFinite() ||
+          !std::isfinite(nav.altitude_m) || !std::isfinite(nav.speed_mps)) {
+        bug(fmt::format("non-finite navigation at ping {}", i));
+      }
+      if (i > 0 && !(nav.time_s > swath.nav[i - 1].time_s)) {
+        bug(fmt::format("time not increasing at ping {}", i));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::string XtfSurveyOptions::Check() const {
+  XtfWaterfallOptions resolved = waterfall;
+  if (resolved.bins_per_side == 0) resolved.bins_per_side = 1;  // 0 = from the file
+  if (const std::string problem = resolved.Check(); !problem.empty()) {
+    return "waterfall." + problem + " (or 0 = the file's largest sample count)";
+  }
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(default_vertical_beam_width_rad)) {
+    return "default_vertical_beam_width_rad must be > 0";
+  }
+  if (!positive(default_horizontal_beam_width_rad)) {
+    return "default_horizontal_beam_width_rad must be > 0";
+  }
+  if (!std::isfinite(default_depression_angle_rad)) {
+    return "default_depression_angle_rad must be finite";
+  }
+  if (!positive(default_sound_speed_mps)) return "default_sound_speed_mps must be > 0";
+  return "";
+}
+
+Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
+                     XtfSurveyReport* report) {
+  if (const std::string problem = options.Check(); !problem.empty()) {
+    throw std::invalid_argument("XtfSurveyOptions: " + problem);
+  }
+  XtfSurveyReport local_report;
+  XtfSurveyReport* out = report != nullptr ? report : &local_report;
+  *out = XtfSurveyReport{};
+  out->pings_read = static_cast<int>(file.pings.size());
+
+  const XtfWaterfallOptions waterfall_options = ResolveWaterfallOptions(file, options.waterfall);
+  XtfWaterfallSummary summary;
+  const cv::Mat_<float> image = XtfWaterfall(file, waterfall_options, &summary);
+  CheckNavUnits(file);
+  if (summary.pings_skipped > 0) {
+    out->notes.push_back(fmt::format("dropped {} ping(s) lacking the port or starboard channel",
+                                     summary.pings_skipped));
+  }
+
+  const std::vector<int> rows = SelectRows(file, summary, out);
+  if (rows.size() < 2) {
+    throw InputError(file.path.string(), "",
+                     "expected at least 2 side-scan pings with navigation and increasing time, "
+                     "found " + std::to_string(rows.size()));
+  }
+  std::vector<const XtfSonarPing*> pings;
+  for (const int r : rows) pings.push_back(&file.pings[summary.ping_of_row[r]]);
+
+  GeodeticOrigin origin;
+  origin.latitude_deg = pings.front()->sensor_y;  // the first kept ping has navigation
+  origin.longitude_deg = pings.front()->sensor_x;
+  origin.height_m = 0.0;
+  const geo::LocalFrame frame(origin);
+
+  Survey survey;
+  survey.name = file.path.stem().string();
+  survey.origin = origin;
+  Swath swath;
+  swath.name = survey.name;
+  swath.nav = BuildTrajectory(pings, frame, out);
+  swath.waterfall.create(static_cast<int>(rows.size()), image.cols);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    image.row(rows[i]).copyTo(swath.waterfall.row(static_cast<int>(i)));
+  }
+  survey.sonar = DescribeSonar(file, summary, waterfall_options, pings, swath.nav, options, out);
+  survey.swaths.push_back(std::move(swath));
+  out->pings_used = survey.NumPings();
+  ValidateSurvey(survey, file);
+  return survey;
+}
+
+}  // namespace sss::xtf

@@ -1,0 +1,257 @@
+#include "sss/xtf/xtf_survey.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sss/core/error.h"
+#include "sss/io/survey_io.h"
+#include "xtf_test_util.h"
+
+namespace sss::xtf {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Append;
+using testing::ByteVector;
+using testing::ChannelSpec;
+using testing::Encode;
+using testing::FileHeader;
+using testing::PingChannelSpec;
+using testing::Put;
+using testing::SonarPacket;
+using testing::WriteTemp;
+
+const fs::path kScotsman =
+    fs::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
+const fs::path kR2Sonic = fs::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
+
+std::string InputErrorMessage(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "expected an sss::InputError";
+  return "";
+}
+
+class ScotsmanTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    file_ = new XtfFile(ReadXtf(kScotsman));
+    report_ = new XtfSurveyReport();
+    survey_ = new Survey(SurveyFromXtf(*file_, XtfSurveyOptions{}, report_));
+  }
+  static void TearDownTestSuite() {
+    delete survey_;
+    delete report_;
+    delete file_;
+  }
+  static const Trajectory& Nav() { return survey_->swaths.at(0).nav; }
+
+  static XtfFile* file_;
+  static XtfSurveyReport* report_;
+  static Survey* survey_;
+};
+XtfFile* ScotsmanTest::file_ = nullptr;
+XtfSurveyReport* ScotsmanTest::report_ = nullptr;
+Survey* ScotsmanTest::survey_ = nullptr;
+
+TEST_F(ScotsmanTest, UsesEveryPingWithNavigation) {
+  EXPECT_EQ(report_->pings_read, 461);
+  EXPECT_EQ(report_->pings_used, 460);  // ping 0 has all-zero navigation
+  EXPECT_EQ(report_->pings_without_navigation, 1);
+  EXPECT_EQ(report_->pings_interpolated, 0);
+  EXPECT_EQ(report_->distinct_fixes, 219);
+  ASSERT_EQ(survey_->swaths.size(), 1u);
+  const Swath& swath = survey_->swaths[0];
+  EXPECT_EQ(swath.name, "scotsman-iver2");
+  EXPECT_EQ(swath.NumPings(), 460);
+  EXPECT_EQ(swath.waterfall.rows, 460);
+  EXPECT_EQ(swath.waterfall.cols, 2 * 1024);  // bins_per_side 0 = the 1024 samples per channel
+}
+
+TEST_F(ScotsmanTest, OriginIsTheFirstFix) {
+  ASSERT_TRUE(survey_->origin.has_value());
+  EXPECT_NEAR(survey_->origin->latitude_deg, 48.4455, 1e-3);
+  EXPECT_NEAR(survey_->origin->longitude_deg, -68.828, 1e-3);
+  EXPECT_EQ(survey_->origin->height_m, 0.0);
+  EXPECT_EQ(survey_->origin->latitude_deg, file_->pings[1].sensor_y);
+  EXPECT_NEAR(Nav().front().position_m.head<2>().norm(), 0.0, 1e-9);
+}
+
+TEST_F(ScotsmanTest, TrackIsOneSmoothLine) {
+  const double length = (Nav().back().position_m - Nav().front().position_m).head<2>().norm();
+  EXPECT_GT(length, 45.0);
+  EXPECT_LT(length, 65.0);
+  double largest_step = 0.0;
+  for (std::size_t i = 1; i < Nav().size(); ++i) {
+    const double step = (Nav()[i].position_m - Nav()[i - 1].position_m).head<2>().norm();
+    largest_step = std::max(largest_step, step);
+    EXPECT_LT(step, 1.0) << i;
+    EXPECT_GT(Nav()[i].time_s, Nav()[i - 1].time_s) << i;
+  }
+  EXPECT_LT(largest_step, 0.3);  // measured 0.23 m: ~1 m/s at ~9 pings/s
+}
+
+TEST_F(ScotsmanTest, AttitudeDepthAltitudeAndSpeedAreConverted) {
+  double min_depth = 1e9, max_depth = -1e9, min_alt = 1e9, max_alt = -1e9;
+  double min_yaw = 1e9, max_yaw = -1e9, max_speed = 0.0;
+  for (const PingNav& nav : Nav()) {
+    min_depth = std::min(min_depth, nav.position_m.z());
+    max_depth = std::max(max_depth, nav.position_m.z());
+    min_alt = std::min(min_alt, nav.altitude_m);
+    max_alt = std::max(max_alt, nav.altitude_m);
+    min_yaw = std::min(min_yaw, nav.rpy_rad.z());
+    max_yaw = std::max(max_yaw, nav.rpy_rad.z());
+    max_speed = std::max(max_speed, nav.speed_mps);
+  }
+  EXPECT_GE(min_depth, 14.0 - 0.05);
+  EXPECT_LE(max_depth, 23.4 + 0.05);
+  EXPECT_GE(min_alt, 2.6 - 0.05);
+  EXPECT_LE(max_alt, 11.4 + 0.1);  // measured 2.63..11.45 m
+  EXPECT_GE(min_yaw, -0.42);
+  EXPECT_LE(max_yaw, 0.0);
+  EXPECT_GT(max_speed, 0.5);  // knots converted: the AUV moves at ~1 m/s
+  EXPECT_LT(max_speed, 2.0);
+  // One ping checked field by field.
+  const XtfSonarPing& ping = file_->pings[1];
+  const PingNav& nav = Nav().front();
+  EXPECT_EQ(nav.time_s, ping.time_s);
+  EXPECT_DOUBLE_EQ(nav.position_m.z(), ping.sensor_depth_m);
+  EXPECT_DOUBLE_EQ(nav.altitude_m, ping.sensor_primary_altitude_m);
+  EXPECT_NEAR(nav.rpy_rad.x(), ping.sensor_roll_deg * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(nav.rpy_rad.y(), ping.sensor_pitch_deg * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(nav.rpy_rad.z(), (ping.sensor_heading_deg - 360.0) * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(nav.speed_mps, ping.sensor_speed_knots * 1852.0 / 3600.0, 1e-12);
+}
+
+TEST_F(ScotsmanTest, SonarDescriptionComesFromTheFile) {
+  const SonarDescription& sonar = survey_->sonar;
+  EXPECT_EQ(sonar.Check(), "");
+  EXPECT_EQ(sonar.model, file_->header.sonar_name);
+  EXPECT_EQ(sonar.frequency_hz, file_->header.channels[0].frequency_khz * 1e3);
+  EXPECT_NEAR(sonar.max_range_m, 29.98, 0.01);
+  EXPECT_EQ(sonar.bins_per_side, 1024);
+  EXPECT_EQ(sonar.sound_speed_mps, 1500.0);
+  EXPECT_NEAR(1.0 / sonar.ping_rate_hz, 0.11, 0.02);
+  EXPECT_EQ(sonar.port_lever_arm_m, Eigen::Vector3d::Zero());
+}
+
+TEST_F(ScotsmanTest, SurveyFolderRoundTrips) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("sss_xtf_survey_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  io::WriteSurvey(*survey_, dir);
+  const Survey read = io::ReadSurvey(dir);
+  fs::remove_all(dir);
+  ASSERT_EQ(read.swaths.size(), 1u);
+  EXPECT_EQ(read.name, survey_->name);
+  EXPECT_EQ(read.origin->latitude_deg, survey_->origin->latitude_deg);
+  EXPECT_EQ(read.origin->longitude_deg, survey_->origin->longitude_deg);
+  EXPECT_EQ(read.sonar.bins_per_side, survey_->sonar.bins_per_side);
+  EXPECT_EQ(read.sonar.ping_rate_hz, survey_->sonar.ping_rate_hz);
+  const Swath& a = survey_->swaths[0];
+  const Swath& b = read.swaths[0];
+  ASSERT_EQ(b.NumPings(), a.NumPings());
+  EXPECT_EQ(cv::norm(a.waterfall, b.waterfall, cv::NORM_INF), 0.0);
+  for (int i = 0; i < a.NumPings(); ++i) {
+    EXPECT_EQ(b.nav[i].time_s, a.nav[i].time_s);
+    EXPECT_EQ(b.nav[i].position_m, a.nav[i].position_m);
+    EXPECT_EQ(b.nav[i].rpy_rad, a.nav[i].rpy_rad);
+  }
+}
+
+TEST(XtfSurveyTest, MultibeamFileHasNoSideScanChannels) {
+  const XtfFile file = ReadXtf(kR2Sonic);
+  const std::string message = InputErrorMessage([&] { SurveyFromXtf(file, {}); });
+  EXPECT_NE(message.find("no side-scan channels"), std::string::npos) << message;
+}
+
+ChannelSpec Channel(std::uint8_t type_of_channel) {
+  ChannelSpec spec;
+  spec.type_of_channel = type_of_channel;
+  return spec;
+}
+
+// A ping with 4 samples per side at `seconds` past 21:13:00 at lat/lon (0, 0 = no fix).
+ByteVector Ping(double seconds, double latitude_deg, double longitude_deg, float depth_m = 10.0f) {
+  const std::vector<std::uint16_t> samples = {1, 2, 3, 4};
+  ByteVector packet =
+      SonarPacket({{0, 4, Encode(samples)}, {1, 4, Encode(samples)}});
+  Put<std::uint8_t>(&packet, 20, static_cast<std::uint8_t>(seconds));
+  Put<std::uint8_t>(&packet, 21, static_cast<std::uint8_t>(std::lround(
+                                     (seconds - std::floor(seconds)) * 100.0)));
+  Put<double>(&packet, 160, latitude_deg);
+  Put<double>(&packet, 168, longitude_deg);
+  Put<float>(&packet, 192, depth_m);
+  return packet;
+}
+
+XtfFile SyntheticFile(const std::vector<ByteVector>& pings, std::uint16_t nav_units = 3) {
+  ByteVector bytes = FileHeader({Channel(1), Channel(2)}, 2);
+  Put<std::uint16_t>(&bytes, 164, nav_units);
+  for (const ByteVector& ping : pings) Append(&bytes, ping);
+  return ReadXtf(WriteTemp(bytes));
+}
+
+TEST(XtfSurveyTest, EastingNorthingNavigationIsRejected) {
+  const XtfFile file = SyntheticFile({Ping(1.0, 5e6, 4e5), Ping(2.0, 5e6, 4e5 + 1)}, 0);
+  const std::string message = InputErrorMessage([&] { SurveyFromXtf(file, {}); });
+  EXPECT_NE(message.find("NavUnits 0"), std::string::npos) << message;
+}
+
+TEST(XtfSurveyTest, InterpolatesMissingAndRepeatedFixesInTime) {
+  const double lat0 = 48.0;
+  const double dlat = 1e-4;  // ~11.1 m per fix
+  const XtfFile file = SyntheticFile({
+      Ping(1.0, 0.0, 0.0),             // no fix at the start: dropped
+      Ping(2.0, lat0, -68.0, 10.0f),   // fix A
+      Ping(3.0, lat0, -68.0, 12.0f),   // A repeated
+      Ping(4.0, 0.0, 0.0, 0.0f),       // no fix in between: interpolated
+      Ping(6.0, lat0 + dlat, -68.0, 14.0f),  // fix B (4 s after A)
+      Ping(6.0, lat0 + dlat, -68.0),   // same timestamp: dropped
+      Ping(7.0, lat0 + dlat, -68.0, 16.0f),  // B repeated: keeps B
+      Ping(8.0, 0.0, 0.0),             // no fix at the end: dropped
+  });
+  XtfSurveyReport report;
+  const Survey survey = SurveyFromXtf(file, {}, &report);
+  EXPECT_EQ(report.pings_read, 8);
+  EXPECT_EQ(report.pings_used, 5);
+  EXPECT_EQ(report.pings_without_navigation, 3);
+  EXPECT_EQ(report.pings_interpolated, 1);
+  EXPECT_EQ(report.distinct_fixes, 2);
+  const Trajectory& nav = survey.swaths.at(0).nav;
+  ASSERT_EQ(nav.size(), 5u);
+  const double b_north = nav[3].position_m.x();
+  EXPECT_NEAR(b_north, 11.12, 0.05);  // 1e-4 deg of latitude at 48 deg
+  EXPECT_NEAR(nav[0].position_m.x(), 0.0, 1e-9);
+  EXPECT_NEAR(nav[1].position_m.x(), 0.25 * b_north, 1e-9);  // t = 3 s of 2..6
+  EXPECT_NEAR(nav[2].position_m.x(), 0.50 * b_north, 1e-9);  // t = 4 s
+  EXPECT_NEAR(nav[4].position_m.x(), b_north, 1e-9);         // after the last fix change
+  EXPECT_NEAR(nav[2].position_m.z(), 12.0 + 2.0 / 3.0, 1e-6);  // depth: 12 at 3 s, 14 at 6 s
+  EXPECT_EQ(survey.swaths[0].waterfall.rows, 5);
+  EXPECT_EQ(survey.sonar.bins_per_side, 4);
+  EXPECT_NEAR(survey.sonar.ping_rate_hz, 1.0, 1e-9);  // median of 1, 1, 2, 1 s
+  EXPECT_GE(report.notes.size(), 3u);
+}
+
+TEST(XtfSurveyTest, RejectsInvalidOptions) {
+  XtfSurveyOptions options;
+  EXPECT_EQ(options.Check(), "");
+  options.waterfall.bins_per_side = -1;
+  EXPECT_NE(options.Check(), "");
+  options = {};
+  options.default_sound_speed_mps = 0.0;
+  EXPECT_NE(options.Check(), "");
+  EXPECT_THROW(SurveyFromXtf(ReadXtf(kScotsman, {.max_pings = 3}), options),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sss::xtf
