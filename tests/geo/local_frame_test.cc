@@ -65,10 +65,9 @@ TEST(LocalFrameTest, RoundTripsAtSeveralOrigins) {
           EXPECT_NEAR(LongitudeDifference(back.longitude_deg, lon), 0.0, 1e-9);
           EXPECT_NEAR(back.height_m, height, 1e-6);
           // And world -> geodetic -> world.
-          EXPECT_NEAR((frame.ToWorld(back.latitude_deg, back.longitude_deg, back.height_m) -
-                       world)
-                          .norm(),
-                      0.0, 1e-6);
+          EXPECT_NEAR(
+              (frame.ToWorld(back.latitude_deg, back.longitude_deg, back.height_m) - world).norm(),
+              0.0, 1e-6);
         }
       }
     }

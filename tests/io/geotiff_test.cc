@@ -31,7 +31,7 @@ cv::Mat_<float> FloatRaster() {
   for (int r = 0; r < image.rows; ++r) {
     for (int c = 0; c < image.cols; ++c) {
       image(r, c) = (r % 7 == 3 && c > 100) ? std::numeric_limits<float>::quiet_NaN()
-                                             : 0.001f * static_cast<float>(r * 1000 + c) - 17.0f;
+                                            : 0.001f * static_cast<float>(r * 1000 + c) - 17.0f;
     }
   }
   return image;
@@ -163,10 +163,9 @@ TEST(GeoTiffTest, ReportsUnwritableAndUnreadablePaths) {
 
   RasterGeoreference bad_crs;
   bad_crs.crs_wkt = "not a CRS";
-  EXPECT_TRUE(Contains(InputErrorMessage([&] {
-                         WriteGeoTiff(scratch.path() / "bad.tif", FloatRaster(), bad_crs);
-                       }),
-                       "CRS"));
+  EXPECT_TRUE(Contains(
+      InputErrorMessage([&] { WriteGeoTiff(scratch.path() / "bad.tif", FloatRaster(), bad_crs); }),
+      "CRS"));
   EXPECT_FALSE(fs::exists(scratch.path() / "bad.tif"));
 }
 

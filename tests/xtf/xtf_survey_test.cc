@@ -1,10 +1,13 @@
 #include "sss/xtf/xtf_survey.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -21,13 +24,11 @@ using testing::ByteVector;
 using testing::ChannelSpec;
 using testing::Encode;
 using testing::FileHeader;
-using testing::PingChannelSpec;
 using testing::Put;
 using testing::SonarPacket;
 using testing::WriteTemp;
 
-const fs::path kScotsman =
-    fs::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
+const fs::path kScotsman = fs::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
 const fs::path kR2Sonic = fs::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
 
 std::string InputErrorMessage(const std::function<void()>& action) {
@@ -125,9 +126,9 @@ TEST_F(ScotsmanTest, AttitudeDepthAltitudeAndSpeedAreConverted) {
   EXPECT_EQ(nav.time_s, ping.time_s);
   EXPECT_DOUBLE_EQ(nav.position_m.z(), ping.sensor_depth_m);
   EXPECT_DOUBLE_EQ(nav.altitude_m, ping.sensor_primary_altitude_m);
-  EXPECT_NEAR(nav.rpy_rad.x(), ping.sensor_roll_deg * M_PI / 180.0, 1e-12);
-  EXPECT_NEAR(nav.rpy_rad.y(), ping.sensor_pitch_deg * M_PI / 180.0, 1e-12);
-  EXPECT_NEAR(nav.rpy_rad.z(), (ping.sensor_heading_deg - 360.0) * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(nav.rpy_rad.x(), ping.sensor_roll_deg * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(nav.rpy_rad.y(), ping.sensor_pitch_deg * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(nav.rpy_rad.z(), (ping.sensor_heading_deg - 360.0) * std::numbers::pi / 180.0, 1e-12);
   EXPECT_NEAR(nav.speed_mps, ping.sensor_speed_knots * 1852.0 / 3600.0, 1e-12);
 }
 
@@ -144,8 +145,8 @@ TEST_F(ScotsmanTest, SonarDescriptionComesFromTheFile) {
 }
 
 TEST_F(ScotsmanTest, SurveyFolderRoundTrips) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("sss_xtf_survey_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("sss_xtf_survey_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   io::WriteSurvey(*survey_, dir);
   const Survey read = io::ReadSurvey(dir);
@@ -182,11 +183,10 @@ ChannelSpec Channel(std::uint8_t type_of_channel) {
 // A ping with 4 samples per side at `seconds` past 21:13:00 at lat/lon (0, 0 = no fix).
 ByteVector Ping(double seconds, double latitude_deg, double longitude_deg, float depth_m = 10.0f) {
   const std::vector<std::uint16_t> samples = {1, 2, 3, 4};
-  ByteVector packet =
-      SonarPacket({{0, 4, Encode(samples)}, {1, 4, Encode(samples)}});
+  ByteVector packet = SonarPacket({{0, 4, Encode(samples)}, {1, 4, Encode(samples)}});
   Put<std::uint8_t>(&packet, 20, static_cast<std::uint8_t>(seconds));
-  Put<std::uint8_t>(&packet, 21, static_cast<std::uint8_t>(std::lround(
-                                     (seconds - std::floor(seconds)) * 100.0)));
+  Put<std::uint8_t>(
+      &packet, 21, static_cast<std::uint8_t>(std::lround((seconds - std::floor(seconds)) * 100.0)));
   Put<double>(&packet, 160, latitude_deg);
   Put<double>(&packet, 168, longitude_deg);
   Put<float>(&packet, 192, depth_m);
@@ -210,14 +210,14 @@ TEST(XtfSurveyTest, InterpolatesMissingAndRepeatedFixesInTime) {
   const double lat0 = 48.0;
   const double dlat = 1e-4;  // ~11.1 m per fix
   const XtfFile file = SyntheticFile({
-      Ping(1.0, 0.0, 0.0),             // no fix at the start: dropped
-      Ping(2.0, lat0, -68.0, 10.0f),   // fix A
-      Ping(3.0, lat0, -68.0, 12.0f),   // A repeated
-      Ping(4.0, 0.0, 0.0, 0.0f),       // no fix in between: interpolated
+      Ping(1.0, 0.0, 0.0),                   // no fix at the start: dropped
+      Ping(2.0, lat0, -68.0, 10.0f),         // fix A
+      Ping(3.0, lat0, -68.0, 12.0f),         // A repeated
+      Ping(4.0, 0.0, 0.0, 0.0f),             // no fix in between: interpolated
       Ping(6.0, lat0 + dlat, -68.0, 14.0f),  // fix B (4 s after A)
-      Ping(6.0, lat0 + dlat, -68.0),   // same timestamp: dropped
+      Ping(6.0, lat0 + dlat, -68.0),         // same timestamp: dropped
       Ping(7.0, lat0 + dlat, -68.0, 16.0f),  // B repeated: keeps B
-      Ping(8.0, 0.0, 0.0),             // no fix at the end: dropped
+      Ping(8.0, 0.0, 0.0),                   // no fix at the end: dropped
   });
   XtfSurveyReport report;
   const Survey survey = SurveyFromXtf(file, {}, &report);
@@ -231,9 +231,9 @@ TEST(XtfSurveyTest, InterpolatesMissingAndRepeatedFixesInTime) {
   const double b_north = nav[3].position_m.x();
   EXPECT_NEAR(b_north, 11.12, 0.05);  // 1e-4 deg of latitude at 48 deg
   EXPECT_NEAR(nav[0].position_m.x(), 0.0, 1e-9);
-  EXPECT_NEAR(nav[1].position_m.x(), 0.25 * b_north, 1e-9);  // t = 3 s of 2..6
-  EXPECT_NEAR(nav[2].position_m.x(), 0.50 * b_north, 1e-9);  // t = 4 s
-  EXPECT_NEAR(nav[4].position_m.x(), b_north, 1e-9);         // after the last fix change
+  EXPECT_NEAR(nav[1].position_m.x(), 0.25 * b_north, 1e-9);    // t = 3 s of 2..6
+  EXPECT_NEAR(nav[2].position_m.x(), 0.50 * b_north, 1e-9);    // t = 4 s
+  EXPECT_NEAR(nav[4].position_m.x(), b_north, 1e-9);           // after the last fix change
   EXPECT_NEAR(nav[2].position_m.z(), 12.0 + 2.0 / 3.0, 1e-6);  // depth: 12 at 3 s, 14 at 6 s
   EXPECT_EQ(survey.swaths[0].waterfall.rows, 5);
   EXPECT_EQ(survey.sonar.bins_per_side, 4);
@@ -249,8 +249,7 @@ TEST(XtfSurveyTest, RejectsInvalidOptions) {
   options = {};
   options.default_sound_speed_mps = 0.0;
   EXPECT_NE(options.Check(), "");
-  EXPECT_THROW(SurveyFromXtf(ReadXtf(kScotsman, {.max_pings = 3}), options),
-               std::invalid_argument);
+  EXPECT_THROW(SurveyFromXtf(ReadXtf(kScotsman, {.max_pings = 3}), options), std::invalid_argument);
 }
 
 }  // namespace

@@ -33,8 +33,8 @@ std::string ProjError(PJ_CONTEXT* context, PJ* pj) {
 // The tmerc parameters shared by the operation and the CRS; fmt's "{}" writes the shortest text
 // that parses back to the same double.
 std::string TmercParameters(const GeodeticOrigin& origin) {
-  return fmt::format("+proj=tmerc +lat_0={} +lon_0={} +k=1 +x_0=0 +y_0=0",
-                     origin.latitude_deg, origin.longitude_deg);
+  return fmt::format("+proj=tmerc +lat_0={} +lon_0={} +k=1 +x_0=0 +y_0=0", origin.latitude_deg,
+                     origin.longitude_deg);
 }
 
 }  // namespace
@@ -117,9 +117,9 @@ GeodeticOrigin LocalFrame::ToGeodetic(const Eigen::Vector3d& world_m) const {
       proj_trans(op, PJ_INV, proj_coord(world_m.y(), world_m.x(), height_m, 0.0));
   if (!std::isfinite(geodetic.lpz.lam) || !std::isfinite(geodetic.lpz.phi) ||
       geodetic.lpz.lam == HUGE_VAL) {
-    throw std::runtime_error(fmt::format(
-        "LocalFrame::ToGeodetic: PROJ cannot invert ({}, {}): {}", world_m.x(), world_m.y(),
-        ProjError(impl_->context.get(), op)));
+    throw std::runtime_error(fmt::format("LocalFrame::ToGeodetic: PROJ cannot invert ({}, {}): {}",
+                                         world_m.x(), world_m.y(),
+                                         ProjError(impl_->context.get(), op)));
   }
   // After unitconvert's inverse the pipeline returns degrees in (x = lon, y = lat).
   GeodeticOrigin result;
@@ -145,12 +145,10 @@ int UtmEpsg(double latitude_deg, double longitude_deg) {
   }
   int zone = static_cast<int>(std::floor((longitude_deg + 180.0) / 6.0)) + 1;
   if (zone > 60) zone = 60;
-  if (latitude_deg >= 56.0 && latitude_deg < 64.0 && longitude_deg >= 3.0 &&
-      longitude_deg < 12.0) {
+  if (latitude_deg >= 56.0 && latitude_deg < 64.0 && longitude_deg >= 3.0 && longitude_deg < 12.0) {
     zone = 32;
   }
-  if (latitude_deg >= 72.0 && latitude_deg < 84.0 && longitude_deg >= 0.0 &&
-      longitude_deg < 42.0) {
+  if (latitude_deg >= 72.0 && latitude_deg < 84.0 && longitude_deg >= 0.0 && longitude_deg < 42.0) {
     zone = longitude_deg < 9.0 ? 31 : longitude_deg < 21.0 ? 33 : longitude_deg < 33.0 ? 35 : 37;
   }
   return (latitude_deg >= 0.0 ? 32600 : 32700) + zone;

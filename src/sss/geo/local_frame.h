@@ -9,10 +9,9 @@
 // world distances are true ground distances (scale factor 1 on the central meridian, growing as
 // 1 + (d / R)^2 / 2 with the east-west distance d: 1.2e-8 at 1 km, 1.2e-6 at 10 km).
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "sss/core/survey.h"
 

@@ -120,8 +120,8 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
                                     GdalTypeOf(image.depth()), create_options.List()));
   if (dataset == nullptr) fail("GDAL cannot create the file (does the directory exist?)");
 
-  double geotransform[6] = {georef.east_min_m, georef.cell_size_m, 0.0,
-                            georef.north_max_m, 0.0, -georef.cell_size_m};
+  double geotransform[6] = {georef.east_min_m,  georef.cell_size_m, 0.0, georef.north_max_m, 0.0,
+                            -georef.cell_size_m};
   if (dataset->SetGeoTransform(geotransform) != CE_None) fail("cannot set the geotransform");
   if (!georef.crs_wkt.empty() && dataset->SetSpatialRef(&srs) != CE_None) fail("cannot set CRS");
   GDALRasterBand* band = dataset->GetRasterBand(1);

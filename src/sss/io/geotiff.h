@@ -3,10 +3,9 @@
 // See docs/formats.md "GeoTIFF rasters".
 
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
-
-#include <opencv2/core.hpp>
 
 namespace sss::io {
 

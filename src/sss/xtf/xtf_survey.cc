@@ -104,7 +104,8 @@ std::vector<int> SelectRows(const XtfFile& file, const XtfWaterfallSummary& summ
   const int dropped = static_cast<int>(rows.size() - kept.size());
   if (dropped > 0) {
     report->notes.push_back(fmt::format(
-        "dropped {} ping(s) without navigation (all-zero or invalid) at the start or end", dropped));
+        "dropped {} ping(s) without navigation (all-zero or invalid) at the start or end",
+        dropped));
   }
   report->pings_interpolated = report->pings_without_navigation - dropped;
   if (report->pings_interpolated > 0) {
@@ -234,9 +235,9 @@ double SoundSpeed(const std::vector<const XtfSonarPing*>& pings, const XtfSurvey
   const double median = Median(recorded);
   if (median >= 650.0 && median <= 850.0) return 2.0 * median;
   if (median >= 1300.0 && median <= 1700.0) return median;
-  report->notes.push_back(fmt::format(
-      "SoundVelocity {} m/s is neither half nor full sound speed; using {} m/s", median,
-      options.default_sound_speed_mps));
+  report->notes.push_back(
+      fmt::format("SoundVelocity {} m/s is neither half nor full sound speed; using {} m/s", median,
+                  options.default_sound_speed_mps));
   return options.default_sound_speed_mps;
 }
 
@@ -374,7 +375,8 @@ Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
   if (rows.size() < 2) {
     throw InputError(file.path.string(), "",
                      "expected at least 2 side-scan pings with navigation and increasing time, "
-                     "found " + std::to_string(rows.size()));
+                     "found " +
+                         std::to_string(rows.size()));
   }
   std::vector<const XtfSonarPing*> pings;
   for (const int r : rows) pings.push_back(&file.pings[summary.ping_of_row[r]]);
