@@ -15,8 +15,8 @@ sss_add_test(core_test
   DEPS sss::core)
 
 sss_add_test(xtf_test
-  SOURCES xtf/xtf_reader_test.cc xtf/xtf_waterfall_test.cc
-  DEPS sss::xtf)
+  SOURCES xtf/xtf_reader_test.cc xtf/xtf_waterfall_test.cc xtf/xtf_survey_test.cc
+  DEPS sss::xtf sss::io)
 
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc
@@ -24,7 +24,8 @@ sss_add_test(sim_test
 
 sss_add_test(io_test
   SOURCES io/io_test_util.cc io/csv_test.cc io/trajectory_csv_test.cc io/survey_io_test.cc
-  DEPS sss::io)
+          io/geotiff_test.cc
+  DEPS sss::io sss::geo)
 
 sss_add_test(app_test
   SOURCES app/sim_config_test.cc
@@ -37,3 +38,7 @@ add_test(NAME cli_end_to_end
 sss_add_test(image_test
   SOURCES image/canonical_test.cc image/georeference_test.cc
   DEPS sss::image sss::sim)
+
+sss_add_test(geo_test
+  SOURCES geo/local_frame_test.cc
+  DEPS sss::geo GDAL::GDAL)
