@@ -37,6 +37,7 @@ add_subdirectory(src/sss/xtf)
 add_subdirectory(src/sss/sim)
 add_subdirectory(src/sss/image)
 add_subdirectory(src/sss/viz)
+add_subdirectory(src/sss/mosaic)
 add_subdirectory(apps/sss_slam)
 
 if(SSS_BUILD_TESTS)

@@ -14,8 +14,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "survey_input.h"
 #include "sss/core/error.h"
-#include "sss/io/atomic_file.h"
 #include "sss/io/survey_io.h"
 #include "sss/viz/preview.h"
 #include "sss/xtf/xtf_reader.h"
@@ -35,18 +35,6 @@ struct PreviewArgs {
   int max_width_px = 1600;
   int height_px = 900;
 };
-
-// Writes a PNG or JPEG, chosen by the file's extension.
-void WriteImage(const fs::path& path, const cv::Mat& image) {
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg")
-    throw InputError(path.string(), "--out", "expected a .png or .jpg file name");
-  std::vector<uchar> buffer;
-  if (!cv::imencode(extension, image, buffer, {cv::IMWRITE_JPEG_QUALITY, 90}))
-    throw std::runtime_error("cannot encode " + path.string());
-  io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));
-}
 
 // Rows [start, start + count) of `waterfall`, as given by --pings.
 cv::Mat_<float> SelectPings(const cv::Mat_<float>& waterfall, const std::string& spec,
@@ -90,7 +78,7 @@ int RunPreview(const PreviewArgs& args) {
     const Survey survey = io::ReadSurvey(args.inputs[0]);
     fs::create_directories(args.out);
     for (const Swath& swath : survey.swaths)
-      WriteImage(fs::path(args.out) / (swath.name + ".png"),
+      WriteImageFile((fs::path(args.out) / (swath.name + ".png")).string(),
                viz::RenderWaterfallPreview(SelectPings(swath.waterfall, args.pings, swath.name), options));
     std::printf("preview: wrote %zu waterfall previews of %s to %s/\n", survey.swaths.size(),
                 args.inputs[0].c_str(), args.out.c_str());
@@ -121,7 +109,7 @@ int RunPreview(const PreviewArgs& args) {
   montage.layout = wide ? viz::MontageLayout::kColumn : viz::MontageLayout::kRow;
   montage.size_px = wide ? args.max_width_px : args.height_px;
   const cv::Mat picture = images.size() == 1 ? images[0] : viz::Montage(images, captions, montage);
-  WriteImage(args.out, picture);
+  WriteImageFile(args.out, picture);
   std::printf("preview: wrote %s (%zu input%s, %d x %d px)\n", args.out.c_str(), args.inputs.size(),
               args.inputs.size() == 1 ? "" : "s side by side", picture.cols, picture.rows);
   return 0;

@@ -12,5 +12,7 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner RegisterSimulate(CLI::App& app);
 CommandRunner RegisterPreview(CLI::App& app);
+CommandRunner RegisterCanonical(CLI::App& app);
+CommandRunner RegisterMosaic(CLI::App& app);
 
 }  // namespace sss::app

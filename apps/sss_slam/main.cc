@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   const Entry commands[] = {
       {"simulate", "simulate a side-scan survey with ground truth", &sss::app::RegisterSimulate},
       {"preview", "draw waterfall previews of an XTF file or a survey folder", &sss::app::RegisterPreview},
+      {"canonical", "write canonical images (ground range, corrected intensity) and masks", &sss::app::RegisterCanonical},
+      {"mosaic", "render a geo-referenced mosaic (PNG + GeoTIFF) and score its consistency", &sss::app::RegisterMosaic},
   };
   std::map<CLI::App*, sss::app::CommandRunner> runners;
   for (const Entry& entry : commands) {

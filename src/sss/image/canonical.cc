@@ -123,6 +123,7 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   const int raw_cols = swath.waterfall.cols;
   out.intensity.create(rows, cols);
   out.mask.create(rows, cols);
+  out.mask_with_turns.create(rows, cols);
   out.turn_pings = TurnPings(geo.trajectory(), o.masks);
   out.glitch_pings = GlitchPings(swath.waterfall, o.masks);
   const double min_cos2 = o.min_cos_incidence * o.min_cos_incidence;
@@ -133,7 +134,7 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   const int outer_start = axis.bins_per_side - o.masks.outer_mask_bins;
   ParallelFor(0, rows, [&](int p) {
     const float* raw = swath.waterfall[p];
-    const bool row_masked = out.turn_pings[p] || out.glitch_pings[p];
+    const bool turn = out.turn_pings[p], glitch = out.glitch_pings[p];
     for (Side side : {Side::kPort, Side::kStarboard}) {
       const GroundSample nadir = geo.SampleGround(p, side, 0.0);
       const double first_usable_range =
@@ -146,10 +147,11 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
           const double c = std::max(g.cos_incidence, 0.0);
           value = static_cast<float>(value / std::max(c * c, min_cos2));
         }
-        const bool usable = std::isfinite(value) && !row_masked && bin >= nadir_bins &&
+        const bool usable = std::isfinite(value) && !glitch && bin >= nadir_bins &&
                             bin < outer_start && g.slant_range_m >= first_usable_range;
         out.intensity(p, col) = value;
-        out.mask(p, col) = usable ? 255 : 0;
+        out.mask_with_turns(p, col) = usable ? 255 : 0;
+        out.mask(p, col) = usable && !turn ? 255 : 0;
       }
     }
   }, o.threads, 16);

@@ -46,7 +46,8 @@ struct CanonicalSwath {
   RangeAxis ground_axis;          // columns of the images below
   cv::Mat_<float> intensity;      // canonical intensity, ~1 on median seabed; NaN = no data
   cv::Mat_<uchar> image8;         // log intensity stretched to 0..255, for feature detection
-  cv::Mat_<uchar> mask;           // 255 = usable (not nadir, outer, turn, glitch or no data)
+  cv::Mat_<uchar> mask;           // 255 = usable for matching (not nadir, outer, turn, glitch, no data)
+  cv::Mat_<uchar> mask_with_turns;  // the same, but keeping turn pings (for mosaics)
   std::vector<double> gain;       // across-track gain per column (1 without gain correction)
   std::vector<uint8_t> turn_pings;    // 1 = masked as a turn
   std::vector<uint8_t> glitch_pings;  // 1 = masked as a glitch line

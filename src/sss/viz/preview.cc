@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -29,29 +30,29 @@ cv::Mat ToGrey(const cv::Mat_<float>& image, double lo, double hi) {
 cv::Mat RenderWaterfallPreview(const cv::Mat_<float>& waterfall,
                                const WaterfallPreviewOptions& options) {
   if (waterfall.empty()) return {};
-  // Log of the positive samples; zeros (no return) take the smallest positive value.
-  float smallest = 0.0f;
-  for (int r = 0; r < waterfall.rows; ++r)
-    for (int c = 0; c < waterfall.cols; ++c) {
-      const float v = waterfall(r, c);
-      if (v > 0.0f && std::isfinite(v) && (smallest == 0.0f || v < smallest)) smallest = v;
-    }
-  if (smallest == 0.0f) smallest = 1.0f;
+  // Log of the positive finite samples; the stretch is computed from them alone.
   cv::Mat_<float> logged(waterfall.size());
+  std::vector<float> values;
+  values.reserve(waterfall.total());
   for (int r = 0; r < waterfall.rows; ++r)
     for (int c = 0; c < waterfall.cols; ++c) {
       const float v = waterfall(r, c);
-      logged(r, c) = std::log(std::isfinite(v) && v > smallest ? v : smallest);
+      const bool valid = std::isfinite(v) && v > 0.0f;
+      logged(r, c) = valid ? std::log(v) : std::numeric_limits<float>::quiet_NaN();
+      if (valid) values.push_back(logged(r, c));
     }
+  if (values.empty()) return cv::Mat(waterfall.size(), CV_8U, cv::Scalar(0));
+  const double median = Percentile(values, 50.0);
+  const double spread = std::max((Percentile(values, 75.0) - Percentile(values, 25.0)) / 1.349, 1e-6);
+  const double lo = median - options.black_spreads * spread;
+  const double hi = median + options.white_spreads * spread;
+  // Samples without data (zero, NaN) are drawn black.
+  for (float& v : logged)
+    if (!std::isfinite(v)) v = static_cast<float>(lo);
   if (waterfall.cols > options.max_width_px) {
     const double scale = static_cast<double>(options.max_width_px) / waterfall.cols;
     cv::resize(logged, logged, cv::Size(), scale, scale, cv::INTER_AREA);
   }
-  std::vector<float> values(logged.begin(), logged.end());
-  const double median = Percentile(values, 50.0);
-  const double spread = (Percentile(values, 75.0) - Percentile(values, 25.0)) / 1.349;
-  const double lo = median - options.black_spreads * spread;
-  const double hi = median + options.white_spreads * spread;
   return ToGrey(logged, lo, hi);
 }
 

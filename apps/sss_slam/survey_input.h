@@ -1,0 +1,34 @@
+#pragma once
+// What the commands that read a survey share: a survey folder or an XTF file as input, and the
+// choice of trajectory (logged DR, the truth, or a trajectory CSV).
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "sss/core/survey.h"
+
+namespace sss::app {
+
+struct SurveyInputArgs {
+  std::string input;       // survey folder or XTF file
+  std::string trajectory;  // trajectory CSV replacing the logged navigation
+  bool truth = false;      // use truth/trajectory.csv
+  int bins_per_side = 0;   // downsample raw pings to this many bins per side; 0 = keep
+};
+
+// Registers INPUT, --trajectory, --truth and --bins on `app`.
+void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
+
+// Reads the input (survey folder, or an XTF file converted on the fly), downsampled if asked.
+Survey LoadSurveyInput(const SurveyInputArgs& args);
+
+// The trajectory of every swath the args choose ("dr", "truth" or the CSV path in `label`).
+std::vector<Trajectory> ChooseTrajectories(const Survey& survey, const SurveyInputArgs& args,
+                                           std::string* label);
+
+// Writes a PNG/JPEG (by extension) atomically.
+void WriteImageFile(const std::string& path, const cv::Mat& image);
+
+}  // namespace sss::app

@@ -1,0 +1,3 @@
+sss_add_library(mosaic
+  SOURCES mosaic.cc
+  DEPS sss::image sss::viz opencv_imgproc)

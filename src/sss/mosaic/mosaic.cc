@@ -1,0 +1,268 @@
+#include "sss/mosaic/mosaic.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sss/core/parallel.h"
+#include "sss/viz/preview.h"
+
+namespace sss::mosaic {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kWorst = std::numeric_limits<float>::infinity();
+
+// The grid around every usable canonical pixel (turns and other masked pings do not count).
+GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
+                      const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (size_t s = 0; s < geos.size(); ++s) {
+    const RangeAxis& axis = canonical[s].ground_axis;
+    const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical[s].mask_with_turns : canonical[s].mask;
+    for (int p = 0; p < geos[s].NumPings(); ++p)
+      for (Side side : {Side::kPort, Side::kStarboard}) {
+        int farthest = -1, nearest = -1;
+        for (int b = 0; b < axis.bins_per_side; ++b)
+          if (mask(p, axis.ColumnOfBin(b, side))) {
+            if (nearest < 0) nearest = b;
+            farthest = b;
+          }
+        if (farthest < 0) continue;
+        for (int b : {nearest, farthest}) {
+          const Eigen::Vector2d v = geos[s].SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>();
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+      }
+  }
+  GroundGrid grid;
+  grid.resolution_m = o.resolution_m;
+  if (lo.x() > hi.x()) return grid;  // nothing usable
+  lo -= Eigen::Vector2d::Constant(o.margin_m);
+  hi += Eigen::Vector2d::Constant(o.margin_m);
+  grid.north_max_m = hi.x();
+  grid.east_min_m = lo.y();
+  grid.rows = static_cast<int>(std::ceil((hi.x() - lo.x()) / o.resolution_m));
+  grid.cols = static_cast<int>(std::ceil((hi.y() - lo.y()) / o.resolution_m));
+  return grid;
+}
+
+// Inverts the bilinear map X(s, t) = (1-t)((1-s)A + sB) + t((1-s)D + sC) by Newton's method.
+bool InvertBilinear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                    const Eigen::Vector2d& d, const Eigen::Vector2d& x, double* s_out, double* t_out) {
+  double s = 0.5, t = 0.5;
+  for (int it = 0; it < 5; ++it) {
+    const Eigen::Vector2d near = (1.0 - s) * a + s * b, far = (1.0 - s) * d + s * c;
+    const Eigen::Vector2d f = (1.0 - t) * near + t * far - x;
+    Eigen::Matrix2d j;
+    j.col(0) = (1.0 - t) * (b - a) + t * (c - d);
+    j.col(1) = far - near;
+    const double det = j.determinant();
+    if (std::abs(det) < 1e-12) return false;
+    const Eigen::Vector2d step = j.inverse() * f;
+    s -= step.x();
+    t -= step.y();
+  }
+  constexpr double kEps = 1e-6;
+  *s_out = s;
+  *t_out = t;
+  return s >= -kEps && s <= 1.0 + kEps && t >= -kEps && t <= 1.0 + kEps;
+}
+
+// Canonical intensity at a fractional (ping, column): bilinear when the four neighbours are
+// usable, else the nearest pixel if usable, else NaN.
+float SampleCanonical(const image::CanonicalSwath& c, const cv::Mat_<uchar>& mask, double ping,
+                      double column) {
+  const int p0 = std::clamp(static_cast<int>(std::floor(ping)), 0, c.intensity.rows - 1);
+  const int c0 = std::clamp(static_cast<int>(std::floor(column)), 0, c.intensity.cols - 1);
+  const int p1 = std::min(p0 + 1, c.intensity.rows - 1), c1 = std::min(c0 + 1, c.intensity.cols - 1);
+  const double tp = std::clamp(ping - p0, 0.0, 1.0), tc = std::clamp(column - c0, 0.0, 1.0);
+  if (mask(p0, c0) && mask(p0, c1) && mask(p1, c0) && mask(p1, c1)) {
+    const double top = (1 - tc) * c.intensity(p0, c0) + tc * c.intensity(p0, c1);
+    const double bottom = (1 - tc) * c.intensity(p1, c0) + tc * c.intensity(p1, c1);
+    return static_cast<float>((1 - tp) * top + tp * bottom);
+  }
+  const int pn = tp < 0.5 ? p0 : p1, cn = tc < 0.5 ? c0 : c1;
+  return mask(pn, cn) ? c.intensity(pn, cn) : kNaN;
+}
+
+void RasteriseSwath(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
+                    const GroundGrid& grid, const MosaicOptions& o, cv::Mat_<float>& value,
+                    cv::Mat_<float>& quality) {
+  const RangeAxis& axis = canonical.ground_axis;
+  const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
+  const int bins = axis.bins_per_side;
+  const int step = std::max(1, o.columns_per_quad);
+  std::vector<int> edges;
+  for (int b = 0; b < bins - 1; b += step) edges.push_back(b);
+  edges.push_back(bins - 1);
+  const double preferred = o.preferred_range_fraction * bins * axis.bin_size_m;
+  // Horizontal positions of the block edges of ping p, per side.
+  auto edge_positions = [&](int p, Side side) {
+    std::vector<Eigen::Vector2d> out;
+    for (int b : edges) out.push_back(geo.SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
+    return out;
+  };
+  for (Side side : {Side::kPort, Side::kStarboard}) {
+    std::vector<Eigen::Vector2d> current = edge_positions(0, side);
+    for (int p = 0; p + 1 < geo.NumPings(); ++p) {
+      const std::vector<Eigen::Vector2d> next = edge_positions(p + 1, side);
+      for (size_t e = 0; e + 1 < edges.size(); ++e) {
+        const int b0 = edges[e], b1 = edges[e + 1];
+        // Skip blocks without any usable pixel on either ping.
+        bool any = false;
+        for (int b = b0; b <= b1 && !any; ++b)
+          any = mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side));
+        if (!any) continue;
+        const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
+        const Eigen::Vector2d lo = a.cwiseMin(bq).cwiseMin(c).cwiseMin(d);
+        const Eigen::Vector2d hi = a.cwiseMax(bq).cwiseMax(c).cwiseMax(d);
+        const int row_min = std::max(0, static_cast<int>(std::floor((grid.north_max_m - hi.x()) / grid.resolution_m - 0.5)));
+        const int row_max = std::min(grid.rows - 1, static_cast<int>(std::ceil((grid.north_max_m - lo.x()) / grid.resolution_m - 0.5)));
+        const int col_min = std::max(0, static_cast<int>(std::floor((lo.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
+        const int col_max = std::min(grid.cols - 1, static_cast<int>(std::ceil((hi.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
+        for (int r = row_min; r <= row_max; ++r)
+          for (int col = col_min; col <= col_max; ++col) {
+            const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
+                                    grid.east_min_m + (col + 0.5) * grid.resolution_m);
+            double s = 0.0, t = 0.0;
+            if (!InvertBilinear(a, bq, c, d, x, &s, &t)) continue;
+            const double bin = b0 + s * (b1 - b0);
+            const double score = std::abs((bin + 0.5) * axis.bin_size_m - preferred);
+            if (score >= quality(r, col)) continue;
+            const double column = side == Side::kPort ? bins - 1 - bin : bins + bin;
+            const float v = SampleCanonical(canonical, mask, p + t, column);
+            if (!std::isfinite(v)) continue;
+            value(r, col) = v;
+            quality(r, col) = static_cast<float>(score);
+          }
+      }
+      current = next;
+    }
+  }
+}
+
+}  // namespace
+
+std::string MosaicOptions::Check() const {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return "resolution_m: expected a number > 0";
+  if (!(preferred_range_fraction >= 0.0 && preferred_range_fraction <= 1.0))
+    return "preferred_range_fraction: expected a number in [0, 1]";
+  if (columns_per_quad < 1) return "columns_per_quad: expected an integer >= 1";
+  if (!(margin_m >= 0.0)) return "margin_m: expected a number >= 0";
+  if (threads < 0) return "threads: expected an integer >= 0";
+  return "";
+}
+
+std::string ConsistencyOptions::Check() const {
+  if (!(cell_m > 0.0)) return "cell_m: expected a number > 0";
+  if (!(min_cell_fill > 0.0 && min_cell_fill <= 1.0)) return "min_cell_fill: expected a number in (0, 1]";
+  if (min_shared_cells < 1) return "min_shared_cells: expected an integer >= 1";
+  return "";
+}
+
+Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
+                   const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
+  if (canonical.size() != geos.size()) throw std::invalid_argument("BuildMosaic: one georeference per swath");
+  Mosaic mosaic;
+  if (canonical.empty()) return mosaic;
+  mosaic.grid = GridAround(canonical, geos, o);
+  const GroundGrid& g = mosaic.grid;
+  const int n = static_cast<int>(canonical.size());
+  mosaic.layers.resize(n);
+  std::vector<cv::Mat_<float>> quality(n);
+  ParallelFor(0, n, [&](int s) {
+    mosaic.layers[s] = cv::Mat_<float>(g.rows, g.cols, kNaN);
+    quality[s] = cv::Mat_<float>(g.rows, g.cols, kWorst);
+    RasteriseSwath(canonical[s], geos[s], g, o, mosaic.layers[s], quality[s]);
+  }, o.threads);
+
+  mosaic.intensity = cv::Mat_<float>(g.rows, g.cols, kNaN);
+  mosaic.coverage = cv::Mat_<uchar>(g.rows, g.cols, uchar{0});
+  ParallelFor(0, g.rows, [&](int r) {
+    for (int c = 0; c < g.cols; ++c) {
+      float best = kWorst, chosen = kNaN;
+      double sum = 0.0;
+      int count = 0;
+      for (int s = 0; s < n; ++s) {
+        const float v = mosaic.layers[s](r, c);
+        if (!std::isfinite(v)) continue;
+        ++count;
+        sum += v;
+        if (quality[s](r, c) < best) best = quality[s](r, c), chosen = v;
+      }
+      mosaic.coverage(r, c) = static_cast<uchar>(std::min(count, 255));
+      if (count > 0) mosaic.intensity(r, c) = o.blend == Blend::kBestRange ? chosen : static_cast<float>(sum / count);
+    }
+  }, o.threads, 16);
+  return mosaic;
+}
+
+cv::Mat RenderMosaic(const Mosaic& mosaic) {
+  viz::WaterfallPreviewOptions options;
+  options.max_width_px = std::max(mosaic.intensity.cols, 1);
+  return viz::RenderWaterfallPreview(mosaic.intensity, options);
+}
+
+cv::Mat RenderCoverage(const Mosaic& mosaic) {
+  static const cv::Vec3b kColours[] = {{0, 0, 0},     {110, 110, 110}, {200, 160, 60},
+                                       {60, 200, 60}, {40, 200, 230},  {40, 100, 240}, {200, 60, 200}};
+  cv::Mat out(mosaic.coverage.size(), CV_8UC3);
+  for (int r = 0; r < out.rows; ++r)
+    for (int c = 0; c < out.cols; ++c)
+      out.at<cv::Vec3b>(r, c) = kColours[std::min<int>(mosaic.coverage(r, c), 6)];
+  return out;
+}
+
+ConsistencyReport MeasureConsistency(const Mosaic& mosaic, const ConsistencyOptions& o) {
+  ConsistencyReport report;
+  const GroundGrid& g = mosaic.grid;
+  const int f = std::max(1, static_cast<int>(std::lround(o.cell_m / g.resolution_m)));
+  const int rows = g.rows / f, cols = g.cols / f;
+  std::vector<cv::Mat_<float>> coarse;
+  for (const cv::Mat_<float>& layer : mosaic.layers) {
+    cv::Mat_<float> out(rows, cols, kNaN);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        double sum = 0.0;
+        int count = 0;
+        for (int rr = r * f; rr < (r + 1) * f; ++rr)
+          for (int cc = c * f; cc < (c + 1) * f; ++cc) {
+            const float v = layer(rr, cc);
+            if (std::isfinite(v) && v > 0.0f) sum += std::log(v), ++count;
+          }
+        if (count >= o.min_cell_fill * f * f) out(r, c) = static_cast<float>(sum / count);
+      }
+    coarse.push_back(out);
+  }
+  double weighted = 0.0;
+  int weight = 0;
+  for (size_t a = 0; a < coarse.size(); ++a)
+    for (size_t b = a + 1; b < coarse.size(); ++b) {
+      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      int n = 0;
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+          const double x = coarse[a](r, c), y = coarse[b](r, c);
+          if (!std::isfinite(x) || !std::isfinite(y)) continue;
+          sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y, ++n;
+        }
+      if (n < o.min_shared_cells) continue;
+      const double cov = sab - sa * sb / n;
+      const double var = std::sqrt(std::max(saa - sa * sa / n, 0.0) * std::max(sbb - sb * sb / n, 0.0));
+      PairConsistency pair{static_cast<int>(a), static_cast<int>(b), n,
+                           n * f * f * g.resolution_m * g.resolution_m, var > 0 ? cov / var : 0.0};
+      report.pairs.push_back(pair);
+      weighted += pair.ncc * n;
+      weight += n;
+    }
+  report.scored_pairs = static_cast<int>(report.pairs.size());
+  report.mean_ncc = weight > 0 ? weighted / weight : 0.0;
+  return report;
+}
+
+}  // namespace sss::mosaic

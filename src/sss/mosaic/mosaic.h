@@ -1,0 +1,94 @@
+#pragma once
+// Geo-referenced mosaics: canonical swath images rendered onto one north-up ground grid along a
+// trajectory (DR, truth or corrected), one layer per swath, blended into one picture; and a
+// mosaic-consistency number that needs no ground truth.
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "sss/image/canonical.h"
+#include "sss/image/georeference.h"
+
+namespace sss::mosaic {
+
+enum class TurnPings {
+  kInclude,  // turn pings are drawn (their geometry is as valid as any other ping's)
+  kExclude,  // only pings usable for matching
+};
+
+enum class Blend {
+  kBestRange,  // each cell takes the swath sample whose ground range is nearest the preferred one
+  kAverage,    // each cell takes the mean of all swath samples
+};
+
+struct MosaicOptions {
+  double resolution_m = 0.25;  // ground cell, m
+  Blend blend = Blend::kBestRange;
+  // kBestRange: preferred ground range as a share of the canonical image's max ground range
+  // (far enough from nadir to be sharp, near enough to be bright), 0..1.
+  double preferred_range_fraction = 0.35;
+  TurnPings turns = TurnPings::kInclude;
+  int columns_per_quad = 8;  // canonical columns per rasterised quad (quads are near-planar)
+  double margin_m = 2.0;     // grid margin around the footprints, m
+  int threads = 0;           // 0 = all cores
+
+  std::string Check() const;
+};
+
+// Cell (row, col) has its centre at north = north_max_m - (row + 0.5) * resolution_m,
+// east = east_min_m + (col + 0.5) * resolution_m (row 0 is the northern edge).
+struct GroundGrid {
+  double north_max_m = 0.0;
+  double east_min_m = 0.0;
+  double resolution_m = 1.0;
+  int rows = 0, cols = 0;
+};
+
+struct Mosaic {
+  GroundGrid grid;
+  cv::Mat_<float> intensity;           // blended canonical intensity; NaN = no data
+  cv::Mat_<uchar> coverage;            // number of swaths seen in each cell
+  std::vector<cv::Mat_<float>> layers;  // per swath: its canonical intensity; NaN = not seen
+};
+
+// Renders every swath's usable canonical pixels (mask_with_turns or mask, by options.turns)
+// along its georeference.
+// Preconditions: canonical.size() == georeferences.size(), matching ping counts.
+Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
+                   const std::vector<image::SwathGeoreference>& georeferences,
+                   const MosaicOptions& options);
+
+// 8-bit picture of the blended mosaic (log intensity, robust stretch; no data = black).
+cv::Mat RenderMosaic(const Mosaic& mosaic);
+// Colour picture of the coverage count (0 = black, 1 = grey, 2, 3, ... = warmer colours).
+cv::Mat RenderCoverage(const Mosaic& mosaic);
+
+struct ConsistencyOptions {
+  double cell_m = 1.0;         // layers are averaged onto cells of this size first (speckle), m
+  double min_cell_fill = 0.5;  // share of fine cells a coarse cell needs, 0..1
+  int min_shared_cells = 50;   // pairs sharing fewer coarse cells are not scored
+
+  std::string Check() const;
+};
+
+struct PairConsistency {
+  int swath_a = 0, swath_b = 0;
+  int shared_cells = 0;       // coarse cells both swaths see
+  double shared_area_m2 = 0.0;
+  double ncc = 0.0;           // normalised cross-correlation of log intensity, -1..1
+};
+
+struct ConsistencyReport {
+  std::vector<PairConsistency> pairs;
+  double mean_ncc = 0.0;  // over pairs, weighted by shared cells; higher = swaths agree better
+  int scored_pairs = 0;
+};
+
+// How well overlapping swaths agree: NCC of the two swaths' log intensities over the cells they
+// share. Speckle is independent between swaths and seabed texture is not, so the number rises
+// when the trajectory puts the same seabed in the same cells.
+ConsistencyReport MeasureConsistency(const Mosaic& mosaic, const ConsistencyOptions& options);
+
+}  // namespace sss::mosaic
