@@ -42,3 +42,11 @@ sss_add_test(image_test
 sss_add_test(geo_test
   SOURCES geo/local_frame_test.cc
   DEPS sss::geo GDAL::GDAL)
+
+sss_add_test(mosaic_test
+  SOURCES mosaic/mosaic_test.cc
+  DEPS sss::mosaic sss::sim)
+
+sss_add_test(mosaic_presets_test
+  SOURCES mosaic/mosaic_presets_test.cc
+  DEPS sss::mosaic sss::sim)
