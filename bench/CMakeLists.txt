@@ -6,3 +6,7 @@ sss_target_settings(bench_simulate)
 add_executable(bench_imaging bench_imaging.cc)
 target_link_libraries(bench_imaging PRIVATE sss::sim benchmark::benchmark)
 sss_target_settings(bench_imaging)
+
+add_executable(bench_front_end bench_front_end.cc)
+target_link_libraries(bench_front_end PRIVATE sss::io sss::image sss::mosaic nlohmann_json::nlohmann_json)
+sss_target_settings(bench_front_end)

@@ -4,12 +4,8 @@
 // Usage: bench_simulate SSS_SLAM_BINARY [PRESET[:SEEDS] ...]   e.g. paper:1,2,3 small:1
 // Default: small:1,2,3 paper:1,2 micro-auv:1
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -17,37 +13,8 @@
 #include <string>
 #include <vector>
 
-namespace {
+#include "child_process.h"
 
-struct Measurement {
-  double wall_s = 0.0;
-  double peak_rss_mib = 0.0;
-  int exit_code = -1;
-};
-
-Measurement RunChild(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const auto start = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    if (devnull >= 0) dup2(devnull, STDOUT_FILENO);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  Measurement m;
-  m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  m.peak_rss_mib = usage.ru_maxrss / 1024.0;  // Linux reports KiB
-  m.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return m;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -69,7 +36,7 @@ int main(int argc, char** argv) {
     std::string seeds = colon == std::string::npos ? "1" : spec.substr(colon + 1);
     std::stringstream list(seeds);
     for (std::string seed; std::getline(list, seed, ',');) {
-      const Measurement m = RunChild({binary, "simulate", "--preset", preset, "--seed", seed,
+      const sss::bench::ChildMeasurement m = sss::bench::RunChild({binary, "simulate", "--preset", preset, "--seed", seed,
                                       "--out", out.string()});
       if (m.exit_code != 0) {
         std::printf("%-10s %5s   failed (exit code %d)\n", preset.c_str(), seed.c_str(), m.exit_code);

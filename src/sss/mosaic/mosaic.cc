@@ -51,27 +51,45 @@ GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
   return grid;
 }
 
-// Inverts the bilinear map X(s, t) = (1-t)((1-s)A + sB) + t((1-s)D + sC) by Newton's method.
-bool InvertBilinear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    const Eigen::Vector2d& d, const Eigen::Vector2d& x, double* s_out, double* t_out) {
-  double s = 0.5, t = 0.5;
-  for (int it = 0; it < 5; ++it) {
-    const Eigen::Vector2d near = (1.0 - s) * a + s * b, far = (1.0 - s) * d + s * c;
-    const Eigen::Vector2d f = (1.0 - t) * near + t * far - x;
+// Inverts the bilinear map X(s, t) = (1-t)((1-s)A + sB) + t((1-s)D + sC): the affine inverse of
+// the parallelogram at A rejects cells far outside at once; Newton's method refines the rest.
+class QuadInverse {
+ public:
+  QuadInverse(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+              const Eigen::Vector2d& d)
+      : a_(a), ab_(b - a), ad_(d - a), twist_(c - d - (b - a)) {
     Eigen::Matrix2d j;
-    j.col(0) = (1.0 - t) * (b - a) + t * (c - d);
-    j.col(1) = far - near;
-    const double det = j.determinant();
-    if (std::abs(det) < 1e-12) return false;
-    const Eigen::Vector2d step = j.inverse() * f;
-    s -= step.x();
-    t -= step.y();
+    j.col(0) = ab_;
+    j.col(1) = ad_;
+    valid_ = std::abs(j.determinant()) > 1e-12;
+    if (valid_) affine_inverse_ = j.inverse();
   }
-  constexpr double kEps = 1e-6;
-  *s_out = s;
-  *t_out = t;
-  return s >= -kEps && s <= 1.0 + kEps && t >= -kEps && t <= 1.0 + kEps;
-}
+
+  bool Invert(const Eigen::Vector2d& x, double* s_out, double* t_out) const {
+    if (!valid_) return false;
+    Eigen::Vector2d st = affine_inverse_ * (x - a_);
+    constexpr double kReject = 0.25, kEps = 1e-6;
+    if (st.x() < -kReject || st.x() > 1 + kReject || st.y() < -kReject || st.y() > 1 + kReject) return false;
+    for (int it = 0; it < 3; ++it) {
+      const double s = st.x(), t = st.y();
+      const Eigen::Vector2d f = a_ + s * ab_ + t * ad_ + s * t * twist_ - x;
+      Eigen::Matrix2d j;
+      j.col(0) = ab_ + t * twist_;
+      j.col(1) = ad_ + s * twist_;
+      const double det = j.determinant();
+      if (std::abs(det) < 1e-12) return false;
+      st -= j.inverse() * f;
+    }
+    *s_out = st.x();
+    *t_out = st.y();
+    return st.x() >= -kEps && st.x() <= 1.0 + kEps && st.y() >= -kEps && st.y() <= 1.0 + kEps;
+  }
+
+ private:
+  Eigen::Vector2d a_, ab_, ad_, twist_;
+  Eigen::Matrix2d affine_inverse_;
+  bool valid_ = false;
+};
 
 // Canonical intensity at a fractional (ping, column): bilinear when the four neighbours are
 // usable, else the nearest pixel if usable, else NaN.
@@ -119,6 +137,7 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const image::SwathGe
           any = mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side));
         if (!any) continue;
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
+        const QuadInverse inverse(a, bq, c, d);
         const Eigen::Vector2d lo = a.cwiseMin(bq).cwiseMin(c).cwiseMin(d);
         const Eigen::Vector2d hi = a.cwiseMax(bq).cwiseMax(c).cwiseMax(d);
         const int row_min = std::max(0, static_cast<int>(std::floor((grid.north_max_m - hi.x()) / grid.resolution_m - 0.5)));
@@ -130,7 +149,7 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const image::SwathGe
             const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
                                     grid.east_min_m + (col + 0.5) * grid.resolution_m);
             double s = 0.0, t = 0.0;
-            if (!InvertBilinear(a, bq, c, d, x, &s, &t)) continue;
+            if (!inverse.Invert(x, &s, &t)) continue;
             const double bin = b0 + s * (b1 - b0);
             const double score = std::abs((bin + 0.5) * axis.bin_size_m - preferred);
             if (score >= quality(r, col)) continue;
