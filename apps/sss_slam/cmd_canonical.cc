@@ -21,7 +21,8 @@ struct CanonicalArgs {
 };
 
 int RunCanonical(const CanonicalArgs& args) {
-  const Survey survey = LoadSurveyInput(args.input);
+  std::vector<std::string> notes;
+  const Survey survey = LoadSurveyInput(args.input, &notes);
   std::string label;
   const std::vector<Trajectory> trajectories = ChooseTrajectories(survey, args.input, &label);
   const image::CanonicalOptions options = ResolveCanonicalOptions(args.front_end, survey);
@@ -40,6 +41,7 @@ int RunCanonical(const CanonicalArgs& args) {
               "%d %% of pixels usable on average)\n",
               survey.swaths.size(), args.out.c_str(), axis.bins_per_side, axis.bin_size_m,
               survey.swaths.empty() ? 0 : usable_percent_sum / static_cast<int>(survey.swaths.size()));
+  PrintNotes(notes);
   return 0;
 }
 

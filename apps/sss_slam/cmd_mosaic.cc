@@ -49,7 +49,8 @@ int RunMosaic(MosaicArgs args) {
   if (const std::string e = args.consistency.Check(); !e.empty()) throw InputError("", "", e);
   Progress progress;
   progress.Update("reading", 0.0);
-  const Survey survey = LoadSurveyInput(args.input);
+  std::vector<std::string> notes;
+  const Survey survey = LoadSurveyInput(args.input, &notes);
   std::string trajectory_label;
   const std::vector<Trajectory> trajectories = ChooseTrajectories(survey, args.input, &trajectory_label);
   const image::CanonicalOptions canonical_options = ResolveCanonicalOptions(args.front_end, survey);
@@ -117,6 +118,7 @@ int RunMosaic(MosaicArgs args) {
               100 * footprint_options.min_overlap_fraction,
               overlaps.Overlapping(footprint_options.min_overlap_fraction).size(),
               survey.swaths.size() * (survey.swaths.size() - 1) / 2);
+  PrintNotes(notes);
   std::printf("  time: %.1f s\n", seconds);
   return 0;
 }
@@ -128,7 +130,7 @@ CommandRunner RegisterMosaic(CLI::App& app) {
   AddSurveyInputOptions(app, args->input);
   AddFrontEndOptions(app, args->front_end);
   app.add_option("--resolution", args->mosaic.resolution_m, "mosaic cell, m; default 0.25")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   app.add_option("--blend", args->blend,
                  "best-range (each cell from the swath seeing it nearest the preferred range) or "
                  "average; default best-range")
@@ -137,9 +139,9 @@ CommandRunner RegisterMosaic(CLI::App& app) {
                "leave out pings masked as turns; default: turns are drawn");
   app.add_option("--consistency-cell", args->consistency.cell_m,
                  "cell for the consistency score, m; default 1")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   app.add_option("--threads", args->mosaic.threads, "worker threads, 0 = all cores; default 0")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--out", args->out, "output base name: BASE.png, BASE.tif, BASE_coverage.*, BASE.json")
       ->required();
   return [args] {

@@ -129,11 +129,11 @@ CommandRunner RegisterPreview(CLI::App& app) {
   app.add_option("--pings", args->pings, "survey folders: draw only pings START:COUNT of each swath; default: all");
   app.add_option("--bins", args->bins_per_side,
                  "XTF: bins per side of the waterfall; default 0 = the file's own sample count")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--max-width", args->max_width_px, "largest width of one preview, px; default 1600")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   app.add_option("--height", args->height_px, "height of side-by-side pictures of tall waterfalls, px; default 900")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveNumber());
   return [args] { return RunPreview(*args); };
 }
 

@@ -139,7 +139,7 @@ CommandRunner RegisterSimulate(CLI::App& app) {
       ->check(CLI::ExistingFile);
   app.add_option("--seed", args->seed, "random seed (overrides the config); default 1");
   app.add_option("--threads", args->threads, "worker threads, 0 = all cores; default 0")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--out", args->out, "output survey folder (replaced if it holds a survey)");
   app.add_flag("--print-config", args->print_config,
                "print the effective config (every key, unit and meaning) and exit");

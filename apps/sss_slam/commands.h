@@ -10,6 +10,10 @@ namespace sss::app {
 
 using CommandRunner = std::function<int()>;
 
+// Option validators with one-line messages: a number > 0, and a number >= 0.
+const CLI::Validator& PositiveNumber();
+const CLI::Validator& NonNegativeNumber();
+
 CommandRunner RegisterSimulate(CLI::App& app);
 CommandRunner RegisterPreview(CLI::App& app);
 CommandRunner RegisterCanonical(CLI::App& app);

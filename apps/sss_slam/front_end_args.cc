@@ -1,5 +1,7 @@
 #include "front_end_args.h"
 
+#include "commands.h"
+
 #include "sss/core/error.h"
 
 namespace sss::app {
@@ -11,13 +13,13 @@ void AddFrontEndOptions(CLI::App& app, FrontEndArgs& args) {
       ->check(CLI::IsMember({"flat", "bathymetry"}));
   app.add_option("--ground-bin", args.canonical.ground_bin_m,
                  "canonical ground-range bin, m; default 0 = the raw slant bin")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--nadir-mask", args.canonical.masks.nadir_mask_bins,
                  "canonical columns masked each side of nadir; default 10")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
   app.add_option("--outer-mask", args.canonical.masks.outer_mask_bins,
                  "outermost canonical columns masked per side; default 90")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
 }
 
 image::CanonicalOptions ResolveCanonicalOptions(const FrontEndArgs& args, const Survey& survey) {

@@ -1,5 +1,7 @@
 #include "survey_input.h"
 
+#include "commands.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -27,19 +29,19 @@ void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
   app.add_flag("--truth", args.truth, "use the survey's true trajectory (simulated surveys)");
   app.add_option("--bins", args.bins_per_side,
                  "downsample raw pings to this many bins per side by averaging; default 0 = keep")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeNumber());
 }
 
-Survey LoadSurveyInput(const SurveyInputArgs& args) {
+Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* notes) {
   Survey survey;
   if (fs::is_directory(args.input)) {
     survey = io::ReadSurvey(args.input);
   } else {
     const xtf::XtfFile file = xtf::ReadXtf(args.input);
-    for (const std::string& w : file.warnings) std::fprintf(stderr, "warning: %s: %s\n", args.input.c_str(), w.c_str());
+    for (const std::string& w : file.warnings) notes->push_back(args.input + ": " + w);
     xtf::XtfSurveyReport report;
     survey = xtf::SurveyFromXtf(file, xtf::XtfSurveyOptions{}, &report);
-    for (const std::string& note : report.notes) std::fprintf(stderr, "note: %s: %s\n", args.input.c_str(), note.c_str());
+    for (const std::string& note : report.notes) notes->push_back(args.input + ": " + note);
   }
   if (args.bins_per_side > 0) survey = image::DownsampleSurvey(std::move(survey), args.bins_per_side);
   return survey;
@@ -76,6 +78,10 @@ std::vector<Trajectory> ChooseTrajectories(const Survey& survey, const SurveyInp
   for (const Swath& swath : survey.swaths) out.push_back(swath.nav);
   *label = "dead reckoning";
   return out;
+}
+
+void PrintNotes(const std::vector<std::string>& notes) {
+  for (const std::string& note : notes) std::printf("  note: %s\n", note.c_str());
 }
 
 void WriteImageFile(const std::string& path_string, const cv::Mat& image) {

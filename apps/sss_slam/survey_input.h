@@ -22,7 +22,11 @@ struct SurveyInputArgs {
 void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
 
 // Reads the input (survey folder, or an XTF file converted on the fly), downsampled if asked.
-Survey LoadSurveyInput(const SurveyInputArgs& args);
+// Notes about the conversion (dropped pings, defaults used) are appended to `notes`.
+Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* notes);
+
+// Prints notes as "  note: ..." lines (stdout, with the command's summary).
+void PrintNotes(const std::vector<std::string>& notes);
 
 // The trajectory of every swath the args choose ("dr", "truth" or the CSV path in `label`).
 std::vector<Trajectory> ChooseTrajectories(const Survey& survey, const SurveyInputArgs& args,

@@ -56,6 +56,25 @@ expect 0 "" -- "$bin" preview "$work/a" --out "$work/previews"
 expect 0 "" -- "$bin" preview "$data/real/opensidescan/scotsman-iver2.xtf" "$work/a" --out "$work/side.png"
 [ -s "$work/side.png" ] || fail "side-by-side preview missing"
 expect 2 "no side-scan" -- "$bin" preview "$data/real/mbes-lib/r2sonic-qinsy-bathy.xtf" --out "$work/m.png"
+# Front end: canonical images and mosaics of a survey folder and of the real XTF file.
+expect 0 "" -- "$bin" canonical "$work/a" --out "$work/canonical"
+[ -s "$work/canonical/line_01.png" ] && [ -s "$work/canonical/line_01_mask.png" ] || fail "canonical wrote no line_01 images"
+expect 0 "" -- "$bin" mosaic "$work/a" --resolution 0.5 --out "$work/mosaic/dr"
+for f in dr.png dr.tif dr_coverage.tif dr_coverage.png dr.json; do
+  [ -s "$work/mosaic/$f" ] || fail "mosaic did not write $f"
+done
+grep -q "consistency" "$work/out" || fail "mosaic did not print its consistency: $(cat "$work/out")"
+expect 0 "" -- "$bin" mosaic "$work/a" --truth --seabed bathymetry --resolution 0.5 --out "$work/mosaic/truth.png"
+[ -s "$work/mosaic/truth.tif" ] || fail "mosaic --out truth.png did not write truth.tif"
+expect 0 "" -- "$bin" mosaic "$data/real/opensidescan/scotsman-iver2.xtf" --resolution 0.1 --out "$work/real"
+[ -s "$work/real.tif" ] || fail "mosaic of the real XTF file wrote no GeoTIFF"
+expect 0 "" -- "$bin" canonical "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/real_canonical"
+expect 2 "no truth" -- "$bin" mosaic "$data/real/opensidescan/scotsman-iver2.xtf" --truth --out "$work/x"
+expect 2 "no bathymetry" -- "$bin" mosaic "$data/real/opensidescan/scotsman-iver2.xtf" --seabed bathymetry --out "$work/x"
+printf 'swath,ping,time,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0,0,0\n' > "$work/short.csv"
+expect 2 "short.csv: swath 0: expected" -- "$bin" mosaic "$work/a" --trajectory "$work/short.csv" --out "$work/x"
+expect 2 "resolution" -- "$bin" mosaic "$work/a" --resolution -1 --out "$work/x"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"

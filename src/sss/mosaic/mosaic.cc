@@ -173,6 +173,7 @@ std::string MosaicOptions::Check() const {
     return "preferred_range_fraction: expected a number in [0, 1]";
   if (columns_per_quad < 1) return "columns_per_quad: expected an integer >= 1";
   if (!(margin_m >= 0.0)) return "margin_m: expected a number >= 0";
+  if (!(max_sample_spacing_m > 0.0)) return "max_sample_spacing_m: expected a number > 0";
   if (threads < 0) return "threads: expected an integer >= 0";
   return "";
 }
@@ -184,40 +185,73 @@ std::string ConsistencyOptions::Check() const {
   return "";
 }
 
+namespace {
+
+// NaN-aware mean of k x k blocks.
+cv::Mat_<float> BlockMean(const cv::Mat_<float>& fine, int k) {
+  if (k == 1) return fine;
+  cv::Mat_<float> out(fine.rows / k, fine.cols / k, kNaN);
+  for (int r = 0; r < out.rows; ++r)
+    for (int c = 0; c < out.cols; ++c) {
+      double sum = 0.0;
+      int n = 0;
+      for (int rr = r * k; rr < (r + 1) * k; ++rr)
+        for (int cc = c * k; cc < (c + 1) * k; ++cc)
+          if (std::isfinite(fine(rr, cc))) sum += fine(rr, cc), ++n;
+      if (n > 0) out(r, c) = static_cast<float>(sum / n);
+    }
+  return out;
+}
+
+}  // namespace
+
 Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
                    const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
   if (canonical.size() != geos.size()) throw std::invalid_argument("BuildMosaic: one georeference per swath");
   Mosaic mosaic;
   if (canonical.empty()) return mosaic;
   mosaic.grid = GridAround(canonical, geos, o);
-  const GroundGrid& g = mosaic.grid;
+  // Rasterise on sub-cells of at most max_sample_spacing_m, then average them into the cells.
+  const int k = std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
+  GroundGrid fine = mosaic.grid;
+  fine.resolution_m = mosaic.grid.resolution_m / k;
+  fine.rows *= k;
+  fine.cols *= k;
   const int n = static_cast<int>(canonical.size());
-  mosaic.layers.resize(n);
-  std::vector<cv::Mat_<float>> quality(n);
+  std::vector<cv::Mat_<float>> layers(n), quality(n);
   ParallelFor(0, n, [&](int s) {
-    mosaic.layers[s] = cv::Mat_<float>(g.rows, g.cols, kNaN);
-    quality[s] = cv::Mat_<float>(g.rows, g.cols, kWorst);
-    RasteriseSwath(canonical[s], geos[s], g, o, mosaic.layers[s], quality[s]);
+    layers[s] = cv::Mat_<float>(fine.rows, fine.cols, kNaN);
+    quality[s] = cv::Mat_<float>(fine.rows, fine.cols, kWorst);
+    RasteriseSwath(canonical[s], geos[s], fine, o, layers[s], quality[s]);
   }, o.threads);
 
-  mosaic.intensity = cv::Mat_<float>(g.rows, g.cols, kNaN);
-  mosaic.coverage = cv::Mat_<uchar>(g.rows, g.cols, uchar{0});
-  ParallelFor(0, g.rows, [&](int r) {
-    for (int c = 0; c < g.cols; ++c) {
+  cv::Mat_<float> blended(fine.rows, fine.cols, kNaN);
+  ParallelFor(0, fine.rows, [&](int r) {
+    for (int c = 0; c < fine.cols; ++c) {
       float best = kWorst, chosen = kNaN;
       double sum = 0.0;
       int count = 0;
       for (int s = 0; s < n; ++s) {
-        const float v = mosaic.layers[s](r, c);
+        const float v = layers[s](r, c);
         if (!std::isfinite(v)) continue;
         ++count;
         sum += v;
         if (quality[s](r, c) < best) best = quality[s](r, c), chosen = v;
       }
-      mosaic.coverage(r, c) = static_cast<uchar>(std::min(count, 255));
-      if (count > 0) mosaic.intensity(r, c) = o.blend == Blend::kBestRange ? chosen : static_cast<float>(sum / count);
+      if (count > 0) blended(r, c) = o.blend == Blend::kBestRange ? chosen : static_cast<float>(sum / count);
     }
   }, o.threads, 16);
+  quality.clear();
+  mosaic.intensity = BlockMean(blended, k);
+  mosaic.layers.resize(n);
+  for (int s = 0; s < n; ++s) mosaic.layers[s] = BlockMean(layers[s], k);
+  mosaic.coverage = cv::Mat_<uchar>(mosaic.grid.rows, mosaic.grid.cols, uchar{0});
+  for (int r = 0; r < mosaic.grid.rows; ++r)
+    for (int c = 0; c < mosaic.grid.cols; ++c) {
+      int count = 0;
+      for (int s = 0; s < n; ++s) count += std::isfinite(mosaic.layers[s](r, c)) ? 1 : 0;
+      mosaic.coverage(r, c) = static_cast<uchar>(std::min(count, 255));
+    }
   return mosaic;
 }
 

@@ -31,6 +31,9 @@ struct MosaicOptions {
   double preferred_range_fraction = 0.35;
   TurnPings turns = TurnPings::kInclude;
   int columns_per_quad = 8;  // canonical columns per rasterised quad (quads are near-planar)
+  // Cells larger than this are the mean of sub-cells of at most this size, so a coarse mosaic
+  // averages the data in each cell instead of sampling it at one point, m.
+  double max_sample_spacing_m = 0.25;
   double margin_m = 2.0;     // grid margin around the footprints, m
   int threads = 0;           // 0 = all cores
 

@@ -1,0 +1,37 @@
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "commands.h"
+
+namespace sss::app {
+namespace {
+
+CLI::Validator NumberAtLeast(double minimum, bool inclusive, const std::string& name) {
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        double number = 0.0;
+        const char* end = value.data() + value.size();
+        const auto [ptr, ec] = std::from_chars(value.data(), end, number);
+        if (ec != std::errc() || ptr != end || !std::isfinite(number) ||
+            (inclusive ? number < minimum : number <= minimum))
+          return "expected a number " + std::string(inclusive ? ">= " : "> ") +
+                 std::to_string(static_cast<int>(minimum)) + ", got '" + value + "'";
+        return "";
+      },
+      name);
+}
+
+}  // namespace
+
+const CLI::Validator& PositiveNumber() {
+  static const CLI::Validator validator = NumberAtLeast(0.0, false, "POSITIVE");
+  return validator;
+}
+
+const CLI::Validator& NonNegativeNumber() {
+  static const CLI::Validator validator = NumberAtLeast(0.0, true, "NON-NEGATIVE");
+  return validator;
+}
+
+}  // namespace sss::app
