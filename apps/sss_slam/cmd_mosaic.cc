@@ -32,6 +32,7 @@ struct MosaicArgs {
   mosaic::MosaicOptions mosaic;
   mosaic::ConsistencyOptions consistency;
   std::string blend = "best-range";
+  image::FootprintOptions footprint;
   std::string out;
 };
 
@@ -67,7 +68,7 @@ int RunMosaic(MosaicArgs args) {
   const mosaic::Mosaic m = mosaic::BuildMosaic(canonical, geos, args.mosaic);
   progress.Update("consistency", 0.8);
   const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(m, args.consistency);
-  image::FootprintOptions footprint_options;
+  const image::FootprintOptions& footprint_options = args.footprint;
   std::vector<std::vector<Eigen::Vector2d>> footprints;
   for (const image::SwathGeoreference& geo : geos) footprints.push_back(image::SwathFootprint(geo, footprint_options));
   const image::OverlapReport overlaps = image::MeasureOverlaps(footprints, footprint_options);
@@ -137,6 +138,9 @@ CommandRunner RegisterMosaic(CLI::App& app) {
       ->check(CLI::IsMember({"best-range", "average"}));
   app.add_flag("--exclude-turns", [args](int64_t) { args->mosaic.turns = mosaic::TurnPings::kExclude; },
                "leave out pings masked as turns; default: turns are drawn");
+  app.add_option("--min-overlap", args->footprint.min_overlap_fraction,
+                 "swath pairs sharing at least this share of the smaller footprint overlap; default 0.05")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--consistency-cell", args->consistency.cell_m,
                  "cell for the consistency score, m; default 1")
       ->check(PositiveNumber());

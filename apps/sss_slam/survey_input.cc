@@ -28,7 +28,7 @@ void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
       ->check(CLI::ExistingFile);
   app.add_flag("--truth", args.truth, "use the survey's true trajectory (simulated surveys)");
   app.add_option("--bins", args.bins_per_side,
-                 "downsample raw pings to this many bins per side by averaging; default 0 = keep")
+                 "downsample raw pings with more bins per side to this many, by averaging (the paper: 1301); 0 = keep; default 1301")
       ->check(NonNegativeNumber());
 }
 

@@ -15,7 +15,7 @@ struct SurveyInputArgs {
   std::string input;       // survey folder or XTF file
   std::string trajectory;  // trajectory CSV replacing the logged navigation
   bool truth = false;      // use truth/trajectory.csv
-  int bins_per_side = 0;   // downsample raw pings to this many bins per side; 0 = keep
+  int bins_per_side = 1301;  // downsample raw pings to at most this many bins per side (the paper: 1301); 0 = keep
 };
 
 // Registers INPUT, --trajectory, --truth and --bins on `app`.
