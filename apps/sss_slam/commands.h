@@ -18,5 +18,6 @@ CommandRunner RegisterSimulate(CLI::App& app);
 CommandRunner RegisterPreview(CLI::App& app);
 CommandRunner RegisterCanonical(CLI::App& app);
 CommandRunner RegisterMosaic(CLI::App& app);
+CommandRunner RegisterMatch(CLI::App& app);
 
 }  // namespace sss::app

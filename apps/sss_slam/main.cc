@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
       {"preview", "draw waterfall previews of an XTF file or a survey folder", &sss::app::RegisterPreview},
       {"canonical", "write canonical images (ground range, corrected intensity) and masks", &sss::app::RegisterCanonical},
       {"mosaic", "render a geo-referenced mosaic (PNG + GeoTIFF) and score its consistency", &sss::app::RegisterMosaic},
+      {"match", "detect keypoints and match every overlapping swath pair", &sss::app::RegisterMatch},
   };
   std::map<CLI::App*, sss::app::CommandRunner> runners;
   for (const Entry& entry : commands) {

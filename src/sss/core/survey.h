@@ -57,6 +57,18 @@ struct Correspondence {
   Eigen::Vector3d point_world_m = Eigen::Vector3d::Zero();
 };
 
+// A detected match between two raw waterfall pixels (ping = row, bin = column, fractional), with
+// a score (the descriptor distance: lower is better).
+struct PixelMatch {
+  int swath_a = 0;
+  double ping_a = 0.0;
+  double bin_a = 0.0;
+  int swath_b = 0;
+  double ping_b = 0.0;
+  double bin_b = 0.0;
+  double score = 0.0;
+};
+
 struct GroundTruth {
   std::vector<Trajectory> trajectory;  // per swath, one entry per ping
   std::vector<Correspondence> correspondences;

@@ -32,6 +32,13 @@ Eigen::Vector3d SwathGeoreference::WorldOfGroundPixel(double ping, double column
       .point_world_m;
 }
 
+double SwathGeoreference::RawColumnOfGroundPixel(double ping, double column) const {
+  const Side side = ground_axis_.SideOfColumn(column);
+  const GroundSample g =
+      SampleAtGroundRange(FrameAt(ping, side), ground_axis_.RangeOfColumn(column), model_, bathymetry_);
+  return sonar_.ColumnOfSlantRange(g.slant_range_m, side);
+}
+
 std::optional<Eigen::Vector3d> SwathGeoreference::WorldOfRawPixel(double ping, double raw_column) const {
   const Side side = sonar_.SideOfColumn(raw_column);
   return PointAtSlantRange(FrameAt(ping, side), sonar_.SlantRangeOfColumn(raw_column), model_, bathymetry_);

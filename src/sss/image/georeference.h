@@ -41,6 +41,9 @@ class SwathGeoreference {
 
   // Canonical pixel (fractional ping, ground column) -> seabed point.
   Eigen::Vector3d WorldOfGroundPixel(double ping, double column) const;
+  // The raw (slant-range) column that canonical pixel (ping, column) was resampled from.
+  double RawColumnOfGroundPixel(double ping, double column) const;
+
   // Raw pixel (fractional ping, slant column) -> seabed point; empty in the water column.
   std::optional<Eigen::Vector3d> WorldOfRawPixel(double ping, double raw_column) const;
 

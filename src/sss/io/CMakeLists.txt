@@ -1,4 +1,5 @@
 sss_add_library(io
-  SOURCES atomic_file.cc csv.cc trajectory_csv.cc correspondences_csv.cc geotiff.cc survey_io.cc
+  SOURCES atomic_file.cc csv.cc trajectory_csv.cc correspondences_csv.cc geotiff.cc matches_csv.cc
+          survey_io.cc
   DEPS sss::core opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
        GDAL::GDAL)

@@ -1,0 +1,77 @@
+#include "sss/match/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "sss/image/georeference.h"
+
+namespace sss::match {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+
+}  // namespace
+
+std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches, const Survey& survey,
+                                          const std::vector<std::pair<int, int>>& pairs,
+                                          const EvaluationOptions& o) {
+  if (!survey.truth || !survey.bathymetry)
+    throw std::invalid_argument("EvaluateMatches needs the survey's truth and bathymetry");
+  std::vector<image::SwathGeoreference> truth;
+  const RangeAxis axis = survey.sonar.SlantAxis();
+  for (const Trajectory& t : survey.truth->trajectory)
+    truth.emplace_back(t, survey.sonar, axis, image::SeabedModel::kBathymetry, &*survey.bathymetry);
+
+  struct Accumulator {
+    int matches = 0, correct = 0;
+    std::vector<double> u, v;
+  };
+  std::map<std::pair<int, int>, Accumulator> acc;
+  for (const auto& p : pairs) acc[p];
+  for (const PixelMatch& m : matches) {
+    Accumulator& a = acc[{m.swath_a, m.swath_b}];
+    ++a.matches;
+    const std::optional<Eigen::Vector3d> pa = truth[m.swath_a].WorldOfRawPixel(m.ping_a, m.bin_a);
+    const std::optional<Eigen::Vector3d> pb = truth[m.swath_b].WorldOfRawPixel(m.ping_b, m.bin_b);
+    if (pa && pb && (*pa - *pb).norm() < o.correct_distance_m) ++a.correct;
+    if (!pa) continue;
+    // End-point error: where the first pixel's seabed point really appears in swath b.
+    const std::vector<PixelObservation> seen = truth[m.swath_b].RawPixelsOfWorld(*pa);
+    if (seen.empty()) continue;
+    const PixelObservation& nearest = *std::min_element(seen.begin(), seen.end(), [&](const auto& x, const auto& y) {
+      return std::abs(x.ping - m.ping_b) < std::abs(y.ping - m.ping_b);
+    });
+    a.u.push_back(std::abs(nearest.ping - m.ping_b));
+    a.v.push_back(std::abs(nearest.column - m.bin_b));
+  }
+  std::vector<MatchQuality> out;
+  for (const auto& [pair, a] : acc) {
+    MatchQuality q;
+    q.swath_a = pair.first;
+    q.swath_b = pair.second;
+    q.matches = a.matches;
+    q.correct = a.correct;
+    q.precision = a.matches > 0 ? static_cast<double>(a.correct) / a.matches : 0.0;
+    q.epe_u_median = Median(a.u);
+    q.epe_v_median = Median(a.v);
+    q.epe_u_mean = Mean(a.u);
+    q.epe_v_mean = Mean(a.v);
+    out.push_back(q);
+  }
+  return out;
+}
+
+}  // namespace sss::match

@@ -1,0 +1,35 @@
+#pragma once
+// Match quality against the simulator's truth (paper Fig. 11 and Table 2): per swath pair, how
+// many matches, how many correct (both pixels, cast with the true poses onto the true seabed,
+// meet within a distance), precision, and the end-point error in ping (u) and bin (v) against the
+// true correspondent of the first pixel.
+
+#include <string>
+#include <vector>
+
+#include "sss/core/survey.h"
+
+namespace sss::match {
+
+struct EvaluationOptions {
+  double correct_distance_m = 1.0;  // a match is correct when its seabed points are this close, m
+};
+
+struct MatchQuality {
+  int swath_a = 0, swath_b = 0;
+  int matches = 0;
+  int correct = 0;
+  double precision = 0.0;     // correct / matches (0 when there are none)
+  double epe_u_median = 0.0;  // |ping_b - true ping_b|, pings (median over matches)
+  double epe_v_median = 0.0;  // |bin_b - true bin_b|, bins
+  double epe_u_mean = 0.0;
+  double epe_v_mean = 0.0;
+};
+
+// Preconditions: survey.truth and survey.bathymetry are present. `pairs` lists the swath pairs to
+// report (pairs without matches get zeros), e.g. every overlapping pair.
+std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches, const Survey& survey,
+                                          const std::vector<std::pair<int, int>>& pairs,
+                                          const EvaluationOptions& options = {});
+
+}  // namespace sss::match

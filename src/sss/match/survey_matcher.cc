@@ -1,0 +1,74 @@
+#include "sss/match/survey_matcher.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "sss/core/parallel.h"
+
+namespace sss::match {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double MeanHeading(const Trajectory& nav) {
+  double s = 0.0, c = 0.0;
+  for (const PingNav& p : nav) s += std::sin(p.rpy_rad.z()), c += std::cos(p.rpy_rad.z());
+  return std::atan2(s, c);
+}
+
+}  // namespace
+
+std::string SurveyMatchOptions::Check() const {
+  if (std::string e = canonical.Check(); !e.empty()) return "canonical." + e;
+  if (std::string e = footprint.Check(); !e.empty()) return "footprint." + e;
+  if (std::string e = features.Check(); !e.empty()) return "features." + e;
+  if (std::string e = matching.Check(); !e.empty()) return "matching." + e;
+  return threads >= 0 ? "" : "threads: expected an integer >= 0";
+}
+
+SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                          const SurveyMatchOptions& o) {
+  SurveyMatches out;
+  const int n = static_cast<int>(survey.swaths.size());
+  auto t = std::chrono::steady_clock::now();
+  image::CanonicalOptions canonical_options = o.canonical;
+  canonical_options.threads = o.threads;
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  for (int s = 0; s < n; ++s) {
+    out.georeferences.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+    out.canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences.back(), canonical_options));
+  }
+  out.canonical_s = SecondsSince(t);
+
+  t = std::chrono::steady_clock::now();
+  out.features.resize(n);
+  ParallelFor(0, n, [&](int s) { out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features); }, o.threads);
+  out.features_s = SecondsSince(t);
+
+  t = std::chrono::steady_clock::now();
+  std::vector<std::vector<Eigen::Vector2d>> footprints;
+  for (const image::SwathGeoreference& g : out.georeferences) footprints.push_back(image::SwathFootprint(g, o.footprint));
+  out.overlapping_pairs = image::MeasureOverlaps(footprints, o.footprint).Overlapping(o.footprint.min_overlap_fraction);
+  const std::vector<std::vector<double>> distance = DistanceAlongSurvey(trajectories);
+  std::vector<SwathForMatching> swaths(n);
+  for (int s = 0; s < n; ++s) swaths[s] = {s, &out.features[s], &distance[s], MeanHeading(trajectories[s])};
+  out.pairs.resize(out.overlapping_pairs.size());
+  ParallelFor(0, static_cast<int>(out.overlapping_pairs.size()), [&](int k) {
+    const image::SwathOverlap& p = out.overlapping_pairs[k];
+    out.pairs[k] = MatchSwathPair(swaths[p.swath_a], swaths[p.swath_b], o.matching);
+  }, o.threads);
+  for (const PairMatches& pair : out.pairs)
+    for (const KeypointMatch& m : pair.matches) {
+      const image::SwathGeoreference& ga = out.georeferences[pair.swath_a];
+      const image::SwathGeoreference& gb = out.georeferences[pair.swath_b];
+      out.pixel_matches.push_back({pair.swath_a, m.ping_a, ga.RawColumnOfGroundPixel(m.ping_a, m.column_a),
+                                   pair.swath_b, m.ping_b, gb.RawColumnOfGroundPixel(m.ping_b, m.column_b),
+                                   m.descriptor_distance});
+    }
+  out.matching_s = SecondsSince(t);
+  return out;
+}
+
+}  // namespace sss::match

@@ -1,0 +1,40 @@
+#pragma once
+// Data association for a whole survey: canonical images and features per swath, then every
+// overlapping pair matched. The front half of the pipeline, shared by `sss-slam match` and later
+// `sss-slam run`.
+
+#include <string>
+#include <vector>
+
+#include "sss/core/survey.h"
+#include "sss/image/canonical.h"
+#include "sss/image/footprint.h"
+#include "sss/match/features.h"
+#include "sss/match/matcher.h"
+
+namespace sss::match {
+
+struct SurveyMatchOptions {
+  image::CanonicalOptions canonical;
+  image::FootprintOptions footprint;  // which pairs overlap
+  FeatureOptions features;
+  MatchOptions matching;
+  int threads = 0;  // 0 = all cores
+
+  std::string Check() const;
+};
+
+struct SurveyMatches {
+  std::vector<image::SwathGeoreference> georeferences;  // along the given trajectories
+  std::vector<image::CanonicalSwath> canonical;
+  std::vector<SwathFeatures> features;
+  std::vector<image::SwathOverlap> overlapping_pairs;
+  std::vector<PairMatches> pairs;        // one per overlapping pair
+  std::vector<PixelMatch> pixel_matches;  // all pairs, in raw waterfall coordinates
+  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // wall time per stage, s
+};
+
+SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                          const SurveyMatchOptions& options);
+
+}  // namespace sss::match
