@@ -78,57 +78,59 @@ void CarveTrawlMarks(const SeabedOptions& o, const BathymetryGrid& g, uint64_t s
   }
 }
 
+// Objects of `per_hectare` density on the grid's area.
+int ObjectCount(const BathymetryGrid& g, double per_hectare) {
+  return static_cast<int>(std::lround(per_hectare * g.Rows() * g.Cols() * g.cell_size_m * g.cell_size_m / 1e4));
+}
+
+// Calls f(row, col, d_north_m, d_east_m) for every cell within `reach_m` (square) of a point.
+template <class F>
+void ForEachCellNear(const BathymetryGrid& g, double north, double east, double reach_m, F&& f) {
+  const int window = static_cast<int>(std::ceil(reach_m / g.cell_size_m)) + 1;
+  const int r0 = static_cast<int>(std::lround((north - g.origin_north_m) / g.cell_size_m));
+  const int c0 = static_cast<int>(std::lround((east - g.origin_east_m) / g.cell_size_m));
+  for (int r = std::max(r0 - window, 0); r <= std::min(r0 + window, g.Rows() - 1); ++r)
+    for (int c = std::max(c0 - window, 0); c <= std::min(c0 + window, g.Cols() - 1); ++c)
+      f(r, c, g.origin_north_m + r * g.cell_size_m - north, g.origin_east_m + c * g.cell_size_m - east);
+}
+
 int PlaceBoulders(const SeabedOptions& o, const BathymetryGrid& g, uint64_t seed, Layers& l) {
   Rng rng(HashSeed(seed, {kBoulders}));
-  const double area_ha = g.Rows() * g.Cols() * g.cell_size_m * g.cell_size_m / 1e4;
-  const int count = static_cast<int>(std::lround(o.boulders_per_hectare * area_ha));
+  const int count = ObjectCount(g, o.boulders_per_hectare);
   for (int b = 0; b < count; ++b) {
     const double north = g.origin_north_m + rng.Uniform() * g.Rows() * g.cell_size_m;
     const double east = g.origin_east_m + rng.Uniform() * g.Cols() * g.cell_size_m;
     const double radius = rng.Uniform(o.boulder_radius_min_m, o.boulder_radius_max_m);
     const double height = radius * rng.Uniform(0.5, 0.9);
     const double elongation = rng.Uniform(0.7, 1.0), angle = rng.Uniform(0.0, std::numbers::pi);
-    const int window = static_cast<int>(std::ceil(radius / g.cell_size_m)) + 1;
-    const int r0 = static_cast<int>(std::lround((north - g.origin_north_m) / g.cell_size_m));
-    const int c0 = static_cast<int>(std::lround((east - g.origin_east_m) / g.cell_size_m));
-    for (int r = std::max(r0 - window, 0); r <= std::min(r0 + window, g.Rows() - 1); ++r)
-      for (int c = std::max(c0 - window, 0); c <= std::min(c0 + window, g.Cols() - 1); ++c) {
-        const double dn = g.origin_north_m + r * g.cell_size_m - north;
-        const double de = g.origin_east_m + c * g.cell_size_m - east;
-        const double u = (dn * std::cos(angle) + de * std::sin(angle)) / radius;
-        const double v = (-dn * std::sin(angle) + de * std::cos(angle)) / (radius * elongation);
-        const double q = 1.0 - u * u - v * v;
-        if (q <= 0.0) continue;
-        l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height * std::sqrt(q)));
-        l.brightness(r, c) = static_cast<float>(o.boulder_reflectivity);
-      }
+    ForEachCellNear(g, north, east, radius, [&](int r, int c, double dn, double de) {
+      const double u = (dn * std::cos(angle) + de * std::sin(angle)) / radius;
+      const double v = (-dn * std::sin(angle) + de * std::cos(angle)) / (radius * elongation);
+      const double q = 1.0 - u * u - v * v;
+      if (q <= 0.0) return;
+      l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height * std::sqrt(q)));
+      l.brightness(r, c) = static_cast<float>(o.boulder_reflectivity);
+    });
   }
   return count;
 }
 
 int PlaceDebris(const SeabedOptions& o, const BathymetryGrid& g, uint64_t seed, Layers& l) {
   Rng rng(HashSeed(seed, {kDebris}));
-  const double area_ha = g.Rows() * g.Cols() * g.cell_size_m * g.cell_size_m / 1e4;
-  const int count = static_cast<int>(std::lround(o.debris_per_hectare * area_ha));
+  const int count = ObjectCount(g, o.debris_per_hectare);
   for (int d = 0; d < count; ++d) {
     const double north = g.origin_north_m + rng.Uniform() * g.Rows() * g.cell_size_m;
     const double east = g.origin_east_m + rng.Uniform() * g.Cols() * g.cell_size_m;
     const double length = rng.Uniform(2.0, 8.0), width = rng.Uniform(0.8, 3.0);
     const double height = rng.Uniform(0.3, o.debris_height_max_m);
     const double angle = rng.Uniform(0.0, std::numbers::pi);
-    const int window = static_cast<int>(std::ceil(0.5 * length / g.cell_size_m)) + 1;
-    const int r0 = static_cast<int>(std::lround((north - g.origin_north_m) / g.cell_size_m));
-    const int c0 = static_cast<int>(std::lround((east - g.origin_east_m) / g.cell_size_m));
-    for (int r = std::max(r0 - window, 0); r <= std::min(r0 + window, g.Rows() - 1); ++r)
-      for (int c = std::max(c0 - window, 0); c <= std::min(c0 + window, g.Cols() - 1); ++c) {
-        const double dn = g.origin_north_m + r * g.cell_size_m - north;
-        const double de = g.origin_east_m + c * g.cell_size_m - east;
-        const double u = dn * std::cos(angle) + de * std::sin(angle);
-        const double v = -dn * std::sin(angle) + de * std::cos(angle);
-        if (std::abs(u) > 0.5 * length || std::abs(v) > 0.5 * width) continue;
-        l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height));
-        l.brightness(r, c) = 2.0f;
-      }
+    ForEachCellNear(g, north, east, 0.5 * length, [&](int r, int c, double dn, double de) {
+      const double u = dn * std::cos(angle) + de * std::sin(angle);
+      const double v = -dn * std::sin(angle) + de * std::cos(angle);
+      if (std::abs(u) > 0.5 * length || std::abs(v) > 0.5 * width) return;
+      l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height));
+      l.brightness(r, c) = 2.0f;
+    });
   }
   return count;
 }
