@@ -28,10 +28,8 @@ using testing::PingChannelSpec;
 using testing::SonarPacket;
 using testing::WriteTemp;
 
-const std::filesystem::path kScotsman =
-    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
-const std::filesystem::path kR2Sonic =
-    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
+using testing::kR2Sonic;
+using testing::kScotsman;
 
 // A file header with one port and one starboard channel of `spec`, then `packets`.
 ByteVector TwoChannelFile(const ChannelSpec& spec, const std::vector<ByteVector>& packets) {

@@ -28,8 +28,8 @@ using testing::Put;
 using testing::SonarPacket;
 using testing::WriteTemp;
 
-const fs::path kScotsman = fs::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
-const fs::path kR2Sonic = fs::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
+using testing::kR2Sonic;
+using testing::kScotsman;
 
 std::string InputErrorMessage(const std::function<void()>& action) {
   try {

@@ -13,6 +13,12 @@
 
 namespace sss::xtf::testing {
 
+// The real files in tests/data/real (see its README).
+inline const std::filesystem::path kScotsman =
+    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
+inline const std::filesystem::path kR2Sonic =
+    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
+
 using ByteVector = std::vector<std::uint8_t>;
 
 template <typename T>

@@ -19,10 +19,8 @@ using testing::FileHeader;
 using testing::SonarPacket;
 using testing::WriteTemp;
 
-const std::filesystem::path kScotsman =
-    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/opensidescan/scotsman-iver2.xtf";
-const std::filesystem::path kR2Sonic =
-    std::filesystem::path(SSS_TEST_DATA_DIR) / "real/mbes-lib/r2sonic-qinsy-bathy.xtf";
+using testing::kR2Sonic;
+using testing::kScotsman;
 
 ChannelSpec Channel(std::uint8_t type_of_channel, float frequency_khz = 400.0f) {
   ChannelSpec spec;
