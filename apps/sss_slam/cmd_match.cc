@@ -35,8 +35,7 @@ struct MatchArgs {
   std::string out;
 };
 
-// The two canonical images side by side (b rotated 180 degrees when flown the other way is not
-// needed: lines are drawn between the matched pixels).
+// The two canonical images side by side, a line between the pixels of every match.
 cv::Mat MatchPicture(const image::CanonicalSwath& a, const image::CanonicalSwath& b, const match::PairMatches& pair) {
   cv::Mat left, right, canvas;
   cv::cvtColor(a.image8, left, cv::COLOR_GRAY2BGR);
