@@ -180,16 +180,6 @@ void ExpectSurveysEqual(const Survey& expected, const Survey& actual) {
   }
 }
 
-std::string InputErrorMessage(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an sss::InputError";
-  return "";
-}
-
 ::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
   if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";

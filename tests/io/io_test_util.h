@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "common/input_error.h"
 #include "sss/core/error.h"
 #include "sss/core/survey.h"
 
@@ -38,8 +39,7 @@ Survey MakeSyntheticSurvey(const SyntheticSurveyOptions& options = {});
 // Every double and float sample equal (==), waterfalls bit-identical, optional parts alike.
 void ExpectSurveysEqual(const Survey& expected, const Survey& actual);
 
-// The message of the sss::InputError that `action` throws; a test failure if it throws none.
-std::string InputErrorMessage(const std::function<void()>& action);
+using sss::test::InputErrorMessage;
 
 // Succeeds when `text` contains `part`.
 ::testing::AssertionResult Contains(const std::string& text, const std::string& part);

@@ -13,6 +13,7 @@
 
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
+#include "common/input_error.h"
 #include "xtf_test_util.h"
 
 namespace sss::xtf {
@@ -31,15 +32,7 @@ using testing::WriteTemp;
 using testing::kR2Sonic;
 using testing::kScotsman;
 
-std::string InputErrorMessage(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an sss::InputError";
-  return "";
-}
+using sss::test::InputErrorMessage;
 
 class ScotsmanTest : public ::testing::Test {
  protected:
