@@ -8,25 +8,12 @@
 #include <Eigen/Dense>
 
 #include "sss/core/parallel.h"
+#include "sss/core/statistics.h"
 
 namespace sss::image {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-double Median(std::vector<float>& values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const size_t k = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
-}
-
-double Percentile(std::vector<float> values, double p) {
-  if (values.empty()) return 0.0;
-  const size_t k = std::min(values.size() - 1, static_cast<size_t>(p / 100.0 * (values.size() - 1)));
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
-}
 
 // Linear interpolation of one raw ping at a fractional column; NaN outside the row.
 float SampleRow(const float* row, int columns, double column) {
@@ -169,9 +156,8 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   for (int p = 0; p < rows; p += 2)
     for (int c = 0; c < cols; ++c)
       if (out.mask(p, c) && out.intensity(p, c) > 0.0f) logs.push_back(std::log(out.intensity(p, c)));
-  const double median = Percentile(logs, 50.0);
-  const double spread = std::max((Percentile(logs, 75.0) - Percentile(logs, 25.0)) / 1.349, 1e-6);
-  const double lo = median - o.black_spreads * spread, hi = median + o.white_spreads * spread;
+  const RobustLevels levels = RobustLevelsOf(logs);
+  const double lo = levels.median - o.black_spreads * levels.spread, hi = levels.median + o.white_spreads * levels.spread;
   out.image8.create(rows, cols);
   for (int p = 0; p < rows; ++p)
     for (int c = 0; c < cols; ++c) {

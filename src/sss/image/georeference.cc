@@ -51,8 +51,11 @@ std::vector<PixelObservation> SwathGeoreference::RawPixelsOfWorld(const Eigen::V
 std::vector<PixelObservation> SwathGeoreference::GroundPixelsOfWorld(const Eigen::Vector3d& point) const {
   std::vector<PixelObservation> out = RawPixelsOfWorld(point);
   for (PixelObservation& o : out) {
+    // The canonical image shows this return where its slant range meets the seabed model, which
+    // differs from the point's own across distance when the model's seabed is not the true one.
     const PingFrame frame = FrameAt(o.ping, o.side);
-    const double ground = (point - frame.sensor_world_m).dot(frame.across);
+    const std::optional<Eigen::Vector3d> seen = PointAtSlantRange(frame, o.slant_range_m, model_, bathymetry_);
+    const double ground = ((seen ? *seen : point) - frame.sensor_world_m).dot(frame.across);
     o.column = ground_axis_.ColumnOfRange(ground, o.side);
   }
   return out;

@@ -6,25 +6,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "sss/core/statistics.h"
 #include "sss/image/georeference.h"
 
 namespace sss::match {
-namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-double Mean(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
-
-}  // namespace
-
 std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches, const Survey& survey,
                                           const std::vector<std::pair<int, int>>& pairs,
                                           const EvaluationOptions& o) {

@@ -1,14 +1,60 @@
 #include "sss/match/features.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sss/core/statistics.h"
+
 namespace sss::match {
+namespace {
+
+// Median distance between consecutive pings, m.
+double MedianPingSpacing(const Trajectory& trajectory) {
+  std::vector<double> steps;
+  for (size_t i = 1; i < trajectory.size(); ++i)
+    steps.push_back((trajectory[i].position_m - trajectory[i - 1].position_m).head<2>().norm());
+  return Median(steps);
+}
+
+std::vector<cv::KeyPoint> GridFast(const cv::Mat& image, const cv::Mat& mask, const FeatureOptions& o) {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Ptr<cv::FastFeatureDetector> fast = cv::FastFeatureDetector::create(o.fast_threshold, true);
+  for (int y = 0; y < image.rows; y += o.grid_cell_px)
+    for (int x = 0; x < image.cols; x += o.grid_cell_px) {
+      const cv::Rect cell(x, y, std::min(o.grid_cell_px, image.cols - x), std::min(o.grid_cell_px, image.rows - y));
+      if (cv::countNonZero(mask(cell)) == 0) continue;
+      // Detect on the cell with a border so corners at its edge are found too.
+      const int pad = 4;
+      const cv::Rect padded =
+          (cell + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, image.cols, image.rows);
+      std::vector<cv::KeyPoint> found;
+      fast->detect(image(padded), found, mask(padded));
+      std::vector<cv::KeyPoint> inside;
+      for (cv::KeyPoint kp : found) {
+        kp.pt += cv::Point2f(static_cast<float>(padded.x), static_cast<float>(padded.y));
+        if (cell.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y)))) inside.push_back(kp);
+      }
+      // Strongest first; ties by position, so the order never depends on the sort's internals.
+      std::sort(inside.begin(), inside.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+        if (a.response != b.response) return a.response > b.response;
+        return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
+      });
+      for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) keypoints.push_back(inside[i]);
+    }
+  for (cv::KeyPoint& kp : keypoints) kp.size = static_cast<float>(o.keypoint_size_px);
+  return keypoints;
+}
+
+}  // namespace
 
 std::string FeatureOptions::Check() const {
+  if (across_factor < 0) return "across_factor: expected an integer >= 0";
   if (!(smoothing_sigma_px >= 0.0)) return "smoothing_sigma_px: expected a number >= 0";
+  if (!(black_spreads > 0.0) || !(white_spreads > 0.0)) return "black_spreads, white_spreads: expected numbers > 0";
   if (grid_cell_px < 4) return "grid_cell_px: expected an integer >= 4";
   if (per_cell < 1) return "per_cell: expected an integer >= 1";
   if (fast_threshold < 1) return "fast_threshold: expected an integer >= 1";
@@ -17,55 +63,95 @@ std::string FeatureOptions::Check() const {
   return "";
 }
 
-SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical,
-                             const image::SwathGeoreference& geo, const FeatureOptions& o) {
-  SwathFeatures out;
-  cv::Mat image = canonical.image8;
-  if (o.smoothing_sigma_px > 0.0) cv::GaussianBlur(image, image, cv::Size(), o.smoothing_sigma_px);
-  // Usable with a margin: descriptors must not see the mask edges.
-  cv::Mat mask;
-  const int k = 2 * o.mask_margin_px + 1;
-  cv::erode(canonical.mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+MatchingImage MakeMatchingImage(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
+                                const FeatureOptions& o) {
+  MatchingImage out;
+  const int bins = canonical.ground_axis.bins_per_side;
+  int factor = o.across_factor;
+  if (factor == 0) {
+    const double spacing = MedianPingSpacing(geo.trajectory());
+    factor = std::isfinite(spacing) && spacing > 0.0
+                 ? std::max(1, static_cast<int>(std::lround(spacing / canonical.ground_axis.bin_size_m)))
+                 : 1;
+  }
+  out.across_factor = factor;
+  out.bins_per_side = bins;
+  out.columns_per_side = (bins + factor - 1) / factor;
+  const int rows = canonical.intensity.rows, cols = 2 * out.columns_per_side;
+  const int pad = out.columns_per_side * factor - bins;  // canonical columns missing at each far end
 
+  // Area average of the usable canonical pixels; a matching pixel needs half of them usable.
+  cv::Mat_<float> logs(rows, cols, 0.0f);
+  cv::Mat_<uchar> usable(rows, cols, uchar{0});
+  std::vector<float> sample;
+  for (int r = 0; r < rows; ++r)
+    for (int x = 0; x < cols; ++x) {
+      double sum = 0.0;
+      int n = 0;
+      for (int k = 0; k < factor; ++k) {
+        const int c = x * factor + k - pad;
+        if (c < 0 || c >= 2 * bins || !canonical.mask(r, c)) continue;
+        const float v = canonical.intensity(r, c);
+        if (!(std::isfinite(v) && v > 0.0f)) continue;
+        sum += v;
+        ++n;
+      }
+      if (2 * n < factor || n == 0) continue;
+      logs(r, x) = static_cast<float>(std::log(sum / n));
+      usable(r, x) = 255;
+      if (r % 2 == 0) sample.push_back(logs(r, x));
+    }
+  // Unusable pixels take the median level, so smoothing does not pull their neighbours to black.
+  const RobustLevels levels = RobustLevelsOf(sample);
+  logs.setTo(static_cast<float>(levels.median), usable == 0);
+  if (o.smoothing_sigma_px > 0.0) cv::GaussianBlur(logs, logs, cv::Size(), o.smoothing_sigma_px);
+  const double lo = levels.median - o.black_spreads * levels.spread;
+  const double hi = levels.median + o.white_spreads * levels.spread;
+  logs.convertTo(out.image, CV_8U, 255.0 / (hi - lo), -lo * 255.0 / (hi - lo));
+  const int k = 2 * o.mask_margin_px + 1;
+  cv::erode(usable, out.mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  return out;
+}
+
+SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
+                             const FeatureOptions& o) {
+  SwathFeatures out;
+  const MatchingImage m = MakeMatchingImage(canonical, geo, o);
   std::vector<cv::KeyPoint> keypoints;
   if (o.detector == Detector::kGridFast) {
-    cv::Ptr<cv::FastFeatureDetector> fast = cv::FastFeatureDetector::create(o.fast_threshold, true);
-    for (int y = 0; y < image.rows; y += o.grid_cell_px)
-      for (int x = 0; x < image.cols; x += o.grid_cell_px) {
-        const cv::Rect cell(x, y, std::min(o.grid_cell_px, image.cols - x), std::min(o.grid_cell_px, image.rows - y));
-        if (cv::countNonZero(mask(cell)) == 0) continue;
-        // Detect on the cell with a border so corners at its edge are found too.
-        const int pad = 4;
-        const cv::Rect padded = (cell + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, image.cols, image.rows);
-        std::vector<cv::KeyPoint> found;
-        fast->detect(image(padded), found, mask(padded));
-        std::vector<cv::KeyPoint> inside;
-        for (cv::KeyPoint kp : found) {
-          kp.pt += cv::Point2f(static_cast<float>(padded.x), static_cast<float>(padded.y));
-          if (cell.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y)))) inside.push_back(kp);
-        }
-        std::sort(inside.begin(), inside.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-          return a.response > b.response;
-        });
-        for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) keypoints.push_back(inside[i]);
-      }
-    for (cv::KeyPoint& kp : keypoints) kp.size = static_cast<float>(o.keypoint_size_px);
+    keypoints = GridFast(m.image, m.mask, o);
   } else if (o.detector == Detector::kSift) {
-    cv::SIFT::create()->detect(image, keypoints, mask);
+    cv::SIFT::create()->detect(m.image, keypoints, m.mask);
   } else {
-    cv::ORB::create(20000)->detect(image, keypoints, mask);
+    cv::ORB::create(20000)->detect(m.image, keypoints, m.mask);
   }
-
+  if (o.orient_by_heading) {
+    // The matching image is the seabed seen in the vehicle frame (rows forward, columns to
+    // starboard): turning each keypoint by the heading makes the descriptors north-up.
+    const Trajectory& nav = geo.trajectory();
+    for (cv::KeyPoint& kp : keypoints) {
+      const int ping = std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, static_cast<int>(nav.size()) - 1);
+      double degrees = nav[ping].rpy_rad.z() * 180.0 / std::numbers::pi;
+      degrees = std::fmod(degrees + 360.0, 360.0);
+      kp.angle = static_cast<float>(degrees);
+    }
+  }
   if (o.descriptor == Descriptor::kSift) {
-    cv::SIFT::create()->compute(image, keypoints, out.descriptors);
+    // Octave 0 for our own keypoints: describe at the matching image's resolution.
+    if (o.detector == Detector::kGridFast)
+      for (cv::KeyPoint& kp : keypoints) kp.octave = 0;
+    cv::SIFT::create()->compute(m.image, keypoints, out.descriptors);
   } else {
-    cv::ORB::create()->compute(image, keypoints, out.descriptors);
+    cv::ORB::create()->compute(m.image, keypoints, out.descriptors);
     out.binary = true;
   }
-  out.keypoints = keypoints;
+  out.keypoints.reserve(keypoints.size());
   out.position_m.reserve(keypoints.size());
-  for (const cv::KeyPoint& kp : keypoints)
+  for (cv::KeyPoint kp : keypoints) {
+    kp.pt.x = static_cast<float>(m.CanonicalColumn(kp.pt.x));
     out.position_m.push_back(geo.WorldOfGroundPixel(kp.pt.y, kp.pt.x).head<2>());
+    out.keypoints.push_back(kp);
+  }
   return out;
 }
 

@@ -2,6 +2,14 @@
 // Keypoints on canonical swath images (paper Sec. 3.2): FAST corners detected per grid cell so
 // that they spread over the whole image, described by SIFT, each with its geo-referenced position
 // along the swath's (DR) trajectory.
+//
+// Detection and description run on a *matching image* made from the canonical intensity: ground
+// bins are averaged across track until pixels are about square (the along-track ping spacing),
+// which also averages speckle (a 0.12 m x 0.5 m canonical pixel of the paper's sonar becomes
+// 0.5 m x 0.5 m), then log, smoothed and stretched to 8 bits. SIFT's support is square in pixels,
+// so on the raw canonical image it would span four times more metres along track than across.
+// Keypoints are oriented by the vehicle heading, so the descriptors of lines flown in opposite
+// (or any other) directions compare in a common, north-up frame.
 
 #include <string>
 #include <vector>
@@ -28,17 +36,38 @@ enum class Descriptor {
 struct FeatureOptions {
   Detector detector = Detector::kGridFast;
   Descriptor descriptor = Descriptor::kSift;
-  // Gaussian smoothing of the 8-bit canonical image before detection, px (sigma). Speckle is
-  // independent from ping to ping; without smoothing most corners are speckle.
-  double smoothing_sigma_px = 2.0;
-  int grid_cell_px = 32;         // FAST grid cell (square), px
-  int per_cell = 6;              // strongest corners kept per cell
-  int fast_threshold = 8;        // FAST intensity threshold, grey levels
-  double keypoint_size_px = 24.0;  // SIFT descriptor support (keypoint diameter), px
-  int mask_margin_px = 12;       // keypoints need this much usable image around them, px
+  // Canonical ground bins averaged into one matching-image column; 0 = automatic: the median
+  // ping spacing over the ground bin, rounded, so pixels are about square.
+  int across_factor = 0;
+  double smoothing_sigma_px = 1.0;  // Gaussian sigma on the log matching image, px
+  double black_spreads = 3.0;       // log intensity median - this x robust spread -> 0
+  double white_spreads = 3.0;       // ... median + this x robust spread -> 255
+  int grid_cell_px = 16;            // FAST grid cell (square), matching-image px
+  int per_cell = 4;                 // strongest corners kept per cell
+  int fast_threshold = 6;           // FAST intensity threshold, grey levels
+  double keypoint_size_px = 4.0;    // SIFT keypoint size; the descriptor spans ~6x this, px
+  int mask_margin_px = 8;           // keypoints need this much usable image around them, px
+  bool orient_by_heading = true;    // keypoint angle = heading (else SIFT/ORB's own or none)
 
   std::string Check() const;
 };
+
+// The image keypoints are detected on, and how its columns map to canonical columns:
+//   canonical column = bins_per_side + (x - columns_per_side + 0.5) * across_factor - 0.5
+struct MatchingImage {
+  cv::Mat_<uchar> image;
+  cv::Mat_<uchar> mask;  // 255 = usable (canonical mask, eroded by the margin)
+  int across_factor = 1;
+  int columns_per_side = 0;
+  int bins_per_side = 0;  // of the canonical image
+
+  double CanonicalColumn(double x) const {
+    return bins_per_side + (x - columns_per_side + 0.5) * across_factor - 0.5;
+  }
+};
+
+MatchingImage MakeMatchingImage(const image::CanonicalSwath& canonical, const image::SwathGeoreference& georeference,
+                                const FeatureOptions& options);
 
 struct SwathFeatures {
   std::vector<cv::KeyPoint> keypoints;  // pt = (column, ping) in the canonical image

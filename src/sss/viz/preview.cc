@@ -6,17 +6,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sss/core/statistics.h"
+
 namespace sss::viz {
 namespace {
-
-// Value at percentile p (0..100) of the finite entries of `values` (copied, partially sorted).
-double Percentile(std::vector<float> values, double p) {
-  if (values.empty()) return 0.0;
-  const size_t k = std::min(values.size() - 1,
-                            static_cast<size_t>(p / 100.0 * static_cast<double>(values.size() - 1)));
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
-}
 
 cv::Mat ToGrey(const cv::Mat_<float>& image, double lo, double hi) {
   cv::Mat grey;
@@ -42,10 +35,9 @@ cv::Mat RenderWaterfallPreview(const cv::Mat_<float>& waterfall,
       if (valid) values.push_back(logged(r, c));
     }
   if (values.empty()) return cv::Mat(waterfall.size(), CV_8U, cv::Scalar(0));
-  const double median = Percentile(values, 50.0);
-  const double spread = std::max((Percentile(values, 75.0) - Percentile(values, 25.0)) / 1.349, 1e-6);
-  const double lo = median - options.black_spreads * spread;
-  const double hi = median + options.white_spreads * spread;
+  const RobustLevels levels = RobustLevelsOf(values);
+  const double lo = levels.median - options.black_spreads * levels.spread;
+  const double hi = levels.median + options.white_spreads * levels.spread;
   // Samples without data (zero, NaN) are drawn black.
   for (float& v : logged)
     if (!std::isfinite(v)) v = static_cast<float>(lo);
