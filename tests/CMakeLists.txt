@@ -51,3 +51,7 @@ sss_add_test(mosaic_test
 sss_add_test(mosaic_presets_test
   SOURCES mosaic/mosaic_presets_test.cc
   DEPS sss::mosaic sss::sim)
+
+sss_add_test(match_test
+  SOURCES match/match_test.cc
+  DEPS sss::match sss::sim)

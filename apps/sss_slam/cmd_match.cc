@@ -102,8 +102,9 @@ int RunMatch(MatchArgs args) {
   std::printf("  wrote %s/matches.csv%s%s\n", args.out.c_str(), args.pictures ? ", pairs/matches_A_B.jpg" : "",
               quality.empty() ? "" : ", match_quality.csv");
   for (const match::PairMatches& p : result.pairs)
-    spdlog::debug("match {}-{}: tentative {} / {}, inliers {} / {}, merged {}", p.swath_a, p.swath_b,
-                  p.tentative_ab, p.tentative_ba, p.inliers_ab, p.inliers_ba, p.matches.size());
+    spdlog::debug("match {}-{}: coarse tentative {} / {}, coarse inliers {} / {}, guided inliers {} / {}, merged {}",
+                  p.swath_a, p.swath_b, p.tentative_ab, p.tentative_ba, p.inliers_ab, p.inliers_ba, p.guided_ab,
+                  p.guided_ba, p.matches.size());
   if (!quality.empty()) {
     std::printf("  %-6s %8s %8s %10s %12s %12s\n", "pair", "matches", "correct", "precision", "EPE u [ping]", "EPE v [bin]");
     int total = 0, correct = 0;
@@ -133,24 +134,43 @@ CommandRunner RegisterMatch(CLI::App& app) {
   AddFrontEndOptions(app, args->front_end);
   match::FeatureOptions& f = args->options.features;
   match::MatchOptions& m = args->options.matching;
-  app.add_option("--smoothing", f.smoothing_sigma_px, "Gaussian sigma before detection, px; default 2")
+  app.add_option("--across", f.across_factor,
+                 "canonical ground bins averaged into one matching-image column; default 0 = automatic (square pixels)")
       ->check(NonNegativeNumber());
-  app.add_option("--cell", f.grid_cell_px, "FAST grid cell, px; default 32")->check(PositiveNumber());
-  app.add_option("--per-cell", f.per_cell, "corners kept per cell; default 6")->check(PositiveNumber());
+  app.add_option("--smoothing", f.smoothing_sigma_px, "Gaussian sigma on the matching image, px; default 1")
+      ->check(NonNegativeNumber());
+  app.add_option("--cell", f.grid_cell_px, "FAST grid cell, matching-image px; default 16")->check(CLI::Range(4, 4096));
+  app.add_option("--per-cell", f.per_cell, "corners kept per cell; default 4")->check(PositiveNumber());
+  app.add_option("--fast-threshold", f.fast_threshold, "FAST threshold, grey levels; default 6")->check(CLI::Range(1, 255));
+  app.add_option("--size", f.keypoint_size_px, "SIFT keypoint size (the descriptor spans ~6x), px; default 4")
+      ->check(PositiveNumber());
   app.add_option("--radius", m.radius_m, "geo search radius (floor of the DR-uncertainty radius), m; default 8")
       ->check(PositiveNumber());
   app.add_option("--drift", m.drift_fraction,
-                 "DR error bound per metre travelled between the two pings (radius growth); default 0.012")
+                 "DR error bound per metre travelled between the two pings (radius growth), 1; default 0.01")
       ->check(NonNegativeNumber());
   app.add_flag("--fixed-radius", args->fixed_radius, "use --radius alone (the paper's reference)");
-  app.add_option("--ratio", m.ratio, "best/second-best descriptor distance; default 0.8 (reference 0.35)")
+  app.add_option("--ratio", m.ratio, "coarse stage best/second-best descriptor distance; default 0.8 (reference 0.35)")
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--max-distance", m.max_descriptor_distance, "absolute descriptor distance bound; default 350")
       ->check(PositiveNumber());
+  app.add_option("--coarse-rank", m.coarse_max_rank,
+                 "coarse stage uses keypoints of this rank in their cell or better (0 = strongest), -1 = all; default 1")
+      ->check(CLI::Range(-1, 1000));
   app.add_option("--sliding", args->sliding, "sliding check model: geo (offset in metres, linear along the survey) or row (the reference: one ping offset); default geo")
       ->check(CLI::IsMember({"geo", "row"}));
+  app.add_option("--threshold", m.geo_threshold_m, "geo sliding check inlier threshold, m; default 0.7")->check(PositiveNumber());
+  app.add_option("--row-threshold", m.row_threshold, "row sliding check inlier threshold, pings; default 2.5")
+      ->check(PositiveNumber());
+  app.add_option("--min-inliers", m.min_inliers, "fewer coarse inliers: the pair yields no matches; default 8")
+      ->check(CLI::Range(2, 1000000));
+  app.add_flag("!--no-guided", m.guided, "skip the guided stage (coarse matches only)");
+  app.add_option("--guided-radius", m.guided_radius_m, "guided stage search radius around the prediction, m; default 2")
+      ->check(PositiveNumber());
+  app.add_option("--guided-ratio", m.guided_ratio, "guided stage best/second-best descriptor distance; default 0.9")
+      ->check(CLI::Range(0.01, 1.0));
   app.add_option("--min-overlap", args->options.footprint.min_overlap_fraction,
-                 "pairs sharing at least this share of the smaller footprint are matched; default 0.05")
+                 "pairs sharing at least this share of the smaller usable footprint (out to the outer mask) are matched; default 0.05")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
   app.add_flag("!--no-pictures", args->pictures, "do not write pairs/*.jpg");

@@ -90,8 +90,7 @@ int RunSimulate(const SimulateArgs& args) {
     for (const Swath& swath : result.survey.swaths)
       write.extra_text_files["previews/" + swath.name + ".png"] =
           EncodePng(viz::RenderWaterfallPreview(swath.waterfall), swath.name);
-    std::vector<Trajectory> dead_reckoning;
-    for (const Swath& swath : result.survey.swaths) dead_reckoning.push_back(swath.nav);
+    const std::vector<Trajectory> dead_reckoning = LoggedNavigation(result.survey);
     viz::SeabedMapOptions map_options;
     map_options.max_size_px = args.map_size_px;
     const cv::Mat map = viz::RenderSeabedMap(

@@ -75,7 +75,7 @@ std::vector<Trajectory> ChooseTrajectories(const Survey& survey, const SurveyInp
     *label = args.trajectory;
     return out;
   }
-  for (const Swath& swath : survey.swaths) out.push_back(swath.nav);
+  out = LoggedNavigation(survey);
   *label = "dead reckoning";
   return out;
 }

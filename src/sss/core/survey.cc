@@ -20,6 +20,13 @@ int Survey::NumPings() const {
   return total;
 }
 
+std::vector<Trajectory> LoggedNavigation(const Survey& survey) {
+  std::vector<Trajectory> out;
+  out.reserve(survey.swaths.size());
+  for (const Swath& swath : survey.swaths) out.push_back(swath.nav);
+  return out;
+}
+
 Eigen::Isometry3d WorldFromBodyAtPing(const Trajectory& nav, double ping) {
   if (nav.empty()) return Eigen::Isometry3d::Identity();
   const double clamped = std::clamp(ping, 0.0, static_cast<double>(nav.size() - 1));

@@ -85,6 +85,9 @@ struct Survey {
   int NumPings() const;
 };
 
+// The logged (dead-reckoning) navigation of every swath.
+std::vector<Trajectory> LoggedNavigation(const Survey& survey);
+
 // The body pose at a fractional ping index (linear/slerp between neighbouring pings; clamped to
 // the first and last ping).
 Eigen::Isometry3d WorldFromBodyAtPing(const Trajectory& nav, double ping);

@@ -43,7 +43,11 @@ std::vector<cv::KeyPoint> GridFast(const cv::Mat& image, const cv::Mat& mask, co
         if (a.response != b.response) return a.response > b.response;
         return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
       });
-      for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) keypoints.push_back(inside[i]);
+      // class_id = rank in the cell (0 = strongest), for the matcher's coarse stage.
+      for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) {
+        inside[i].class_id = i;
+        keypoints.push_back(inside[i]);
+      }
     }
   for (cv::KeyPoint& kp : keypoints) kp.size = static_cast<float>(o.keypoint_size_px);
   return keypoints;
@@ -125,6 +129,8 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
   } else {
     cv::ORB::create(20000)->detect(m.image, keypoints, m.mask);
   }
+  if (o.detector != Detector::kGridFast)
+    for (cv::KeyPoint& kp : keypoints) kp.class_id = 0;  // no cell ranks: all take part in the coarse stage
   if (o.orient_by_heading) {
     // The matching image is the seabed seen in the vehicle frame (rows forward, columns to
     // starboard): turning each keypoint by the heading makes the descriptors north-up.

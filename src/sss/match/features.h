@@ -70,7 +70,8 @@ MatchingImage MakeMatchingImage(const image::CanonicalSwath& canonical, const im
                                 const FeatureOptions& options);
 
 struct SwathFeatures {
-  std::vector<cv::KeyPoint> keypoints;  // pt = (column, ping) in the canonical image
+  // pt = (column, ping) in the canonical image; class_id = rank in its detection cell (0 = strongest)
+  std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;                  // one row per keypoint
   std::vector<Eigen::Vector2d> position_m;  // geo-referenced (north, east) along the trajectory
   bool binary = false;                  // descriptors compare by Hamming distance

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <unordered_map>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/hal.hpp>
 
 #include "sss/core/pose.h"
 
@@ -46,72 +49,157 @@ class GeoIndex {
   std::unordered_map<int64_t, std::vector<int>> buckets_;
 };
 
-double DescriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j, bool binary) {
-  return cv::norm(a.row(i), b.row(j), binary ? cv::NORM_HAMMING : cv::NORM_L2);
+double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d, int j) {
+  if (s.binary)
+    return cv::hal::normHamming(s.descriptors.ptr<uchar>(i), d.descriptors.ptr<uchar>(j), s.descriptors.cols);
+  const int n = s.descriptors.cols;
+  const Eigen::Map<const Eigen::VectorXf> a(s.descriptors.ptr<float>(i), n), b(d.descriptors.ptr<float>(j), n);
+  return std::sqrt(static_cast<double>((a - b).squaredNorm()));
 }
 
-struct Tentative {
-  int from, to;  // keypoint indices in the source and target swath
-  double distance;
+int PingOf(const cv::KeyPoint& kp, const std::vector<double>& distance_m) {
+  return std::clamp(static_cast<int>(std::lround(kp.pt.y)), 0, static_cast<int>(distance_m.size()) - 1);
+}
+
+// The nearest descriptor among the candidates, and the second nearest for the ratio test.
+struct Choice {
+  int best_index = -1, candidates = 0;
+  double best = std::numeric_limits<double>::infinity(), second = best;
+
+  void Offer(int j, double distance) {
+    ++candidates;
+    if (distance < best) {
+      second = best;
+      best = distance;
+      best_index = j;
+    } else if (distance < second) {
+      second = distance;
+    }
+  }
+  // The absolute bound, and the ratio test when there is more than one candidate (a single
+  // candidate is accepted on the bound alone, as in the paper).
+  bool Accept(double ratio, double max_distance) const {
+    return best_index >= 0 && best <= max_distance && (candidates == 1 || best <= ratio * second);
+  }
 };
 
-// Near-neighbour search with the descriptor tests, source -> target.
-std::vector<Tentative> NearNeighbourMatches(const SwathForMatching& src, const SwathForMatching& dst,
-                                            const MatchOptions& o) {
+// Near-neighbour search with the descriptor tests, source -> target, among the keypoints of the
+// coarse rank, within the DR-uncertainty (or fixed) radius.
+std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o) {
   const SwathFeatures& s = *src.features;
   const SwathFeatures& d = *dst.features;
-  std::vector<Tentative> out;
+  std::vector<TentativeMatch> out;
   if (s.keypoints.empty() || d.keypoints.empty()) return out;
-  // Largest radius any pair of pings can need, for the index cell.
+  auto coarse = [&](const cv::KeyPoint& kp) { return o.coarse_max_rank < 0 || kp.class_id <= o.coarse_max_rank; };
+  std::vector<Eigen::Vector2d> positions;
+  std::vector<int> targets;
+  for (size_t j = 0; j < d.keypoints.size(); ++j)
+    if (coarse(d.keypoints[j])) positions.push_back(d.position_m[j]), targets.push_back(static_cast<int>(j));
   const double dst_lo = dst.distance_m->front(), dst_hi = dst.distance_m->back();
   auto radius_for = [&](double travelled) {
     return o.search == SearchRadius::kFixed ? o.radius_m : o.radius_m + o.drift_fraction * travelled;
   };
-  const GeoIndex index(d.position_m, std::max(o.radius_m, 4.0));
+  const GeoIndex index(positions, std::max(o.radius_m, 4.0));
   for (size_t i = 0; i < s.keypoints.size(); ++i) {
-    const int ping = std::clamp(static_cast<int>(std::lround(s.keypoints[i].pt.y)), 0,
-                                static_cast<int>(src.distance_m->size()) - 1);
-    const double at = (*src.distance_m)[ping];
+    if (!coarse(s.keypoints[i])) continue;
+    const double at = (*src.distance_m)[PingOf(s.keypoints[i], *src.distance_m)];
     // The farthest target ping of the pair bounds the travelled distance from above.
     const double travelled = std::max(std::abs(at - dst_lo), std::abs(at - dst_hi));
-    double best = std::numeric_limits<double>::infinity(), second = best;
-    int best_index = -1, candidates = 0;
-    index.ForEachWithin(s.position_m[i], radius_for(travelled), [&](int j) {
+    Choice choice;
+    index.ForEachWithin(s.position_m[i], radius_for(travelled), [&](int k) {
+      const int j = targets[k];
       // The exact travelled distance between these two pings.
       if (o.search == SearchRadius::kDeadReckoningUncertainty) {
-        const int pj = std::clamp(static_cast<int>(std::lround(d.keypoints[j].pt.y)), 0,
-                                  static_cast<int>(dst.distance_m->size()) - 1);
-        const double r = radius_for(std::abs(at - (*dst.distance_m)[pj]));
+        const double r = radius_for(std::abs(at - (*dst.distance_m)[PingOf(d.keypoints[j], *dst.distance_m)]));
         if ((d.position_m[j] - s.position_m[i]).squaredNorm() > r * r) return;
       }
-      ++candidates;
-      const double dist = DescriptorDistance(s.descriptors, static_cast<int>(i), d.descriptors, j, s.binary);
-      if (dist < best) {
-        second = best;
-        best = dist;
-        best_index = j;
-      } else if (dist < second) {
-        second = dist;
-      }
+      choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j));
     });
-    if (best_index < 0 || best > o.max_descriptor_distance) continue;
-    if (candidates > 1 && best > o.ratio * second) continue;
-    out.push_back({static_cast<int>(i), best_index, best});
+    if (choice.Accept(o.ratio, o.max_descriptor_distance)) out.push_back({static_cast<int>(i), choice.best_index, choice.best});
   }
   return out;
 }
 
-struct SlidingResult {
-  std::vector<int> inliers;  // indices into the tentative list
-  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  // kGeoOffset: model at the mean source distance
-  Eigen::Vector2d slope = Eigen::Vector2d::Zero();     // kGeoOffset: d offset / d distance
-  double row_offset = 0.0;                             // kRowOffset
+// Every source keypoint searched among all target keypoints within guided_radius_m of where the
+// model predicts it.
+std::vector<TentativeMatch> GuidedMatches(const SwathForMatching& src, const SwathForMatching& dst, const GeoModel& model,
+                                     const MatchOptions& o) {
+  const SwathFeatures& s = *src.features;
+  const SwathFeatures& d = *dst.features;
+  std::vector<TentativeMatch> out;
+  if (s.keypoints.empty() || d.keypoints.empty()) return out;
+  const GeoIndex index(d.position_m, std::max(o.guided_radius_m, 1.0));
+  for (size_t i = 0; i < s.keypoints.size(); ++i) {
+    const double at = (*src.distance_m)[PingOf(s.keypoints[i], *src.distance_m)];
+    Choice choice;
+    index.ForEachWithin(s.position_m[i] + model.At(at), o.guided_radius_m,
+                        [&](int j) { choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j)); });
+    if (choice.Accept(o.guided_ratio, o.max_descriptor_distance))
+      out.push_back({static_cast<int>(i), choice.best_index, choice.best});
+  }
+  return out;
+}
+
+// Least-squares geo model through the given samples (a constant when they span too little).
+GeoModel FitGeoModel(const std::vector<int>& samples, const std::vector<double>& along,
+                     const std::vector<Eigen::Vector2d>& delta, double mean_along, double min_baseline) {
+  GeoModel m;
+  m.mean_along_m = mean_along;
+  if (samples.empty()) return m;
+  double lo = along[samples[0]], hi = lo;
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d rhs = Eigen::Matrix2d::Zero();  // columns: north, east
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int k : samples) {
+    lo = std::min(lo, along[k]);
+    hi = std::max(hi, along[k]);
+    const Eigen::Vector2d basis(1.0, along[k] - mean_along);
+    normal += basis * basis.transpose();
+    rhs += basis * delta[k].transpose();
+    sum += delta[k];
+  }
+  if (hi - lo < min_baseline || std::abs(normal.determinant()) < 1e-9) {
+    m.offset_m = sum / static_cast<double>(samples.size());
+    return m;
+  }
+  const Eigen::Matrix2d coeffs = normal.ldlt().solve(rhs);
+  m.offset_m = coeffs.row(0).transpose();
+  m.slope = coeffs.row(1).transpose();
+  return m;
+}
+
+// One direction, source -> target: the coarse stage, then the guided stage around its model.
+struct DirectionResult {
+  std::vector<TentativeMatch> matches;  // final inliers
+  int tentative = 0, coarse_inliers = 0, guided_inliers = 0;
+  SlidingFit model;
 };
 
-// RANSAC on the sliding model. Deterministic for a seed.
-SlidingResult SlidingCheck(const std::vector<Tentative>& tentative, const SwathForMatching& src,
+DirectionResult MatchDirection(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o,
+                               bool mirrored) {
+  DirectionResult out;
+  const std::vector<TentativeMatch> coarse = CoarseMatches(src, dst, o);
+  out.tentative = static_cast<int>(coarse.size());
+  out.model = SlidingCheck(coarse, src, dst, o, mirrored);
+  out.coarse_inliers = static_cast<int>(out.model.inliers.size());
+  if (out.coarse_inliers < o.min_inliers) return out;
+  if (!o.guided) {
+    for (int k : out.model.inliers) out.matches.push_back(coarse[k]);
+    return out;
+  }
+  const std::vector<TentativeMatch> guided = GuidedMatches(src, dst, out.model.geo, o);
+  SlidingFit fine = SlidingCheck(guided, src, dst, o, mirrored);
+  out.guided_inliers = static_cast<int>(fine.inliers.size());
+  for (int k : fine.inliers) out.matches.push_back(guided[k]);
+  out.model = std::move(fine);
+  return out;
+}
+
+}  // namespace
+
+SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const SwathForMatching& src,
                            const SwathForMatching& dst, const MatchOptions& o, bool mirrored) {
-  SlidingResult best;
+  SlidingFit best;
   const int n = static_cast<int>(tentative.size());
   if (n < 2) return best;
   const SwathFeatures& s = *src.features;
@@ -119,71 +207,56 @@ SlidingResult SlidingCheck(const std::vector<Tentative>& tentative, const SwathF
   const int dst_rows = static_cast<int>(dst.distance_m->size());
   std::vector<double> along(n), rows(n);
   std::vector<Eigen::Vector2d> delta(n);
+  double mean_along = 0.0;
   for (int k = 0; k < n; ++k) {
     const cv::KeyPoint& ks = s.keypoints[tentative[k].from];
     const cv::KeyPoint& kd = d.keypoints[tentative[k].to];
-    const int ping = std::clamp(static_cast<int>(std::lround(ks.pt.y)), 0, static_cast<int>(src.distance_m->size()) - 1);
-    along[k] = (*src.distance_m)[ping];
+    along[k] = (*src.distance_m)[PingOf(ks, *src.distance_m)];
+    mean_along += along[k] / n;
     delta[k] = d.position_m[tentative[k].to] - s.position_m[tentative[k].from];
     const double target_row = mirrored ? dst_rows - 1 - kd.pt.y : kd.pt.y;
     rows[k] = target_row - ks.pt.y;
   }
-  double mean_along = 0.0;
-  for (double a : along) mean_along += a / n;
 
   cv::RNG rng(o.seed);
-  auto residual = [&](int k, const SlidingResult& m) {
+  auto residual = [&](int k, const SlidingFit& m) {
     if (o.sliding == SlidingModel::kRowOffset) return std::abs(rows[k] - m.row_offset);
-    return (delta[k] - (m.offset_m + (along[k] - mean_along) * m.slope)).norm();
+    return (delta[k] - m.geo.At(along[k])).norm();
   };
   const double threshold = o.sliding == SlidingModel::kRowOffset ? o.row_threshold : o.geo_threshold_m;
+  auto consensus = [&](SlidingFit& m) {
+    m.inliers.clear();
+    for (int k = 0; k < n; ++k)
+      if (residual(k, m) < threshold) m.inliers.push_back(k);
+  };
   for (int it = 0; it < o.ransac_iterations; ++it) {
     const int i = rng.uniform(0, n);
     int j = rng.uniform(0, n - 1);
     if (j >= i) ++j;
-    SlidingResult model;
-    if (o.sliding == SlidingModel::kRowOffset) {
+    SlidingFit model;
+    if (o.sliding == SlidingModel::kRowOffset)
       model.row_offset = 0.5 * (rows[i] + rows[j]);
-    } else if (std::abs(along[i] - along[j]) > 20.0) {
-      model.slope = (delta[j] - delta[i]) / (along[j] - along[i]);
-      model.offset_m = delta[i] + (mean_along - along[i]) * model.slope;
-    } else {
-      model.offset_m = 0.5 * (delta[i] + delta[j]);
-    }
-    for (int k = 0; k < n; ++k)
-      if (residual(k, model) < threshold) model.inliers.push_back(k);
+    else
+      model.geo = FitGeoModel({i, j}, along, delta, mean_along, o.min_slope_baseline_m);
+    consensus(model);
     if (model.inliers.size() > best.inliers.size()) best = std::move(model);
   }
-  // Refit on the inliers (least squares) and take the final consensus.
   if (best.inliers.size() >= 2) {
-    SlidingResult refit = best;
-    refit.inliers.clear();
+    SlidingFit refit;
     if (o.sliding == SlidingModel::kRowOffset) {
       double sum = 0.0;
       for (int k : best.inliers) sum += rows[k];
-      refit.row_offset = sum / best.inliers.size();
+      refit.row_offset = sum / static_cast<double>(best.inliers.size());
     } else {
-      Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
-      Eigen::Matrix<double, 2, 2> rhs = Eigen::Matrix2d::Zero();  // columns: north, east
-      for (int k : best.inliers) {
-        const Eigen::Vector2d basis(1.0, along[k] - mean_along);
-        normal += basis * basis.transpose();
-        rhs += basis * delta[k].transpose();
-      }
-      if (std::abs(normal.determinant()) > 1e-9) {
-        const Eigen::Matrix2d coeffs = normal.ldlt().solve(rhs);
-        refit.offset_m = coeffs.row(0).transpose();
-        refit.slope = coeffs.row(1).transpose();
-      }
+      refit.geo = FitGeoModel(best.inliers, along, delta, mean_along, o.min_slope_baseline_m);
     }
-    for (int k = 0; k < n; ++k)
-      if (residual(k, refit) < threshold) refit.inliers.push_back(k);
+    consensus(refit);
     if (refit.inliers.size() >= best.inliers.size()) best = std::move(refit);
   }
+  if (o.sliding == SlidingModel::kRowOffset)
+    best.geo = FitGeoModel(best.inliers, along, delta, mean_along, o.min_slope_baseline_m);
   return best;
 }
-
-}  // namespace
 
 std::string MatchOptions::Check() const {
   if (!(radius_m > 0.0)) return "radius_m: expected a number > 0";
@@ -192,7 +265,11 @@ std::string MatchOptions::Check() const {
   if (!(max_descriptor_distance > 0.0)) return "max_descriptor_distance: expected a number > 0";
   if (!(row_threshold > 0.0)) return "row_threshold: expected a number > 0";
   if (!(geo_threshold_m > 0.0)) return "geo_threshold_m: expected a number > 0";
+  if (coarse_max_rank < -1) return "coarse_max_rank: expected an integer >= -1";
+  if (!(min_slope_baseline_m >= 0.0)) return "min_slope_baseline_m: expected a number >= 0";
   if (ransac_iterations < 1) return "ransac_iterations: expected an integer >= 1";
+  if (!(guided_radius_m > 0.0)) return "guided_radius_m: expected a number > 0";
+  if (!(guided_ratio > 0.0 && guided_ratio <= 1.0)) return "guided_ratio: expected a number in (0, 1]";
   if (min_inliers < 2) return "min_inliers: expected an integer >= 2";
   return "";
 }
@@ -218,35 +295,40 @@ PairMatches MatchSwathPair(const SwathForMatching& a, const SwathForMatching& b,
   PairMatches result;
   result.swath_a = a.index;
   result.swath_b = b.index;
-  const bool mirrored = std::abs(WrapAngle(a.heading_rad - b.heading_rad)) > M_PI / 2;
-  const std::vector<Tentative> ab = NearNeighbourMatches(a, b, o);
-  const std::vector<Tentative> ba = NearNeighbourMatches(b, a, o);
-  result.tentative_ab = static_cast<int>(ab.size());
-  result.tentative_ba = static_cast<int>(ba.size());
-  const SlidingResult sab = SlidingCheck(ab, a, b, o, mirrored);
-  const SlidingResult sba = SlidingCheck(ba, b, a, o, mirrored);
-  result.inliers_ab = static_cast<int>(sab.inliers.size());
-  result.inliers_ba = static_cast<int>(sba.inliers.size());
+  const bool mirrored = std::abs(WrapAngle(a.heading_rad - b.heading_rad)) > std::numbers::pi / 2;
+  const DirectionResult ab = MatchDirection(a, b, o, mirrored);
+  const DirectionResult ba = MatchDirection(b, a, o, mirrored);
+  result.tentative_ab = ab.tentative;
+  result.tentative_ba = ba.tentative;
+  result.inliers_ab = ab.coarse_inliers;
+  result.inliers_ba = ba.coarse_inliers;
+  result.guided_ab = ab.guided_inliers;
+  result.guided_ba = ba.guided_inliers;
 
   // The two directions agree when their offsets are opposite (within the threshold): merge.
+  // Otherwise keep the direction with more inliers.
+  const bool both = !ab.matches.empty() && !ba.matches.empty();
   bool agree = false;
-  if (o.sliding == SlidingModel::kRowOffset)
-    agree = std::abs(sab.row_offset + sba.row_offset) < o.row_threshold;
-  else
-    agree = (sab.offset_m + sba.offset_m).norm() < o.geo_threshold_m;
-  std::map<std::pair<int, int>, double> pairs;  // (keypoint a, keypoint b) -> distance
-  const bool use_ab = agree || sab.inliers.size() >= sba.inliers.size();
+  if (both && o.sliding == SlidingModel::kRowOffset)
+    agree = std::abs(ab.model.row_offset + ba.model.row_offset) < o.row_threshold;
+  else if (both)
+    agree = (ab.model.geo.offset_m + ba.model.geo.offset_m).norm() < o.geo_threshold_m;
+  const bool use_ab = agree || ab.matches.size() >= ba.matches.size();
   const bool use_ba = agree || !use_ab;
+  std::map<std::pair<int, int>, double> pairs;  // (keypoint a, keypoint b) -> distance
   if (use_ab)
-    for (int k : sab.inliers) pairs.emplace(std::make_pair(ab[k].from, ab[k].to), ab[k].distance);
+    for (const TentativeMatch& t : ab.matches) pairs.emplace(std::make_pair(t.from, t.to), t.distance);
   if (use_ba)
-    for (int k : sba.inliers) pairs.emplace(std::make_pair(ba[k].to, ba[k].from), ba[k].distance);
+    for (const TentativeMatch& t : ba.matches) pairs.emplace(std::make_pair(t.to, t.from), t.distance);
   if (static_cast<int>(pairs.size()) < o.min_inliers) return result;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (const auto& [key, distance] : pairs) {
     const cv::KeyPoint& ka = a.features->keypoints[key.first];
     const cv::KeyPoint& kb = b.features->keypoints[key.second];
     result.matches.push_back({key.first, key.second, ka.pt.y, ka.pt.x, kb.pt.y, kb.pt.x, distance});
+    sum += b.features->position_m[key.second] - a.features->position_m[key.first];
   }
+  result.offset_m = sum / static_cast<double>(pairs.size());
   return result;
 }
 

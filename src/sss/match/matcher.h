@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "sss/core/survey.h"
 #include "sss/match/features.h"
 
@@ -31,15 +33,25 @@ enum class SlidingModel {
 struct MatchOptions {
   SearchRadius search = SearchRadius::kDeadReckoningUncertainty;
   double radius_m = 8.0;          // fixed radius, or the floor of the uncertainty radius, m
-  double drift_fraction = 0.012;  // DR error bound per metre travelled between the two pings, 1
+  double drift_fraction = 0.01;   // DR error bound per metre travelled between the two pings, 1
   double ratio = 0.8;             // best / second-best descriptor distance (the reference: 0.35)
   double max_descriptor_distance = 350.0;  // absolute bound (L2 for SIFT, Hamming for ORB)
+  // Coarse stage: only keypoints of this rank in their grid cell or better take part (0 = the
+  // strongest per cell); the guided stage then uses all of them. -1 = all keypoints in both.
+  // (Fewer keypoints make the wide DR-uncertainty search cheap and its ratio test less crowded.)
+  int coarse_max_rank = 1;
   SlidingModel sliding = SlidingModel::kGeoOffset;
   double row_threshold = 2.5;     // kRowOffset inlier threshold, rows
-  double geo_threshold_m = 1.0;   // kGeoOffset inlier threshold, m
+  double geo_threshold_m = 0.7;   // kGeoOffset inlier threshold, m
+  double min_slope_baseline_m = 20.0;  // kGeoOffset: two samples closer along the survey fit a constant, m
   int ransac_iterations = 1000;
   uint64_t seed = 1;              // RANSAC seed (results are deterministic)
-  int min_inliers = 8;            // fewer inliers than this: the pair yields no matches
+  int min_inliers = 8;            // fewer coarse inliers than this: the pair yields no matches
+  // Guided stage: every keypoint searched within this radius of where the coarse model (a geo
+  // offset linear along the survey, fitted to the coarse inliers) predicts it; false = coarse only.
+  bool guided = true;
+  double guided_radius_m = 2.0;
+  double guided_ratio = 0.9;      // best / second-best inside the guided radius
 
   std::string Check() const;
 };
@@ -54,8 +66,10 @@ struct KeypointMatch {
 
 struct PairMatches {
   int swath_a = 0, swath_b = 0;
-  int tentative_ab = 0, tentative_ba = 0;  // after the descriptor tests, per direction
-  int inliers_ab = 0, inliers_ba = 0;      // after the sliding check, per direction
+  int tentative_ab = 0, tentative_ba = 0;  // coarse stage, after the descriptor tests, per direction
+  int inliers_ab = 0, inliers_ba = 0;      // coarse stage, after the sliding check, per direction
+  int guided_ab = 0, guided_ba = 0;        // guided stage inliers, per direction
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  // b's DR position minus a's at a match, mean, m
   std::vector<KeypointMatch> matches;      // merged, unique keypoint pairs
 };
 
@@ -69,6 +83,36 @@ struct SwathForMatching {
   double heading_rad = 0.0;  // mean heading of the line (for the mirrored-row model)
 };
 
+// A candidate match from a source keypoint to a target keypoint, with its descriptor distance.
+struct TentativeMatch {
+  int from = 0, to = 0;  // keypoint indices in the source and the target swath
+  double distance = 0.0;
+};
+
+// A geo offset (target DR position minus source DR position at a true match) linear in the
+// source's along-survey distance.
+struct GeoModel {
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  // at mean_along_m
+  Eigen::Vector2d slope = Eigen::Vector2d::Zero();     // per metre along
+  double mean_along_m = 0.0;
+
+  Eigen::Vector2d At(double along_m) const { return offset_m + (along_m - mean_along_m) * slope; }
+};
+
+struct SlidingFit {
+  std::vector<int> inliers;  // indices into the tentative list
+  GeoModel geo;              // kGeoOffset: the model; kRowOffset: fitted to the inliers (for guidance)
+  double row_offset = 0.0;   // kRowOffset: target row (mirrored if `mirrored`) minus source row
+};
+
+// The sliding compatibility check: RANSAC on options.sliding's model (2 samples,
+// options.ransac_iterations, options.seed), then a least-squares refit on the inliers.
+// `mirrored`: the lines were flown in opposite directions (target rows counted backwards).
+SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const SwathForMatching& source,
+                        const SwathForMatching& target, const MatchOptions& options, bool mirrored);
+
+// Both directions (a -> b, b -> a), each a coarse stage (DR-uncertainty search, descriptor
+// tests, sliding check) then a guided stage around its model, merged.
 PairMatches MatchSwathPair(const SwathForMatching& a, const SwathForMatching& b, const MatchOptions& options);
 
 }  // namespace sss::match

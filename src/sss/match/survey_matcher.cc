@@ -1,6 +1,7 @@
 #include "sss/match/survey_matcher.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "sss/core/parallel.h"
@@ -48,9 +49,16 @@ SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& t
   out.features_s = SecondsSince(t);
 
   t = std::chrono::steady_clock::now();
+  // Pairs are matched where their *usable* footprints overlap: by default out to the outer
+  // range mask, beyond which no keypoint is detected.
+  image::FootprintOptions footprint = o.footprint;
+  if (footprint.max_ground_range_m == 0.0 && !out.canonical.empty()) {
+    const RangeAxis& axis = out.canonical.front().ground_axis;
+    footprint.max_ground_range_m = std::max(axis.bins_per_side - o.canonical.masks.outer_mask_bins, 1) * axis.bin_size_m;
+  }
   std::vector<std::vector<Eigen::Vector2d>> footprints;
-  for (const image::SwathGeoreference& g : out.georeferences) footprints.push_back(image::SwathFootprint(g, o.footprint));
-  out.overlapping_pairs = image::MeasureOverlaps(footprints, o.footprint).Overlapping(o.footprint.min_overlap_fraction);
+  for (const image::SwathGeoreference& g : out.georeferences) footprints.push_back(image::SwathFootprint(g, footprint));
+  out.overlapping_pairs = image::MeasureOverlaps(footprints, footprint).Overlapping(footprint.min_overlap_fraction);
   const std::vector<std::vector<double>> distance = DistanceAlongSurvey(trajectories);
   std::vector<SwathForMatching> swaths(n);
   for (int s = 0; s < n; ++s) swaths[s] = {s, &out.features[s], &distance[s], MeanHeading(trajectories[s])};

@@ -16,7 +16,8 @@ namespace sss::match {
 
 struct SurveyMatchOptions {
   image::CanonicalOptions canonical;
-  image::FootprintOptions footprint;  // which pairs overlap
+  // Which pairs overlap; max_ground_range_m 0 = out to the outer range mask (the usable swath).
+  image::FootprintOptions footprint;
   FeatureOptions features;
   MatchOptions matching;
   int threads = 0;  // 0 = all cores

@@ -1,0 +1,171 @@
+// Matching on the `small` preset against the simulator's truth: precision and counts, the sliding
+// check against injected outliers, lines flown in opposite directions, and pairs without overlap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "sss/core/pose.h"
+#include "sss/match/evaluate.h"
+#include "sss/match/survey_matcher.h"
+#include "sss/sim/random.h"
+#include "sss/sim/simulator.h"
+
+namespace sss::match {
+namespace {
+
+struct SmallRun {
+  Survey survey;
+  SurveyMatches matches;
+  std::vector<MatchQuality> quality;
+};
+
+SmallRun MatchSmall(uint64_t seed, const SurveyMatchOptions& options = {}) {
+  sim::SimulatorOptions o = sim::PresetOptions("small");
+  o.seed = seed;
+  SmallRun run;
+  run.survey = sim::Simulate(o).survey;
+  run.matches = MatchSurvey(run.survey, LoggedNavigation(run.survey), options);
+  std::vector<std::pair<int, int>> pairs;
+  for (const image::SwathOverlap& p : run.matches.overlapping_pairs) pairs.emplace_back(p.swath_a, p.swath_b);
+  run.quality = EvaluateMatches(run.matches.pixel_matches, run.survey, pairs);
+  return run;
+}
+
+const MatchQuality* Find(const std::vector<MatchQuality>& quality, int a, int b) {
+  for (const MatchQuality& q : quality)
+    if (q.swath_a == a && q.swath_b == b) return &q;
+  return nullptr;
+}
+
+// Floors measured on seeds 1 and 2 (79-84 and 53-64 correct matches, 98.8-100 % precision on the
+// adjacent pairs), with margin. EPE: the median end-point error is well below a ping and a few bins.
+TEST(MatchTest, SmallSurveyMatchesAgainstTruth) {
+  for (uint64_t seed : {1, 2}) {
+    const SmallRun run = MatchSmall(seed);
+    int total = 0, correct = 0;
+    for (auto [a, b] : {std::pair{0, 1}, std::pair{1, 2}}) {
+      const MatchQuality* q = Find(run.quality, a, b);
+      ASSERT_NE(q, nullptr) << "seed " << seed << ": pair " << a << "-" << b << " not overlapping";
+      EXPECT_GE(q->correct, 40) << "seed " << seed << " pair " << a << "-" << b;
+      EXPECT_GE(q->precision, 0.95) << "seed " << seed << " pair " << a << "-" << b;
+      EXPECT_LT(q->epe_u_median, 1.5);
+      EXPECT_LT(q->epe_v_median, 4.0);
+      total += q->matches;
+      correct += q->correct;
+    }
+    EXPECT_GE(static_cast<double>(correct) / total, 0.97) << "seed " << seed;
+  }
+}
+
+// Lines 0 and 1 of `small` are flown in opposite directions (canonical images rotated 180
+// degrees). Orienting keypoints by heading is what makes them match: without it, most of the
+// correct matches are lost.
+TEST(MatchTest, OppositeDirectionLinesAreMatched) {
+  const SmallRun oriented = MatchSmall(1);
+  const Trajectory& l0 = oriented.survey.swaths[0].nav;
+  const Trajectory& l1 = oriented.survey.swaths[1].nav;
+  ASSERT_GT(std::abs(WrapAngle(l0[l0.size() / 2].rpy_rad.z() - l1[l1.size() / 2].rpy_rad.z())), 0.9 * std::numbers::pi);
+  const MatchQuality* q = Find(oriented.quality, 0, 1);
+  ASSERT_NE(q, nullptr);
+  EXPECT_GE(q->correct, 40);
+  EXPECT_GE(q->precision, 0.95);
+
+  SurveyMatchOptions unoriented;
+  unoriented.features.orient_by_heading = false;
+  const SmallRun plain = MatchSmall(1, unoriented);
+  const MatchQuality* p = Find(plain.quality, 0, 1);
+  ASSERT_NE(p, nullptr);
+  EXPECT_LT(p->correct * 3, q->correct) << "orientation by heading should matter for opposite lines";
+}
+
+// Wrong matches added to the correct ones are all rejected by the sliding check, and the correct
+// ones are kept.
+TEST(MatchTest, SlidingCheckRejectsInjectedOutliers) {
+  const SmallRun run = MatchSmall(1);
+  const std::vector<Trajectory> dr = LoggedNavigation(run.survey);
+  const std::vector<std::vector<double>> along = DistanceAlongSurvey(dr);
+  ASSERT_FALSE(run.matches.pairs.empty());
+  const PairMatches& pair = run.matches.pairs.front();
+  ASSERT_GE(pair.matches.size(), 40u);
+  const int a = pair.swath_a, b = pair.swath_b;
+  const SwathForMatching src{a, &run.matches.features[a], &along[a], dr[a][dr[a].size() / 2].rpy_rad.z()};
+  const SwathForMatching dst{b, &run.matches.features[b], &along[b], dr[b][dr[b].size() / 2].rpy_rad.z()};
+  const bool mirrored = std::abs(WrapAngle(src.heading_rad - dst.heading_rad)) > std::numbers::pi / 2;
+
+  std::vector<TentativeMatch> tentative;
+  for (const KeypointMatch& m : pair.matches) tentative.push_back({m.keypoint_a, m.keypoint_b, 100.0});
+  const size_t good = tentative.size();
+  // As many outliers as good matches: each source keypoint of a good match paired with a random
+  // target keypoint at least 3 m from its correct partner (so it really is wrong).
+  sim::Rng rng(7);
+  const SwathFeatures& fb = run.matches.features[b];
+  for (size_t k = 0; k < good; ++k) {
+    int j = 0;
+    do {
+      j = static_cast<int>(rng.Uniform() * static_cast<double>(fb.keypoints.size()));
+    } while ((fb.position_m[j] - fb.position_m[tentative[k].to]).norm() < 3.0);
+    tentative.push_back({tentative[k].from, j, 100.0});
+  }
+  for (SlidingModel model : {SlidingModel::kGeoOffset, SlidingModel::kRowOffset}) {
+    MatchOptions o;
+    o.sliding = model;
+    const SlidingFit fit = SlidingCheck(tentative, src, dst, o, mirrored);
+    int kept_good = 0, kept_bad = 0;
+    for (int k : fit.inliers) (static_cast<size_t>(k) < good ? kept_good : kept_bad)++;
+    const char* name = model == SlidingModel::kGeoOffset ? "geo" : "row";
+    EXPECT_GE(kept_good, static_cast<int>(0.9 * good)) << name;
+    // A random pairing can land within the threshold of the model by chance; at most 3 %.
+    EXPECT_LE(kept_bad, static_cast<int>(0.03 * good) + 1) << name;
+  }
+}
+
+// A pair whose swaths are 1 km apart yields no matches and no error, as does a swath without
+// keypoints.
+TEST(MatchTest, PairWithoutOverlapYieldsNothing) {
+  const SmallRun run = MatchSmall(1);
+  const std::vector<Trajectory> dr = LoggedNavigation(run.survey);
+  const std::vector<std::vector<double>> along = DistanceAlongSurvey(dr);
+  SwathFeatures far = run.matches.features[1];
+  for (Eigen::Vector2d& p : far.position_m) p += Eigen::Vector2d(1000.0, 0.0);
+  const SwathForMatching a{0, &run.matches.features[0], &along[0], 0.0};
+  const SwathForMatching b{1, &far, &along[1], std::numbers::pi};
+  const PairMatches result = MatchSwathPair(a, b, MatchOptions{});
+  EXPECT_TRUE(result.matches.empty());
+  EXPECT_EQ(result.tentative_ab, 0);
+
+  const SwathFeatures none;
+  const SwathForMatching empty{1, &none, &along[1], std::numbers::pi};
+  EXPECT_TRUE(MatchSwathPair(a, empty, MatchOptions{}).matches.empty());
+  EXPECT_TRUE(MatchSwathPair(empty, a, MatchOptions{}).matches.empty());
+}
+
+// The same input and options give the same matches, with one thread or all.
+TEST(MatchTest, Deterministic) {
+  SurveyMatchOptions one;
+  one.threads = 1;
+  const SmallRun x = MatchSmall(2), y = MatchSmall(2, one);
+  ASSERT_EQ(x.matches.pixel_matches.size(), y.matches.pixel_matches.size());
+  for (size_t k = 0; k < x.matches.pixel_matches.size(); ++k) {
+    EXPECT_EQ(x.matches.pixel_matches[k].ping_a, y.matches.pixel_matches[k].ping_a);
+    EXPECT_EQ(x.matches.pixel_matches[k].bin_b, y.matches.pixel_matches[k].bin_b);
+  }
+}
+
+// The matching image has about square pixels: for `small` (0.156 m bins, ~0.3 m between pings)
+// two ground bins per column, and its columns map back to canonical columns.
+TEST(MatchTest, MatchingImageHasSquarePixels) {
+  const SmallRun run = MatchSmall(1);
+  const MatchingImage m = MakeMatchingImage(run.matches.canonical[0], run.matches.georeferences[0], FeatureOptions{});
+  EXPECT_EQ(m.across_factor, 2);
+  EXPECT_EQ(m.image.cols, 2 * m.columns_per_side);
+  EXPECT_EQ(m.image.rows, run.matches.canonical[0].intensity.rows);
+  // The last port column averages canonical columns 254 and 255, the first starboard one 256 and
+  // 257: their centres straddle nadir.
+  EXPECT_DOUBLE_EQ(m.CanonicalColumn(m.columns_per_side - 1), m.bins_per_side - 1.5);
+  EXPECT_DOUBLE_EQ(m.CanonicalColumn(m.columns_per_side), m.bins_per_side + 0.5);
+}
+
+}  // namespace
+}  // namespace sss::match
