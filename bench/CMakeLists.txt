@@ -10,3 +10,7 @@ sss_target_settings(bench_imaging)
 add_executable(bench_front_end bench_front_end.cc)
 target_link_libraries(bench_front_end PRIVATE sss::io sss::image sss::mosaic nlohmann_json::nlohmann_json)
 sss_target_settings(bench_front_end)
+
+add_executable(bench_match bench_match.cc)
+target_link_libraries(bench_match PRIVATE sss::io sss::match)
+sss_target_settings(bench_match)
