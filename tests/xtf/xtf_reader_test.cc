@@ -174,6 +174,46 @@ TEST(XtfReaderTest, CountsAndSkipsUndecodedPacketsOfRealBathymetryFile) {
   EXPECT_EQ(file.packet_counts.size(), 3u);
 }
 
+TEST(XtfReaderTest, DecodesNavigationAndAttitudePacketsOfRealBathymetryFile) {
+  const XtfFile file = ReadXtf(kR2Sonic);
+  // Every POSRAW (107) packet is a fix; its attitude fields are 0 here, so attitude comes only
+  // from the 1203 HeaderType 3 packets.
+  ASSERT_EQ(file.position_fixes.size(), 1204u);
+  ASSERT_EQ(file.attitude_samples.size(), 1203u);
+  const XtfPositionFix& fix = file.position_fixes.front();
+  EXPECT_EQ(fix.header_type, 107);
+  EXPECT_NEAR(fix.y, 37.756850, 1e-6);
+  EXPECT_NEAR(fix.x, -122.377451, 1e-6);
+  // 2015-07-08 23:52:15.908 UTC.
+  EXPECT_NEAR(fix.time_s, 1436399535.908, 1e-6);
+  const XtfAttitudeSample& attitude = file.attitude_samples.front();
+  EXPECT_EQ(attitude.header_type, 3);
+  EXPECT_NEAR(attitude.time_s, 1436399535.908, 1e-6);
+  EXPECT_NEAR(attitude.pitch_deg, -0.7049, 1e-4);
+  EXPECT_NEAR(attitude.roll_deg, 0.2171, 1e-4);
+  EXPECT_NEAR(attitude.heading_deg, 250.880, 1e-3);
+  // Fixes run forward in time at the packet rate (~25 Hz).
+  const double span = file.position_fixes.back().time_s - fix.time_s;
+  EXPECT_GT(span, 30.0);
+  EXPECT_LT(span, 60.0);
+}
+
+TEST(XtfReaderTest, DecodesSyntheticNavigationPackets) {
+  ByteVector bytes = TwoChannelFile({}, {testing::NavigationPacket(8, 250000, 48.5, -68.5),
+                                         testing::AttitudePacket(8, 500, 1.5f, -2.5f, 90.0f),
+                                         OtherPacket(42, 40)});  // too short: skipped
+  const XtfFile file = ReadXtf(WriteTemp(bytes));
+  ASSERT_EQ(file.position_fixes.size(), 1u);
+  EXPECT_EQ(file.position_fixes[0].y, 48.5);
+  EXPECT_EQ(file.position_fixes[0].x, -68.5);
+  EXPECT_NEAR(file.position_fixes[0].time_s, 1378847588.25, 1e-6);  // 2013-09-10 21:13:08.25
+  ASSERT_EQ(file.attitude_samples.size(), 1u);
+  EXPECT_NEAR(file.attitude_samples[0].time_s, 1378847588.5, 1e-6);
+  EXPECT_EQ(file.attitude_samples[0].roll_deg, -2.5f);
+  ASSERT_EQ(file.warnings.size(), 1u);
+  EXPECT_NE(file.warnings[0].find("expected at least 58"), std::string::npos) << file.warnings[0];
+}
+
 TEST(XtfReaderTest, StopsAfterMaxPings) {
   XtfReadOptions options;
   options.max_pings = 10;

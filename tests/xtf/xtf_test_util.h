@@ -119,6 +119,39 @@ inline ByteVector OtherPacket(std::uint8_t header_type, std::uint32_t size = 64)
   return bytes;
 }
 
+// A HeaderType 42 navigation packet at 2013-09-10 21:13:SS plus `microseconds`.
+inline ByteVector NavigationPacket(std::uint8_t second, std::uint32_t microseconds, double y,
+                                   double x) {
+  ByteVector bytes(64, 0);
+  Put<std::uint16_t>(&bytes, 0, 0xFACE);
+  Put<std::uint8_t>(&bytes, 2, 42);
+  Put<std::uint32_t>(&bytes, 10, 64);
+  Put<std::uint16_t>(&bytes, 14, 2013);
+  const std::uint8_t time[] = {9, 10, 21, 13, second};
+  std::memcpy(bytes.data() + 16, time, sizeof(time));
+  Put<std::uint32_t>(&bytes, 21, microseconds);
+  Put<double>(&bytes, 33, y);
+  Put<double>(&bytes, 41, x);
+  return bytes;
+}
+
+// A HeaderType 3 attitude packet at 2013-09-10 21:13:SS plus `milliseconds`.
+inline ByteVector AttitudePacket(std::uint8_t second, std::uint16_t milliseconds, float pitch_deg,
+                                 float roll_deg, float heading_deg) {
+  ByteVector bytes(64, 0);
+  Put<std::uint16_t>(&bytes, 0, 0xFACE);
+  Put<std::uint8_t>(&bytes, 2, 3);
+  Put<std::uint32_t>(&bytes, 10, 64);
+  Put<float>(&bytes, 30, pitch_deg);
+  Put<float>(&bytes, 34, roll_deg);
+  Put<float>(&bytes, 50, heading_deg);
+  Put<std::uint16_t>(&bytes, 54, 2013);
+  const std::uint8_t time[] = {9, 10, 21, 13, second};
+  std::memcpy(bytes.data() + 56, time, sizeof(time));
+  Put<std::uint16_t>(&bytes, 61, milliseconds);
+  return bytes;
+}
+
 inline void Append(ByteVector* bytes, const ByteVector& more) {
   bytes->insert(bytes->end(), more.begin(), more.end());
 }

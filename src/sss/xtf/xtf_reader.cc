@@ -30,6 +30,13 @@ constexpr std::uint64_t kPingHeaderBytes = 256;
 constexpr std::uint64_t kPingChannelHeaderBytes = 64;
 constexpr int kTypeSonar = 0;
 constexpr int kTypeHiddenSonar = 8;
+constexpr int kTypeAttitude = 3;
+constexpr int kTypeNavigation = 42;
+constexpr int kTypePosRaw = 107;
+// Smallest packets that hold every field decoded from them.
+constexpr std::uint64_t kAttitudeBytes = 63;
+constexpr std::uint64_t kNavigationBytes = 58;
+constexpr std::uint64_t kPosRawBytes = 63;
 constexpr int kTypeOfChannelPort = 1;
 constexpr std::size_t kScanChunkBytes = 64 * 1024;
 
@@ -85,6 +92,24 @@ double EpochSeconds(int year, int month, int day, int hour, int minute, int seco
   }
   return static_cast<double>(DaysFromCivil(year, month, day)) * 86400.0 + hour * 3600.0 +
          minute * 60.0 + second + hseconds / 100.0;
+}
+
+// The date and time fields at `offset` (u16 year, u8 month, day, hour, minute, second) plus
+// `fraction_s`, as UNIX epoch seconds; NaN when invalid.
+double PacketTime(Bytes b, std::uint64_t offset, double fraction_s) {
+  const double whole =
+      EpochSeconds(Get<std::uint16_t>(b, offset), Get<std::uint8_t>(b, offset + 2),
+                   Get<std::uint8_t>(b, offset + 3), Get<std::uint8_t>(b, offset + 4),
+                   Get<std::uint8_t>(b, offset + 5), Get<std::uint8_t>(b, offset + 6), 0);
+  return fraction_s >= 0.0 && fraction_s < 1.0 ? whole + fraction_s
+                                               : std::numeric_limits<double>::quiet_NaN();
+}
+
+// A packet's time from its date fields, else from its SourceEpoch seconds (+ microseconds).
+double TimeOrEpoch(double date_time_s, std::uint32_t epoch_s, std::uint32_t epoch_us) {
+  if (std::isfinite(date_time_s)) return date_time_s;
+  if (epoch_s == 0 || epoch_us >= 1000000) return std::numeric_limits<double>::quiet_NaN();
+  return epoch_s + epoch_us * 1e-6;
 }
 
 // Random access to the file, one bounded read at a time.
@@ -328,7 +353,10 @@ class Reader {
         continue;
       }
       ++result_.packet_counts[prefix.header_type];
-      if (prefix.header_type == kTypeSonar) {
+      if (IsNavigationType(prefix.header_type)) {
+        file_.Read(offset, prefix.num_bytes, &buffer);
+        DecodeNavigation(buffer, prefix, offset);
+      } else if (prefix.header_type == kTypeSonar) {
         file_.Read(offset, prefix.num_bytes, &buffer);
         if (std::optional<XtfSonarPing> ping = DecodeSonar(buffer, prefix, offset, record_index)) {
           result_.pings.push_back(std::move(*ping));
@@ -388,6 +416,70 @@ class Reader {
       }
     }
     return std::nullopt;
+  }
+
+  static bool IsNavigationType(int header_type) {
+    return header_type == kTypeAttitude || header_type == kTypeNavigation ||
+           header_type == kTypePosRaw;
+  }
+
+  // Decodes a HeaderType 3, 42 or 107 packet held whole in `packet` into position fixes and
+  // attitude samples; a packet too short for its fields is skipped with a warning.
+  void DecodeNavigation(Bytes packet, const PacketPrefix& prefix, std::uint64_t offset) {
+    const int type = prefix.header_type;
+    const std::uint64_t needed = type == kTypeAttitude     ? kAttitudeBytes
+                                 : type == kTypeNavigation ? kNavigationBytes
+                                                           : kPosRawBytes;
+    if (packet.size() < needed) {
+      Warn(ByteWhere(offset) + ": HeaderType " + std::to_string(type) + " packet of " +
+           std::to_string(packet.size()) + " bytes; expected at least " + std::to_string(needed) +
+           "; packet skipped");
+      return;
+    }
+    if (type == kTypeAttitude) {
+      XtfAttitudeSample sample;
+      sample.header_type = type;
+      sample.file_offset = offset;
+      sample.time_s = TimeOrEpoch(PacketTime(packet, 54, Get<std::uint16_t>(packet, 61) / 1000.0),
+                                  Get<std::uint32_t>(packet, 26), Get<std::uint32_t>(packet, 22));
+      sample.pitch_deg = Get<float>(packet, 30);
+      sample.roll_deg = Get<float>(packet, 34);
+      sample.heave_m = Get<float>(packet, 38);
+      sample.heading_deg = Get<float>(packet, 50);
+      result_.attitude_samples.push_back(sample);
+      return;
+    }
+    XtfPositionFix fix;
+    fix.header_type = type;
+    fix.file_offset = offset;
+    if (type == kTypeNavigation) {
+      fix.time_s = TimeOrEpoch(PacketTime(packet, 14, Get<std::uint32_t>(packet, 21) * 1e-6),
+                               Get<std::uint32_t>(packet, 25), 0);
+      fix.y = Get<double>(packet, 33);
+      fix.x = Get<double>(packet, 41);
+      fix.altitude_m = Get<double>(packet, 49);
+      result_.position_fixes.push_back(fix);
+      return;
+    }
+    // POSRAW: the time's fraction is in tenths of milliseconds.
+    fix.time_s = PacketTime(packet, 14, Get<std::uint16_t>(packet, 21) * 1e-4);
+    fix.y = Get<double>(packet, 23);
+    fix.x = Get<double>(packet, 31);
+    fix.altitude_m = Get<double>(packet, 39);
+    result_.position_fixes.push_back(fix);
+    XtfAttitudeSample sample;
+    sample.header_type = type;
+    sample.file_offset = offset;
+    sample.time_s = fix.time_s;
+    sample.pitch_deg = Get<float>(packet, 47);
+    sample.roll_deg = Get<float>(packet, 51);
+    sample.heave_m = Get<float>(packet, 55);
+    sample.heading_deg = Get<float>(packet, 59);
+    // Writers that log attitude in HeaderType 3 leave POSRAW's attitude fields at 0.
+    if (sample.pitch_deg != 0.0f || sample.roll_deg != 0.0f || sample.heave_m != 0.0f ||
+        sample.heading_deg != 0.0f) {
+      result_.attitude_samples.push_back(sample);
+    }
   }
 
   // Decodes a HeaderType 0 packet held whole in `packet`; nullopt (with a warning) when damaged.
@@ -472,6 +564,73 @@ class Reader {
 };
 
 }  // namespace
+
+std::string SampleFormatName(const XtfChannelInfo& info) {
+  const std::string sign = info.unipolar == 0 ? "int" : "uint";
+  switch (info.sample_format) {
+    case 0:
+      if (info.bytes_per_sample == 1 || info.bytes_per_sample == 2 || info.bytes_per_sample == 4) {
+        return sign + std::to_string(8 * info.bytes_per_sample);
+      }
+      return "BytesPerSample " + std::to_string(info.bytes_per_sample) + " (unsupported)";
+    case 1:
+      return "IBM float (unsupported)";
+    case 2:
+      return sign + "32";
+    case 3:
+      return sign + "16";
+    case 5:
+      return "float32";
+    case 8:
+      return sign + "8";
+    default:
+      return "unknown SampleFormat " + std::to_string(info.sample_format);
+  }
+}
+
+std::string PacketTypeName(int header_type) {
+  switch (header_type) {
+    case 0:
+      return "sonar";
+    case 1:
+      return "notes";
+    case 2:
+      return "bathymetry";
+    case 3:
+      return "attitude";
+    case 4:
+      return "forward-look";
+    case 7:
+      return "embedded header";
+    case 8:
+      return "hidden sonar (duplicate)";
+    case 20:
+      return "GPS";
+    case 23:
+      return "gyro";
+    case 42:
+      return "navigation";
+    case 65:
+      return "R2Sonic bathymetry";
+    case 66:
+      return "R2Sonic FTS";
+    case 67:
+      return "R2Sonic snippets";
+    case 68:
+      return "R2Sonic water column";
+    case 69:
+      return "R2Sonic raw";
+    case 84:
+      return "source-time gyro";
+    case 107:
+      return "POSRAW navigation";
+    case 199:
+    case 200:
+      return "custom";
+    default:
+      return "unknown";
+  }
+}
 
 std::string XtfReadOptions::Check() const {
   if (max_pings < 0) return "max_pings must be >= 0 (0 = all)";

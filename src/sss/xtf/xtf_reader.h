@@ -121,10 +121,38 @@ struct XtfSonarPing {
   std::vector<XtfPingChannel> channels;
 };
 
+// A position fix from a navigation packet: HeaderType 42 (navigation) or 107 (POSRAW).
+struct XtfPositionFix {
+  int header_type = 0;
+  std::uint64_t file_offset = 0;  // byte offset of the packet in the file
+  // UNIX epoch seconds (UTC) of the fix (packet date and time, else its SourceEpoch); NaN when
+  // neither is valid.
+  double time_s = 0.0;
+  double y = 0.0;           // latitude, deg (NavUnits 3) or northing, m (NavUnits 0)
+  double x = 0.0;           // longitude, deg (NavUnits 3) or easting, m (NavUnits 0)
+  double altitude_m = 0.0;  // RawAltitude as recorded (antenna height, not above the seabed)
+};
+
+// An attitude sample from an attitude packet: HeaderType 3, or 107 (POSRAW, which also carries a
+// position).
+struct XtfAttitudeSample {
+  int header_type = 0;
+  std::uint64_t file_offset = 0;  // byte offset of the packet in the file
+  double time_s = 0.0;            // UNIX epoch seconds (UTC); NaN when invalid
+  float pitch_deg = 0.0f;         // positive nose up
+  float roll_deg = 0.0f;          // positive starboard down
+  float heave_m = 0.0f;
+  float heading_deg = 0.0f;  // from north
+};
+
 struct XtfFile {
   std::filesystem::path path;
   XtfFileHeader header;
   std::vector<XtfSonarPing> pings;  // in file order
+  // Navigation and attitude from separate packets, in file order (the sonar pings may carry
+  // their own navigation too; sss::xtf::SurveyFromXtf chooses).
+  std::vector<XtfPositionFix> position_fixes;
+  std::vector<XtfAttitudeSample> attitude_samples;
   // HeaderType -> number of packets with that type (decoded, skipped or damaged).
   std::map<int, std::int64_t> packet_counts;
   std::int64_t sonar_packets_dropped = 0;  // HeaderType 0 packets not decoded (damaged)
@@ -143,6 +171,14 @@ struct XtfReadOptions {
   // Empty when valid, else a description of the first invalid field.
   std::string Check() const;
 };
+
+// The sample type of a channel for people: "uint16", "int8", "float32", "IBM float
+// (unsupported)", "unknown SampleFormat 7", ...
+std::string SampleFormatName(const XtfChannelInfo& info);
+
+// What a packet HeaderType holds, e.g. "sonar", "attitude", "R2Sonic bathymetry"; "unknown" for
+// types the spec does not name.
+std::string PacketTypeName(int header_type);
 
 // Reads `path`. Throws sss::InputError when the file is missing, shorter than its header, not
 // XTF (FileFormat != 0x7B), or holds sonar samples in an encoding that is not decoded (IBM
