@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
-#include "common/input_error.h"
 #include "xtf_test_util.h"
 
 namespace sss::xtf {
@@ -213,7 +213,9 @@ TEST(XtfSurveyTest, InterpolatesMissingAndRepeatedFixesInTime) {
       Ping(8.0, 0.0, 0.0),                   // no fix at the end: dropped
   });
   XtfSurveyReport report;
-  const Survey survey = SurveyFromXtf(file, {}, &report);
+  XtfSurveyOptions options;
+  options.line_split.mode = LineSplitMode::kNone;  // 5 pings: too short for a line
+  const Survey survey = SurveyFromXtf(file, options, &report);
   EXPECT_EQ(report.pings_read, 8);
   EXPECT_EQ(report.pings_used, 5);
   EXPECT_EQ(report.pings_without_navigation, 3);
@@ -232,6 +234,150 @@ TEST(XtfSurveyTest, InterpolatesMissingAndRepeatedFixesInTime) {
   EXPECT_EQ(survey.sonar.bins_per_side, 4);
   EXPECT_NEAR(survey.sonar.ping_rate_hz, 1.0, 1e-9);  // median of 1, 1, 2, 1 s
   EXPECT_GE(report.notes.size(), 3u);
+}
+
+TEST_F(ScotsmanTest, IsOneLineWithTheFileAltitude) {
+  ASSERT_EQ(report_->lines.size(), 1u);
+  EXPECT_EQ(report_->lines[0].first_ping, 1);
+  EXPECT_EQ(report_->lines[0].last_ping, 460);
+  EXPECT_EQ(report_->lines[0].pings, 460);
+  EXPECT_NEAR(report_->lines[0].length_m, 55.0, 10.0);
+  EXPECT_EQ(report_->pings_in_turns, 0);
+  EXPECT_EQ(report_->pings_altitude_from_file, 460);
+  EXPECT_EQ(report_->pings_altitude_bottom_tracked, 0);
+  EXPECT_EQ(report_->pings_navigation_from_packets, 0);
+}
+
+TEST_F(ScotsmanTest, BottomTrackFollowsTheFileAltitude) {
+  XtfSurveyOptions options;
+  options.altitude_source = XtfAltitudeSource::kBottomTrack;
+  XtfSurveyReport report;
+  const Survey tracked = SurveyFromXtf(*file_, options, &report);
+  EXPECT_EQ(report.pings_altitude_bottom_tracked, 460);
+  const Trajectory& a = Nav();
+  const Trajectory& b = tracked.swaths.at(0).nav;
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<double> ratio;
+  for (std::size_t i = 0; i < a.size(); ++i) ratio.push_back(b[i].altitude_m / a[i].altitude_m);
+  std::sort(ratio.begin(), ratio.end());
+  // The first return sits ~19 % beyond the logged altitude (measured median ratio 1.19, also
+  // seen by eye in the raw samples: the altimeter and the sonar do not see the same seabed
+  // point, or the file's altitude has another reference); the track follows the logged altitude
+  // from 11 m down to 2.6 m within that factor.
+  RecordProperty("ratio_p5", std::to_string(ratio[ratio.size() / 20]));
+  RecordProperty("ratio_p95", std::to_string(ratio[ratio.size() * 19 / 20]));
+  EXPECT_NEAR(ratio[ratio.size() / 2], 1.19, 0.04);
+  EXPECT_GT(ratio[ratio.size() / 20], 1.05);
+  EXPECT_LT(ratio[ratio.size() * 19 / 20], 1.32);
+}
+
+TEST_F(ScotsmanTest, BottomTrackReplacesMissingAltitude) {
+  XtfFile file = *file_;
+  for (std::size_t p = 100; p < 200; ++p) file.pings[p].sensor_primary_altitude_m = 0.0f;
+  XtfSurveyReport report;
+  const Survey survey = SurveyFromXtf(file, {}, &report);
+  EXPECT_EQ(report.pings_altitude_bottom_tracked, 100);
+  EXPECT_EQ(report.pings_altitude_from_file, 360);
+  const XtfLineReport& line = report.lines.at(0);
+  // Swath ping i is file ping i + 1 (ping 0 has no navigation).
+  EXPECT_EQ(line.altitude_origin[98], AltitudeOrigin::kFile);
+  EXPECT_EQ(line.altitude_origin[99], AltitudeOrigin::kBottomTrack);
+  EXPECT_EQ(line.altitude_origin[198], AltitudeOrigin::kBottomTrack);
+  EXPECT_EQ(line.altitude_origin[199], AltitudeOrigin::kFile);
+  const double tracked = survey.swaths[0].nav[150].altitude_m;
+  EXPECT_NEAR(tracked, 1.19 * file_->pings[151].sensor_primary_altitude_m, 1.0);
+  bool noted = false;
+  for (const std::string& note : report.notes)
+    noted |= note.find("pings 99-198") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+// A ping at `seconds` after 21:00:00 with `heading_deg`, at lat/lon (0, 0 = no fix).
+ByteVector TimedPing(double seconds, double latitude_deg, double longitude_deg, float heading_deg) {
+  const std::vector<std::uint16_t> samples = {1, 2, 3, 4};
+  ByteVector packet = SonarPacket({{0, 4, Encode(samples)}, {1, 4, Encode(samples)}});
+  const int whole = static_cast<int>(seconds);
+  Put<std::uint8_t>(&packet, 18, static_cast<std::uint8_t>(21 + whole / 3600));
+  Put<std::uint8_t>(&packet, 19, static_cast<std::uint8_t>(whole / 60 % 60));
+  Put<std::uint8_t>(&packet, 20, static_cast<std::uint8_t>(whole % 60));
+  Put<std::uint8_t>(&packet, 21, static_cast<std::uint8_t>(std::lround((seconds - whole) * 100)));
+  Put<double>(&packet, 160, latitude_deg);
+  Put<double>(&packet, 168, longitude_deg);
+  Put<float>(&packet, 212, heading_deg);
+  return packet;
+}
+
+TEST(XtfSurveyTest, SplitsARecordingAtTurnsAndGaps) {
+  // 60 s north, a 180-degree turn in 30 s, 60 s south, a 20 s pause, 60 s south again, then a
+  // 5 s stub after another pause. One ping per second; ~1.1 m/s.
+  std::vector<ByteVector> pings;
+  double t = 0.0, lat = 48.0;
+  auto run = [&](int seconds, double heading_start, double heading_end) {
+    for (int i = 0; i < seconds; ++i, t += 1.0) {
+      const double heading = heading_start + (heading_end - heading_start) * i / seconds;
+      lat += 1e-5 * std::cos(heading * std::numbers::pi / 180.0);
+      pings.push_back(TimedPing(t, lat, -68.0, static_cast<float>(heading)));
+    }
+  };
+  run(60, 0.0, 0.0);
+  run(30, 0.0, 180.0);
+  run(60, 180.0, 180.0);
+  t += 20.0;
+  run(60, 180.0, 180.0);
+  t += 20.0;
+  run(5, 180.0, 180.0);
+  const XtfFile file = SyntheticFile(pings);
+  XtfSurveyReport report;
+  const Survey survey = SurveyFromXtf(file, {}, &report);
+  ASSERT_EQ(survey.swaths.size(), 3u);
+  EXPECT_EQ(survey.swaths[0].name, file.path.stem().string() + "_01");
+  EXPECT_EQ(survey.swaths[2].name, file.path.stem().string() + "_03");
+  // The turn (6 deg/s) is flagged while the 20 s window sees more than 30 degrees of it: from
+  // ~5 s before it starts to ~5 s after it ends.
+  EXPECT_NEAR(survey.swaths[0].NumPings(), 55, 2);
+  EXPECT_NEAR(survey.swaths[1].NumPings(), 55, 2);
+  EXPECT_EQ(survey.swaths[2].NumPings(), 60);
+  EXPECT_NEAR(report.pings_in_turns, 40, 3);
+  EXPECT_EQ(report.pings_in_short_lines, 5);
+  EXPECT_EQ(report.lines.at(2).first_ping, 150);
+  EXPECT_NEAR(report.lines[2].length_m, 59 * 1.112, 0.1);
+  for (const Swath& swath : survey.swaths) {
+    for (const PingNav& nav : swath.nav) {
+      EXPECT_LT(std::abs(std::remainder(nav.rpy_rad.z(), std::numbers::pi)), 0.3);
+    }
+  }
+}
+
+TEST(XtfSurveyTest, TakesPositionsFromNavigationPacketsWhenPingsHaveNone) {
+  // Pings at 1..4 s without a fix in their header; fixes at 0.5 s and 4.5 s, attitude at 0 s
+  // and 5 s.
+  ByteVector bytes = FileHeader({Channel(1), Channel(2)}, 2);
+  Append(&bytes, testing::NavigationPacket(0, 500000, 48.0, -68.0));
+  Append(&bytes, testing::AttitudePacket(0, 0, 0.0f, 0.0f, 350.0f));
+  for (int s = 1; s <= 4; ++s) Append(&bytes, Ping(s, 0.0, 0.0));
+  Append(&bytes, testing::NavigationPacket(4, 500000, 48.0 + 4e-4, -68.0));
+  Append(&bytes, testing::AttitudePacket(5, 0, 5.0f, 0.0f, 10.0f));
+  // The synthetic pings start at 21:13:00 + s; the packets at 21:13:SS too.
+  const XtfFile file = ReadXtf(WriteTemp(bytes));
+  XtfSurveyOptions options;
+  options.line_split.mode = LineSplitMode::kNone;
+  options.max_packet_gap_s = 10.0;
+  XtfSurveyReport report;
+  const Survey survey = SurveyFromXtf(file, options, &report);
+  EXPECT_EQ(report.pings_navigation_from_packets, 4);
+  const Trajectory& nav = survey.swaths.at(0).nav;
+  ASSERT_EQ(nav.size(), 4u);
+  EXPECT_NEAR(survey.origin->latitude_deg, 48.0 + 0.5e-4, 1e-12);  // the fix at 1 s
+  const double step = nav[1].position_m.x() - nav[0].position_m.x();
+  EXPECT_NEAR(step, 11.12, 0.05);  // 1e-4 deg per second
+  EXPECT_NEAR(nav[3].position_m.x() - nav[0].position_m.x(), 3.0 * step, 1e-6);
+  EXPECT_NEAR(nav[0].rpy_rad.z(), -6.0 * std::numbers::pi / 180.0, 1e-6);  // 350 -> 10 deg
+  EXPECT_NEAR(nav[3].rpy_rad.z(), 6.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_NEAR(nav[2].rpy_rad.y(), 3.0 * std::numbers::pi / 180.0, 1e-6);
+  // With packets too far apart the pings have no navigation at all.
+  options.max_packet_gap_s = 2.0;
+  EXPECT_NE(InputErrorMessage([&] { SurveyFromXtf(file, options); }).find("at least 2"),
+            std::string::npos);
 }
 
 TEST(XtfSurveyTest, RejectsInvalidOptions) {

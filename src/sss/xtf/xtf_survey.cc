@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -20,14 +22,21 @@ constexpr double kKnotsToMps = 1852.0 / 3600.0;
 constexpr int kNavUnitsMetres = 0;
 constexpr int kNavUnitsDegrees = 3;
 
+bool LatLonValid(double latitude_deg, double longitude_deg) {
+  return std::isfinite(latitude_deg) && std::isfinite(longitude_deg) &&
+         std::abs(latitude_deg) <= 90.0 && std::abs(longitude_deg) <= 180.0 &&
+         !(latitude_deg == 0.0 && longitude_deg == 0.0);
+}
+
+// Everything but the position is finite (attitude, depth, altitude and speed).
+bool OtherFieldsFinite(const XtfSonarPing& ping) {
+  return std::isfinite(ping.sensor_depth_m) && std::isfinite(ping.sensor_primary_altitude_m) &&
+         std::isfinite(ping.sensor_roll_deg) && std::isfinite(ping.sensor_pitch_deg) &&
+         std::isfinite(ping.sensor_heading_deg) && std::isfinite(ping.sensor_speed_knots);
+}
+
 bool HasNavigation(const XtfSonarPing& ping) {
-  const bool lat_lon_valid = std::isfinite(ping.sensor_y) && std::isfinite(ping.sensor_x) &&
-                             std::abs(ping.sensor_y) <= 90.0 && std::abs(ping.sensor_x) <= 180.0 &&
-                             !(ping.sensor_y == 0.0 && ping.sensor_x == 0.0);
-  return lat_lon_valid && std::isfinite(ping.sensor_depth_m) &&
-         std::isfinite(ping.sensor_primary_altitude_m) && std::isfinite(ping.sensor_roll_deg) &&
-         std::isfinite(ping.sensor_pitch_deg) && std::isfinite(ping.sensor_heading_deg) &&
-         std::isfinite(ping.sensor_speed_knots);
+  return LatLonValid(ping.sensor_y, ping.sensor_x) && OtherFieldsFinite(ping);
 }
 
 double Median(std::vector<double> values) {
@@ -72,7 +81,7 @@ void CheckNavUnits(const XtfFile& file) {
 // Indices into the waterfall rows of the pings kept: strictly increasing valid time, trimmed to
 // the first and last ping with navigation.
 std::vector<int> SelectRows(const XtfFile& file, const XtfWaterfallSummary& summary,
-                            XtfSurveyReport* report) {
+                            const std::vector<bool>& navigated, XtfSurveyReport* report) {
   std::vector<int> rows;
   int bad_time = 0;
   std::string first_bad_time;
@@ -95,7 +104,7 @@ std::vector<int> SelectRows(const XtfFile& file, const XtfWaterfallSummary& summ
         bad_time, first_bad_time));
   }
 
-  auto has_nav = [&](int r) { return HasNavigation(file.pings[summary.ping_of_row[r]]); };
+  auto has_nav = [&](int r) { return static_cast<bool>(navigated[r]); };
   for (const int r : rows) report->pings_without_navigation += has_nav(r) ? 0 : 1;
   const auto first = std::find_if(rows.begin(), rows.end(), has_nav);
   const auto last = std::find_if(rows.rbegin(), rows.rend(), has_nav);
@@ -143,6 +152,102 @@ RawNav RawNavOf(const XtfSonarPing& ping) {
   return nav;
 }
 
+// Samples of one quantity from navigation packets, sorted by time, interpolated linearly between
+// neighbours at most max_gap_s apart.
+template <int N>
+class PacketSeries {
+ public:
+  explicit PacketSeries(double max_gap_s) : max_gap_s_(max_gap_s) {}
+  void Add(double time_s, const std::array<double, N>& values) {
+    if (std::isfinite(time_s)) samples_.push_back({time_s, values});
+  }
+  void Sort() {
+    std::stable_sort(samples_.begin(), samples_.end(),
+                     [](const Sample& a, const Sample& b) { return a.time_s < b.time_s; });
+  }
+  bool empty() const { return samples_.empty(); }
+  // `angle` marks values interpolated along the shorter arc (degrees).
+  std::optional<std::array<double, N>> At(double time_s, const std::array<bool, N>& angle) const {
+    const auto next = std::lower_bound(samples_.begin(), samples_.end(), time_s,
+                                       [](const Sample& s, double t) { return s.time_s < t; });
+    if (next == samples_.end()) return std::nullopt;
+    if (next->time_s == time_s) return next->values;
+    if (next == samples_.begin()) return std::nullopt;
+    const Sample& a = *(next - 1);
+    const Sample& b = *next;
+    if (b.time_s - a.time_s > max_gap_s_) return std::nullopt;
+    const double t = (time_s - a.time_s) / (b.time_s - a.time_s);
+    std::array<double, N> out;
+    for (int i = 0; i < N; ++i) {
+      double step = b.values[i] - a.values[i];
+      if (angle[i]) step = std::remainder(step, 360.0);
+      out[i] = a.values[i] + t * step;
+    }
+    return out;
+  }
+
+ private:
+  struct Sample {
+    double time_s;
+    std::array<double, N> values;
+  };
+  double max_gap_s_;
+  std::vector<Sample> samples_;
+};
+
+// Navigation of every waterfall row: the ping header's, or the packets' (see the header).
+struct RowNavigation {
+  std::vector<RawNav> raw;
+  std::vector<bool> navigated;
+  std::vector<bool> from_packets;
+};
+
+RowNavigation NavigateRows(const XtfFile& file, const XtfWaterfallSummary& summary,
+                           const XtfSurveyOptions& options) {
+  PacketSeries<2> positions(options.max_packet_gap_s);  // latitude, longitude (deg)
+  for (const XtfPositionFix& fix : file.position_fixes) {
+    if (LatLonValid(fix.y, fix.x)) positions.Add(fix.time_s, {fix.y, fix.x});
+  }
+  PacketSeries<3> attitude(options.max_packet_gap_s);  // roll, pitch, heading (deg)
+  for (const XtfAttitudeSample& sample : file.attitude_samples) {
+    if (std::isfinite(sample.roll_deg) && std::isfinite(sample.pitch_deg) &&
+        std::isfinite(sample.heading_deg)) {
+      attitude.Add(sample.time_s, {sample.roll_deg, sample.pitch_deg, sample.heading_deg});
+    }
+  }
+  positions.Sort();
+  attitude.Sort();
+
+  RowNavigation rows;
+  for (const std::int64_t p : summary.ping_of_row) {
+    const XtfSonarPing& ping = file.pings[p];
+    RawNav raw = RawNavOf(ping);
+    bool navigated = HasNavigation(ping);
+    bool from_packets = false;
+    const bool use_packets =
+        options.navigation_source == XtfNavigationSource::kPackets ||
+        (options.navigation_source == XtfNavigationSource::kAuto && !navigated);
+    if (use_packets) {
+      navigated = false;
+      if (const auto position = positions.At(ping.time_s, {false, false});
+          position && OtherFieldsFinite(ping)) {
+        raw.latitude_deg = (*position)[0];
+        raw.longitude_deg = (*position)[1];
+        navigated = from_packets = true;
+        if (const auto rph = attitude.At(ping.time_s, {false, false, true})) {
+          raw.roll_rad = (*rph)[0] * kDegToRad;
+          raw.pitch_rad = (*rph)[1] * kDegToRad;
+          raw.heading_rad = (*rph)[2] * kDegToRad;
+        }
+      }
+    }
+    rows.raw.push_back(raw);
+    rows.navigated.push_back(navigated);
+    rows.from_packets.push_back(from_packets);
+  }
+  return rows;
+}
+
 // Linear interpolation of everything but the position between two navigated pings at `time_s`.
 RawNav InterpolateRawNav(const RawNav& a, const RawNav& b, double time_s) {
   const double t = (time_s - a.time_s) / (b.time_s - a.time_s);
@@ -175,19 +280,13 @@ Eigen::Vector2d PositionAt(const std::vector<FixKnot>& knots, double time_s) {
   return a.north_east_m + t * (next->north_east_m - a.north_east_m);
 }
 
-// The per-ping navigation of the kept pings in the world frame of `frame`.
-Trajectory BuildTrajectory(const std::vector<const XtfSonarPing*>& pings,
+// The navigation of the kept pings (`raw`, `navigated`) in the world frame of `frame`.
+Trajectory BuildTrajectory(std::vector<RawNav> raw, const std::vector<bool>& navigated,
                            const geo::LocalFrame& frame, XtfSurveyReport* report) {
-  // Logged values of navigated pings; others interpolated from their navigated neighbours (the
-  // first and last ping are navigated, see SelectRows).
-  std::vector<RawNav> raw(pings.size());
-  std::vector<bool> navigated(pings.size());
-  for (std::size_t i = 0; i < pings.size(); ++i) {
-    navigated[i] = HasNavigation(*pings[i]);
-    raw[i] = RawNavOf(*pings[i]);
-  }
+  // Pings without navigation are interpolated from their navigated neighbours (the first and
+  // last ping are navigated, see SelectRows).
   std::size_t previous = 0;
-  for (std::size_t i = 1; i < pings.size(); ++i) {
+  for (std::size_t i = 1; i < raw.size(); ++i) {
     if (navigated[i]) {
       for (std::size_t j = previous + 1; j < i; ++j) {
         raw[j] = InterpolateRawNav(raw[previous], raw[i], raw[j].time_s);
@@ -198,7 +297,7 @@ Trajectory BuildTrajectory(const std::vector<const XtfSonarPing*>& pings,
 
   std::vector<FixKnot> knots;
   std::size_t last_knot_ping = 0;
-  for (std::size_t i = 0; i < pings.size(); ++i) {
+  for (std::size_t i = 0; i < raw.size(); ++i) {
     if (!navigated[i]) continue;
     const bool new_fix = knots.empty() || raw[i].latitude_deg != raw[last_knot_ping].latitude_deg ||
                          raw[i].longitude_deg != raw[last_knot_ping].longitude_deg;
@@ -208,14 +307,14 @@ Trajectory BuildTrajectory(const std::vector<const XtfSonarPing*>& pings,
     last_knot_ping = i;
   }
   report->distinct_fixes = static_cast<int>(knots.size());
-  const std::size_t held = pings.size() - 1 - last_knot_ping;
+  const std::size_t held = raw.size() - 1 - last_knot_ping;
   if (held > 0) {
     report->notes.push_back(fmt::format(
         "the last {} ping(s) come after the last fix change and keep its position", held));
   }
 
-  Trajectory trajectory(pings.size());
-  for (std::size_t i = 0; i < pings.size(); ++i) {
+  Trajectory trajectory(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
     PingNav& nav = trajectory[i];
     nav.time_s = raw[i].time_s;
     nav.position_m << PositionAt(knots, raw[i].time_s), raw[i].depth_m;
@@ -301,6 +400,114 @@ SonarDescription DescribeSonar(const XtfFile& file, const XtfWaterfallSummary& s
   return sonar;
 }
 
+// A compact list of index ranges, e.g. "0-4, 9, 12-20".
+std::string Ranges(const std::vector<int>& indices) {
+  std::string out;
+  for (std::size_t i = 0; i < indices.size();) {
+    std::size_t j = i;
+    while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += i == j ? fmt::format("{}", indices[i]) : fmt::format("{}-{}", indices[i], indices[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+// Sets each ping's altitude from the file or the bottom track (see the header) and returns which.
+std::vector<AltitudeOrigin> ChooseAltitude(const cv::Mat_<float>& waterfall, double bin_size_m,
+                                           double max_range_m, const XtfSurveyOptions& options,
+                                           Trajectory* nav, XtfSurveyReport* report) {
+  std::vector<AltitudeOrigin> origin(nav->size(), AltitudeOrigin::kFile);
+  if (options.altitude_source == XtfAltitudeSource::kFile) {
+    report->pings_altitude_from_file = static_cast<int>(nav->size());
+    return origin;
+  }
+  const std::vector<std::optional<double>> tracked =
+      BottomTrack(waterfall, bin_size_m, options.bottom_track);
+  std::vector<int> implausible_untracked;
+  std::vector<int> replaced;
+  for (std::size_t i = 0; i < nav->size(); ++i) {
+    const double file_altitude = (*nav)[i].altitude_m;
+    const bool plausible =
+        std::isfinite(file_altitude) && file_altitude > 0.0 && file_altitude < max_range_m;
+    const bool use_track = options.altitude_source == XtfAltitudeSource::kBottomTrack || !plausible;
+    if (use_track && tracked[i]) {
+      (*nav)[i].altitude_m = *tracked[i];
+      origin[i] = AltitudeOrigin::kBottomTrack;
+      replaced.push_back(static_cast<int>(i));
+    } else if (!plausible) {
+      implausible_untracked.push_back(static_cast<int>(i));
+    }
+  }
+  report->pings_altitude_bottom_tracked = static_cast<int>(replaced.size());
+  report->pings_altitude_from_file = static_cast<int>(nav->size() - replaced.size());
+  if (!replaced.empty()) {
+    report->notes.push_back(fmt::format("altitude from bottom tracking for {} ping(s) (pings {})",
+                                        replaced.size(), Ranges(replaced)));
+  }
+  if (!implausible_untracked.empty()) {
+    report->notes.push_back(fmt::format(
+        "{} ping(s) have an implausible file altitude and no bottom-track detection; kept the "
+        "file value (pings {})",
+        implausible_untracked.size(), Ranges(implausible_untracked)));
+  }
+  return origin;
+}
+
+// Cuts the kept pings into lines (one swath each) and fills the line reports.
+void SplitIntoSwaths(const XtfFile& file, const XtfWaterfallSummary& summary,
+                     const std::vector<int>& rows, const Trajectory& nav,
+                     const cv::Mat_<float>& waterfall,
+                     const std::vector<AltitudeOrigin>& altitude_origin,
+                     const LineSplitOptions& options, Survey* survey, XtfSurveyReport* report) {
+  const LineSplitResult split = SplitLines(nav, options);
+  report->pings_in_turns = split.turning_pings;
+  for (const LineSegment& dropped : split.dropped) {
+    report->pings_in_short_lines += dropped.end - dropped.begin;
+  }
+  if (!split.dropped.empty()) {
+    report->notes.push_back(fmt::format(
+        "dropped {} run(s) of {} ping(s) in total between turns or gaps: shorter than {} s or {} "
+        "pings",
+        split.dropped.size(), report->pings_in_short_lines, options.min_line_duration_s,
+        options.min_line_pings));
+  }
+  if (split.turning_pings > 0 || split.gaps > 0) {
+    report->notes.push_back(
+        fmt::format("{} line(s) found: {} ping(s) cut out as turns, {} time "
+                    "gap(s) longer than {} s",
+                    split.lines.size(), split.turning_pings, split.gaps, options.max_time_gap_s));
+  }
+  if (split.lines.empty()) {
+    throw InputError(file.path.string(), "",
+                     fmt::format("no survey line of at least {} s and {} pings between turns and "
+                                 "gaps (see the line-splitting options)",
+                                 options.min_line_duration_s, options.min_line_pings));
+  }
+  const std::string stem = file.path.stem().string();
+  for (std::size_t l = 0; l < split.lines.size(); ++l) {
+    const LineSegment& line = split.lines[l];
+    Swath swath;
+    swath.name = split.lines.size() == 1 ? stem : fmt::format("{}_{:02d}", stem, l + 1);
+    swath.nav.assign(nav.begin() + line.begin, nav.begin() + line.end);
+    waterfall.rowRange(line.begin, line.end).copyTo(swath.waterfall);
+    XtfLineReport line_report;
+    line_report.name = swath.name;
+    line_report.first_ping = summary.ping_of_row[rows[line.begin]];
+    line_report.last_ping = summary.ping_of_row[rows[line.end - 1]];
+    line_report.pings = line.end - line.begin;
+    line_report.duration_s = swath.nav.back().time_s - swath.nav.front().time_s;
+    for (std::size_t i = 1; i < swath.nav.size(); ++i) {
+      line_report.length_m +=
+          (swath.nav[i].position_m - swath.nav[i - 1].position_m).head<2>().norm();
+    }
+    line_report.altitude_origin.assign(altitude_origin.begin() + line.begin,
+                                       altitude_origin.begin() + line.end);
+    report->lines.push_back(std::move(line_report));
+    survey->swaths.push_back(std::move(swath));
+  }
+}
+
 // Everything ReadSurvey/WriteSurvey will require of the result; a violation other than a
 // non-finite sample is a bug here.
 void ValidateSurvey(const Survey& survey, const XtfFile& file) {
@@ -349,6 +556,13 @@ std::string XtfSurveyOptions::Check() const {
     return "default_depression_angle_rad must be finite";
   }
   if (!positive(default_sound_speed_mps)) return "default_sound_speed_mps must be > 0";
+  if (!positive(max_packet_gap_s)) return "max_packet_gap_s must be > 0";
+  if (const std::string problem = bottom_track.Check(); !problem.empty()) {
+    return "bottom_track." + problem;
+  }
+  if (const std::string problem = line_split.Check(); !problem.empty()) {
+    return "line_split." + problem;
+  }
   return "";
 }
 
@@ -371,7 +585,8 @@ Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
                                      summary.pings_skipped));
   }
 
-  const std::vector<int> rows = SelectRows(file, summary, out);
+  const RowNavigation row_nav = NavigateRows(file, summary, options);
+  const std::vector<int> rows = SelectRows(file, summary, row_nav.navigated, out);
   if (rows.size() < 2) {
     throw InputError(file.path.string(), "",
                      "expected at least 2 side-scan pings with navigation and increasing time, "
@@ -379,28 +594,94 @@ Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
                          std::to_string(rows.size()));
   }
   std::vector<const XtfSonarPing*> pings;
-  for (const int r : rows) pings.push_back(&file.pings[summary.ping_of_row[r]]);
+  std::vector<RawNav> raw;
+  std::vector<bool> navigated;
+  cv::Mat_<float> waterfall(static_cast<int>(rows.size()), image.cols);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    pings.push_back(&file.pings[summary.ping_of_row[rows[i]]]);
+    raw.push_back(row_nav.raw[rows[i]]);
+    navigated.push_back(row_nav.navigated[rows[i]]);
+    out->pings_navigation_from_packets += row_nav.from_packets[rows[i]] ? 1 : 0;
+    image.row(rows[i]).copyTo(waterfall.row(static_cast<int>(i)));
+  }
+  if (out->pings_navigation_from_packets > 0) {
+    out->notes.push_back(fmt::format(
+        "{} ping(s) took their position from navigation packets interpolated to the ping time",
+        out->pings_navigation_from_packets));
+  }
 
   GeodeticOrigin origin;
-  origin.latitude_deg = pings.front()->sensor_y;  // the first kept ping has navigation
-  origin.longitude_deg = pings.front()->sensor_x;
+  origin.latitude_deg = raw.front().latitude_deg;  // the first kept ping has navigation
+  origin.longitude_deg = raw.front().longitude_deg;
   origin.height_m = 0.0;
+  if (options.origin) origin = *options.origin;
   const geo::LocalFrame frame(origin);
+
+  Trajectory nav = BuildTrajectory(std::move(raw), navigated, frame, out);
+  const std::vector<AltitudeOrigin> altitude_origin =
+      ChooseAltitude(waterfall, summary.max_range_m / waterfall_options.bins_per_side,
+                     summary.max_range_m, options, &nav, out);
 
   Survey survey;
   survey.name = file.path.stem().string();
   survey.origin = origin;
-  Swath swath;
-  swath.name = survey.name;
-  swath.nav = BuildTrajectory(pings, frame, out);
-  swath.waterfall.create(static_cast<int>(rows.size()), image.cols);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    image.row(rows[i]).copyTo(swath.waterfall.row(static_cast<int>(i)));
-  }
-  survey.sonar = DescribeSonar(file, summary, waterfall_options, pings, swath.nav, options, out);
-  survey.swaths.push_back(std::move(swath));
+  survey.sonar = DescribeSonar(file, summary, waterfall_options, pings, nav, options, out);
+  SplitIntoSwaths(file, summary, rows, nav, waterfall, altitude_origin, options.line_split, &survey,
+                  out);
   out->pings_used = survey.NumPings();
   ValidateSurvey(survey, file);
+  return survey;
+}
+
+Survey SurveyFromXtfFiles(const std::vector<std::filesystem::path>& paths,
+                          const XtfSurveyOptions& options, const XtfReadOptions& read_options,
+                          std::vector<XtfFileImport>* imports) {
+  if (paths.empty()) throw std::invalid_argument("SurveyFromXtfFiles: no files");
+  std::vector<XtfFile> files;
+  for (const std::filesystem::path& path : paths) files.push_back(ReadXtf(path, read_options));
+  auto start_time = [](const XtfFile& file) {
+    for (const XtfSonarPing& ping : file.pings) {
+      if (std::isfinite(ping.time_s)) return ping.time_s;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  std::stable_sort(files.begin(), files.end(), [&](const XtfFile& a, const XtfFile& b) {
+    return start_time(a) < start_time(b);
+  });
+  for (std::size_t i = 1; i < files.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (files[i].path.stem() == files[j].path.stem()) {
+        throw InputError(files[i].path.string(), "",
+                         "has the same name as " + files[j].path.string() +
+                             "; swaths are named after their file, so names must differ");
+      }
+    }
+  }
+  Survey survey;
+  XtfSurveyOptions file_options = options;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    XtfFileImport import;
+    import.path = files[i].path;
+    import.read_warnings = files[i].warnings;
+    Survey part = SurveyFromXtf(files[i], file_options, &import.report);
+    if (i == 0) {
+      file_options.origin = part.origin;
+      file_options.waterfall.bins_per_side = part.sonar.bins_per_side;
+      file_options.waterfall.max_range_m = part.sonar.max_range_m;
+      survey = std::move(part);
+    } else {
+      const double previous_end = survey.swaths.back().nav.back().time_s;
+      if (!(part.swaths.front().nav.front().time_s > previous_end)) {
+        throw InputError(files[i].path.string(), "",
+                         fmt::format("starts at {:.2f} s, before the previous file ({}) ends at "
+                                     "{:.2f} s: expected recordings that do not overlap in time",
+                                     part.swaths.front().nav.front().time_s,
+                                     files[i - 1].path.string(), previous_end));
+      }
+      for (Swath& swath : part.swaths) survey.swaths.push_back(std::move(swath));
+    }
+    if (imports != nullptr) imports->push_back(std::move(import));
+  }
   return survey;
 }
 
