@@ -30,6 +30,7 @@ void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
   app.add_option("--bins", args.bins_per_side,
                  "downsample raw pings with more bins per side to this many, by averaging (the paper: 1301); 0 = keep; default 1301")
       ->check(NonNegativeNumber());
+  AddXtfOptions(app, args.xtf);
 }
 
 Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* notes) {
@@ -37,11 +38,10 @@ Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* no
   if (fs::is_directory(args.input)) {
     survey = io::ReadSurvey(args.input);
   } else {
-    const xtf::XtfFile file = xtf::ReadXtf(args.input);
-    for (const std::string& w : file.warnings) notes->push_back(args.input + ": " + w);
-    xtf::XtfSurveyReport report;
-    survey = xtf::SurveyFromXtf(file, xtf::XtfSurveyOptions{}, &report);
-    for (const std::string& note : report.notes) notes->push_back(args.input + ": " + note);
+    std::vector<xtf::XtfFileImport> imports;
+    survey = xtf::SurveyFromXtfFiles({args.input}, ResolveXtfOptions(args.xtf), {}, &imports);
+    for (const std::string& w : imports.at(0).read_warnings) notes->push_back(args.input + ": " + w);
+    for (const std::string& note : imports.at(0).report.notes) notes->push_back(args.input + ": " + note);
   }
   if (args.bins_per_side > 0) survey = image::DownsampleSurvey(std::move(survey), args.bins_per_side);
   return survey;

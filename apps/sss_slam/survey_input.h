@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "sss/core/survey.h"
+#include "xtf_args.h"
 
 namespace sss::app {
 
@@ -16,9 +17,10 @@ struct SurveyInputArgs {
   std::string trajectory;  // trajectory CSV replacing the logged navigation
   bool truth = false;      // use truth/trajectory.csv
   int bins_per_side = 1301;  // downsample raw pings to at most this many bins per side (the paper: 1301); 0 = keep
+  XtfArgs xtf;               // conversion of XTF input
 };
 
-// Registers INPUT, --trajectory, --truth and --bins on `app`.
+// Registers INPUT, --trajectory, --truth, --bins and the XTF conversion options on `app`.
 void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
 
 // Reads the input (survey folder, or an XTF file converted on the fly), downsampled if asked.

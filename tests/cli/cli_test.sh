@@ -75,6 +75,25 @@ printf 'swath,ping,time,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0,0,0\n' > "$work/shor
 expect 2 "short.csv: swath 0: expected" -- "$bin" mosaic "$work/a" --trajectory "$work/short.csv" --out "$work/x"
 expect 2 "resolution" -- "$bin" mosaic "$work/a" --resolution -1 --out "$work/x"
 
+# info and import of the real XTF files.
+scotsman="$data/real/opensidescan/scotsman-iver2.xtf"
+r2sonic="$data/real/mbes-lib/r2sonic-qinsy-bathy.xtf"
+expect 0 "" -- "$bin" info "$scotsman" "$r2sonic"
+for pattern in "pings: 461," "samples per channel: 1024;" "uint16 samples" "lat 48\.44" "lon -68\.8" \
+               "lines: 1 " "1 ping\(s\) without a fix" "altitude: from the file for 460" \
+               "1204 x type 107 \(POSRAW navigation\)" "923 x type 65 \(R2Sonic bathymetry\)" \
+               "no side-scan channels"; do
+  grep -qE "$pattern" "$work/out" || fail "info output lacks '$pattern': $(cat "$work/out")"
+done
+expect 2 "1024-byte header" -- "$bin" info "$work/typo.yaml"
+expect 0 "" -- "$bin" import "$scotsman" --out "$work/imported"
+grep -q "1 swath(s), 460 pings" "$work/out" || fail "import did not say what it wrote: $(cat "$work/out")"
+[ -s "$work/imported/survey.json" ] && [ -s "$work/imported/waterfalls/scotsman-iver2.tif" ] || fail "import wrote no survey"
+expect 0 "" -- "$bin" preview "$work/imported" --out "$work/imported_previews"
+expect 2 "no side-scan channels" -- "$bin" import "$r2sonic" --out "$work/x"
+[ -e "$work/x" ] && fail "a failed import left $work/x behind"
+expect 2 "min-line" -- "$bin" import "$scotsman" --min-line -1 --out "$work/x"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
