@@ -17,7 +17,8 @@ sss_add_test(core_test
 
 sss_add_test(xtf_test
   SOURCES xtf/xtf_reader_test.cc xtf/xtf_waterfall_test.cc xtf/xtf_survey_test.cc
-  DEPS sss::xtf sss::io)
+          xtf/xtf_writer_test.cc
+  DEPS sss::xtf sss::io sss::sim)
 
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc

@@ -21,5 +21,7 @@ CommandRunner RegisterMosaic(CLI::App& app);
 CommandRunner RegisterMatch(CLI::App& app);
 CommandRunner RegisterInfo(CLI::App& app);
 CommandRunner RegisterImport(CLI::App& app);
+CommandRunner RegisterExportXtf(CLI::App& app);
+CommandRunner RegisterWriteXtf(CLI::App& app);
 
 }  // namespace sss::app

@@ -94,6 +94,24 @@ expect 2 "no side-scan channels" -- "$bin" import "$r2sonic" --out "$work/x"
 [ -e "$work/x" ] && fail "a failed import left $work/x behind"
 expect 2 "min-line" -- "$bin" import "$scotsman" --min-line -1 --out "$work/x"
 
+# export-xtf: the imported navigation moved 3 m north goes back into a copy of the XTF file.
+mkdir -p "$work/run"
+awk -F, 'BEGIN{OFS=","} NR==1{for(i=1;i<=NF;i++) if($i=="x") c=i; print; next} {$c=$c+3; print}' \
+  "$work/imported/navigation.csv" > "$work/run/trajectory_slam.csv"
+expect 0 "" -- "$bin" export-xtf "$work/run" --source "$scotsman" --survey "$work/imported" --out "$work/corrected.xtf"
+grep -q "460 of 461 ping(s) replaced" "$work/out" || fail "export-xtf did not say what it replaced: $(cat "$work/out")"
+[ "$(stat -c %s "$work/corrected.xtf")" -eq "$(stat -c %s "$scotsman")" ] || fail "export-xtf changed the file size"
+cmp -s "$work/corrected.xtf" "$scotsman" && fail "export-xtf changed nothing"
+expect 0 "" -- "$bin" info "$work/corrected.xtf"
+grep -q "lat 48.445477 .. 48.445890" "$work/out" || fail "corrected latitude not ~3 m north: $(grep 'ping navigation' "$work/out")"
+expect 2 "is the source file" -- "$bin" export-xtf "$work/run" --source "$work/corrected.xtf" --out "$work/corrected.xtf"
+expect 2 "trajectory_slam.csv: missing file" -- "$bin" export-xtf "$work/previews" --source "$scotsman" --out "$work/y.xtf"
+# write-xtf: a simulated survey as XTF, readable by info and import.
+expect 0 "" -- "$bin" write-xtf "$work/a" --out "$work/small.xtf"
+expect 0 "" -- "$bin" info "$work/small.xtf"
+grep -q "lines: 3 " "$work/out" || fail "info of the simulated XTF did not find 3 lines: $(cat "$work/out")"
+expect 0 "" -- "$bin" import "$work/small.xtf" --out "$work/small_imported"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"

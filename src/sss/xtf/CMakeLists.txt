@@ -1,3 +1,3 @@
 sss_add_library(xtf
-  SOURCES bottom_track.cc line_split.cc xtf_reader.cc xtf_survey.cc xtf_waterfall.cc
-  DEPS sss::core sss::geo opencv_core fmt::fmt)
+  SOURCES bottom_track.cc line_split.cc xtf_reader.cc xtf_survey.cc xtf_waterfall.cc xtf_writer.cc
+  DEPS sss::core sss::geo sss::io opencv_core fmt::fmt)

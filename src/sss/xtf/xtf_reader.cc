@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sss/core/error.h"
+#include "sss/xtf/civil_time.h"
 
 namespace sss::xtf {
 namespace {
@@ -74,16 +75,6 @@ std::string Hex(unsigned value) {
 }
 
 std::string ByteWhere(std::uint64_t offset) { return "byte " + std::to_string(offset); }
-
-// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
-std::int64_t DaysFromCivil(int year, int month, int day) {
-  year -= month <= 2 ? 1 : 0;
-  const std::int64_t era = (year >= 0 ? year : year - 399) / 400;
-  const int year_of_era = static_cast<int>(year - era * 400);
-  const int day_of_year = (153 * (month + (month > 2 ? -3 : 9)) + 2) / 5 + day - 1;
-  const int day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
-  return era * 146097 + day_of_era - 719468;
-}
 
 double EpochSeconds(int year, int month, int day, int hour, int minute, int second, int hseconds) {
   if (month < 1 || month > 12 || day < 1 || day > 31 || hour > 23 || minute > 59 || second > 60 ||
