@@ -20,6 +20,10 @@ sss_add_test(xtf_test
           xtf/xtf_writer_test.cc
   DEPS sss::xtf sss::io sss::sim)
 
+sss_add_test(jsf_test
+  SOURCES jsf/jsf_reader_test.cc
+  DEPS sss::jsf sss::xtf)
+
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc
   DEPS sss::sim)

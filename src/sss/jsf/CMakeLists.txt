@@ -1,0 +1,1 @@
+sss_add_library(jsf SOURCES jsf_reader.cc DEPS sss::core sss::xtf fmt::fmt)
