@@ -75,6 +75,43 @@ printf 'swath,ping,time,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0,0,0\n' > "$work/shor
 expect 2 "short.csv: swath 0: expected" -- "$bin" mosaic "$work/a" --trajectory "$work/short.csv" --out "$work/x"
 expect 2 "resolution" -- "$bin" mosaic "$work/a" --resolution -1 --out "$work/x"
 
+# info and import of the real XTF files.
+scotsman="$data/real/opensidescan/scotsman-iver2.xtf"
+r2sonic="$data/real/mbes-lib/r2sonic-qinsy-bathy.xtf"
+expect 0 "" -- "$bin" info "$scotsman" "$r2sonic"
+for pattern in "pings: 461," "samples per channel: 1024;" "uint16 samples" "lat 48\.44" "lon -68\.8" \
+               "lines: 1 " "1 ping\(s\) without a fix" "altitude: from the file for 460" \
+               "1204 x type 107 \(POSRAW navigation\)" "923 x type 65 \(R2Sonic bathymetry\)" \
+               "no side-scan channels"; do
+  grep -qE "$pattern" "$work/out" || fail "info output lacks '$pattern': $(cat "$work/out")"
+done
+expect 2 "1024-byte header" -- "$bin" info "$work/typo.yaml"
+expect 0 "" -- "$bin" import "$scotsman" --out "$work/imported"
+grep -q "1 swath(s), 460 pings" "$work/out" || fail "import did not say what it wrote: $(cat "$work/out")"
+[ -s "$work/imported/survey.json" ] && [ -s "$work/imported/waterfalls/scotsman-iver2.tif" ] || fail "import wrote no survey"
+expect 0 "" -- "$bin" preview "$work/imported" --out "$work/imported_previews"
+expect 2 "no side-scan channels" -- "$bin" import "$r2sonic" --out "$work/x"
+[ -e "$work/x" ] && fail "a failed import left $work/x behind"
+expect 2 "min-line" -- "$bin" import "$scotsman" --min-line -1 --out "$work/x"
+
+# export-xtf: the imported navigation moved 3 m north goes back into a copy of the XTF file.
+mkdir -p "$work/run"
+awk -F, 'BEGIN{OFS=","} NR==1{for(i=1;i<=NF;i++) if($i=="x") c=i; print; next} {$c=$c+3; print}' \
+  "$work/imported/navigation.csv" > "$work/run/trajectory_slam.csv"
+expect 0 "" -- "$bin" export-xtf "$work/run" --source "$scotsman" --survey "$work/imported" --out "$work/corrected.xtf"
+grep -q "460 of 461 ping(s) replaced" "$work/out" || fail "export-xtf did not say what it replaced: $(cat "$work/out")"
+[ "$(stat -c %s "$work/corrected.xtf")" -eq "$(stat -c %s "$scotsman")" ] || fail "export-xtf changed the file size"
+cmp -s "$work/corrected.xtf" "$scotsman" && fail "export-xtf changed nothing"
+expect 0 "" -- "$bin" info "$work/corrected.xtf"
+grep -q "lat 48.445477 .. 48.445890" "$work/out" || fail "corrected latitude not ~3 m north: $(grep 'ping navigation' "$work/out")"
+expect 2 "is the source file" -- "$bin" export-xtf "$work/run" --source "$work/corrected.xtf" --out "$work/corrected.xtf"
+expect 2 "trajectory_slam.csv: missing file" -- "$bin" export-xtf "$work/previews" --source "$scotsman" --out "$work/y.xtf"
+# write-xtf: a simulated survey as XTF, readable by info and import.
+expect 0 "" -- "$bin" write-xtf "$work/a" --out "$work/small.xtf"
+expect 0 "" -- "$bin" info "$work/small.xtf"
+grep -q "lines: 3 " "$work/out" || fail "info of the simulated XTF did not find 3 lines: $(cat "$work/out")"
+expect 0 "" -- "$bin" import "$work/small.xtf" --out "$work/small_imported"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
