@@ -18,6 +18,7 @@ demo: build
 	$(SSS) simulate --preset paper --seed 1 --out $(DEMO_OUT)/paper
 	$(SSS) mosaic $(DEMO_OUT)/paper --out $(DEMO_OUT)/mosaic_dr
 	$(SSS) mosaic $(DEMO_OUT)/paper --truth --out $(DEMO_OUT)/mosaic_truth
+	$(SSS) match $(DEMO_OUT)/paper --out $(DEMO_OUT)/match
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

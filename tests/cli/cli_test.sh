@@ -112,6 +112,22 @@ expect 0 "" -- "$bin" info "$work/small.xtf"
 grep -q "lines: 3 " "$work/out" || fail "info of the simulated XTF did not find 3 lines: $(cat "$work/out")"
 expect 0 "" -- "$bin" import "$work/small.xtf" --out "$work/small_imported"
 
+# match: matches, pictures and quality on a simulated survey; the same input gives the same file;
+# a one-line real recording has no pair to match and says so; bad options exit 2.
+expect 0 "" -- "$bin" match "$work/a" --out "$work/match1"
+head -1 "$work/match1/matches.csv" | grep -qx "swath_a,ping_a,bin_a,swath_b,ping_b,bin_b,score" \
+  || fail "matches.csv has the wrong header"
+[ "$(wc -l < "$work/match1/matches.csv")" -gt 50 ] || fail "match found fewer than 50 matches on small"
+[ -s "$work/match1/pairs/matches_0_1.jpg" ] || fail "match wrote no picture for pair 0-1"
+[ -s "$work/match1/match_quality.csv" ] || fail "match wrote no match_quality.csv"
+grep -q "wrote $work/match1/matches.csv" "$work/out" || fail "match does not say what it wrote"
+expect 0 "" -- "$bin" match "$work/a" --threads 1 --no-pictures --out "$work/match2"
+cmp -s "$work/match1/matches.csv" "$work/match2/matches.csv" || fail "match is not deterministic"
+expect 0 "" -- "$bin" match "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/real_match"
+grep -q "0 overlapping pairs" "$work/out" || fail "match on one line should report 0 overlapping pairs"
+expect 2 "" -- "$bin" match "$work/a" --ratio 2 --out "$work/m"
+expect 2 "" -- "$bin" match "$work/missing" --out "$work/m"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"

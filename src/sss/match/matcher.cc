@@ -178,9 +178,16 @@ struct DirectionResult {
 DirectionResult MatchDirection(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o,
                                bool mirrored) {
   DirectionResult out;
-  const std::vector<TentativeMatch> coarse = CoarseMatches(src, dst, o);
-  out.tentative = static_cast<int>(coarse.size());
+  std::vector<TentativeMatch> coarse = CoarseMatches(src, dst, o);
   out.model = SlidingCheck(coarse, src, dst, o, mirrored);
+  if (static_cast<int>(out.model.inliers.size()) < o.min_inliers && o.coarse_max_rank >= 0) {
+    // Too few strong keypoints agree (a thin overlap strip, say): try again with all of them.
+    MatchOptions all = o;
+    all.coarse_max_rank = -1;
+    coarse = CoarseMatches(src, dst, all);
+    out.model = SlidingCheck(coarse, src, dst, all, mirrored);
+  }
+  out.tentative = static_cast<int>(coarse.size());
   out.coarse_inliers = static_cast<int>(out.model.inliers.size());
   if (out.coarse_inliers < o.min_inliers) return out;
   if (!o.guided) {

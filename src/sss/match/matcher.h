@@ -39,6 +39,7 @@ struct MatchOptions {
   // Coarse stage: only keypoints of this rank in their grid cell or better take part (0 = the
   // strongest per cell); the guided stage then uses all of them. -1 = all keypoints in both.
   // (Fewer keypoints make the wide DR-uncertainty search cheap and its ratio test less crowded.)
+  // When they yield fewer than min_inliers, the coarse stage is run again with all keypoints.
   int coarse_max_rank = 1;
   SlidingModel sliding = SlidingModel::kGeoOffset;
   double row_threshold = 2.5;     // kRowOffset inlier threshold, rows
