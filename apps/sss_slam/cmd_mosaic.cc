@@ -11,14 +11,13 @@
 
 #include "commands.h"
 #include "front_end_args.h"
+#include "mosaic_output.h"
 #include "progress.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/core/parallel.h"
-#include "sss/geo/local_frame.h"
 #include "sss/image/footprint.h"
 #include "sss/io/atomic_file.h"
-#include "sss/io/geotiff.h"
 #include "sss/mosaic/mosaic.h"
 
 namespace sss::app {
@@ -76,15 +75,7 @@ int RunMosaic(MosaicArgs args) {
   progress.Update("writing", 0.9);
   const std::string base = Base(args.out);
   if (fs::path(base).has_parent_path()) fs::create_directories(fs::path(base).parent_path());
-  io::RasterGeoreference georef;
-  georef.north_max_m = m.grid.north_max_m;
-  georef.east_min_m = m.grid.east_min_m;
-  georef.cell_size_m = m.grid.resolution_m;
-  if (survey.origin) georef.crs_wkt = geo::LocalFrame(*survey.origin).CrsWkt();
-  io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""));
-  io::WriteGeoTiff(base + "_coverage.tif", m.coverage, georef, std::nullopt);
-  WriteImageFile(base + ".png", mosaic::RenderMosaic(m));
-  WriteImageFile(base + "_coverage.png", mosaic::RenderCoverage(m));
+  const WrittenMosaic written = WriteMosaicFiles(base, m, survey);
 
   nlohmann::json j;
   j["input"] = args.input.input;
@@ -92,7 +83,7 @@ int RunMosaic(MosaicArgs args) {
   j["resolution_m"] = m.grid.resolution_m;
   j["grid"] = {{"rows", m.grid.rows}, {"cols", m.grid.cols}, {"north_max_m", m.grid.north_max_m},
                {"east_min_m", m.grid.east_min_m}};
-  j["crs"] = georef.crs_wkt.empty() ? "none (the survey has no geodetic origin)" : "local transverse Mercator at the survey origin";
+  j["crs"] = written.has_crs ? "local transverse Mercator at the survey origin" : "none (the survey has no geodetic origin)";
   j["consistency"]["mean_ncc"] = consistency.mean_ncc;
   j["consistency"]["cell_m"] = args.consistency.cell_m;
   for (const mosaic::PairConsistency& p : consistency.pairs)
@@ -109,7 +100,7 @@ int RunMosaic(MosaicArgs args) {
   std::printf("mosaic: %zu swaths along the %s trajectory, %.2f m cells (%d x %d)\n", survey.swaths.size(),
               trajectory_label.c_str(), m.grid.resolution_m, m.grid.cols, m.grid.rows);
   std::printf("  wrote %s.png, %s.tif (GeoTIFF, %s), %s_coverage.tif/.png, %s.json\n", base.c_str(),
-              base.c_str(), georef.crs_wkt.empty() ? "no CRS" : "local transverse Mercator", base.c_str(),
+              base.c_str(), written.crs_description.c_str(), base.c_str(),
               base.c_str());
   std::printf("  consistency (NCC of overlapping swaths at %.1f m): %.3f over %d pairs\n", args.consistency.cell_m,
               consistency.mean_ncc, consistency.scored_pairs);

@@ -19,6 +19,7 @@ CommandRunner RegisterPreview(CLI::App& app);
 CommandRunner RegisterCanonical(CLI::App& app);
 CommandRunner RegisterMosaic(CLI::App& app);
 CommandRunner RegisterMatch(CLI::App& app);
+CommandRunner RegisterRun(CLI::App& app);
 CommandRunner RegisterInfo(CLI::App& app);
 CommandRunner RegisterImport(CLI::App& app);
 CommandRunner RegisterExportXtf(CLI::App& app);

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
       {"canonical", "write canonical images (ground range, corrected intensity) and masks", &sss::app::RegisterCanonical},
       {"mosaic", "render a geo-referenced mosaic (PNG + GeoTIFF) and score its consistency", &sss::app::RegisterMosaic},
       {"match", "detect keypoints and match every overlapping swath pair", &sss::app::RegisterMatch},
+      {"run", "all stages: matches, loop closures, pose graph -> corrected trajectory and mosaics", &sss::app::RegisterRun},
   };
   std::map<CLI::App*, sss::app::CommandRunner> runners;
   for (const Entry& entry : commands) {

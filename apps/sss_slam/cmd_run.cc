@@ -1,0 +1,278 @@
+// sss-slam run INPUT --out DIR: every stage from the raw survey to a corrected trajectory —
+// canonical images, keypoints and matches, two-ping relative poses (loop closures), the pose
+// graph — and the DR and SLAM mosaics.
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "front_end_args.h"
+#include "mosaic_output.h"
+#include "progress.h"
+#include "survey_input.h"
+#include "sss/core/error.h"
+#include "sss/core/pose.h"
+#include "sss/io/atomic_file.h"
+#include "sss/io/csv.h"
+#include "sss/io/matches_csv.h"
+#include "sss/io/trajectory_csv.h"
+#include "sss/match/evaluate.h"
+#include "sss/match/survey_matcher.h"
+#include "sss/mosaic/mosaic.h"
+#include "sss/slam/pose_graph.h"
+#include "sss/slam/relative_pose.h"
+#include "sss/slam/trajectory_error.h"
+
+namespace sss::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunArgs {
+  SurveyInputArgs input;
+  FrontEndArgs front_end;
+  match::SurveyMatchOptions matching;
+  slam::RelativePoseOptions relative;
+  slam::PoseGraphOptions graph;
+  mosaic::MosaicOptions mosaic;
+  bool oracle = false;
+  bool no_depth_prior = false;
+  bool batch = false;
+  bool mosaics = true;
+  std::string out;
+};
+
+double PeakRssMib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+// Stage timing and memory, logged one line per stage.
+class Stages {
+ public:
+  void Done(const std::string& name, const std::string& summary) {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    const double rss = PeakRssMib();
+    spdlog::info("{}: {} ({:.1f} s, peak memory {:.0f} MiB)", name, summary, seconds, rss);
+    json_.push_back({{"stage", name}, {"seconds", seconds}, {"peak_rss_mib", rss}, {"summary", summary}});
+  }
+  const nlohmann::json& json() const { return json_; }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  nlohmann::json json_ = nlohmann::json::array();
+};
+
+std::vector<PixelMatch> OracleMatches(const Survey& survey) {
+  std::vector<PixelMatch> out;
+  for (const Correspondence& c : survey.truth->correspondences)
+    out.push_back({c.swath_a, c.ping_a, c.bin_a, c.swath_b, c.ping_b, c.bin_b, 0.0});
+  return out;
+}
+
+void WriteLoopClosuresCsv(const fs::path& path, const std::vector<slam::LoopClosure>& closures) {
+  io::CsvWriter w({"swath_a", "ping_a", "swath_b", "ping_b", "x", "y", "z", "roll", "pitch", "yaw", "sigma_x",
+                   "sigma_y", "sigma_z", "sigma_roll", "sigma_pitch", "sigma_yaw", "matches", "disagreement_before_m",
+                   "disagreement_after_m"});
+  for (const slam::LoopClosure& c : closures) {
+    const Eigen::Vector3d rpy = RollPitchYawFromRotation(c.a_from_b.linear());
+    w.Add(c.swath_a).Add(c.ping_a).Add(c.swath_b).Add(c.ping_b);
+    for (int k = 0; k < 3; ++k) w.Add(c.a_from_b.translation()[k]);
+    for (int k = 0; k < 3; ++k) w.Add(rpy[k]);
+    for (int k = 0; k < 6; ++k) w.Add(std::sqrt(c.covariance(k, k)));
+    w.Add(c.matches).Add(c.disagreement_before_m).Add(c.disagreement_after_m).EndRow();
+  }
+  io::WriteFileAtomically(path, w.text());
+}
+
+struct MosaicResult {
+  double mean_ncc = 0.0;
+  int pairs = 0;
+};
+
+MosaicResult WriteMosaic(const std::string& base, const Survey& survey, const std::vector<Trajectory>& trajectories,
+                         const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options) {
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<image::SwathGeoreference> geos;
+  std::vector<image::CanonicalSwath> canonical;
+  for (size_t s = 0; s < survey.swaths.size(); ++s) {
+    geos.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+    canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, geos.back(), canonical_options));
+  }
+  const mosaic::Mosaic m = mosaic::BuildMosaic(canonical, geos, options);
+  const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(m, {});
+  WriteMosaicFiles(base, m, survey);
+  return {consistency.mean_ncc, consistency.scored_pairs};
+}
+
+int RunRun(RunArgs args) {
+  const auto start = std::chrono::steady_clock::now();
+  if (args.no_depth_prior) args.relative.depth_prior = false;
+  if (args.batch) args.graph.incremental = false;
+  args.relative.threads = args.graph.threads = args.matching.threads;
+  if (const std::string e = args.relative.Check(); !e.empty()) throw InputError("", "", e);
+  if (const std::string e = args.graph.Check(); !e.empty()) throw InputError("", "", e);
+  if (const std::string e = args.mosaic.Check(); !e.empty()) throw InputError("", "", e);
+  Progress progress;
+  Stages stages;
+  progress.Update("reading", 0.0);
+  std::vector<std::string> notes;
+  const Survey survey = LoadSurveyInput(args.input, &notes);
+  std::string label;
+  const std::vector<Trajectory> dr = ChooseTrajectories(survey, args.input, &label);
+  args.matching.canonical = ResolveCanonicalOptions(args.front_end, survey);
+  if (const std::string e = args.matching.Check(); !e.empty()) throw InputError("", "", e);
+  if (args.oracle && !survey.truth) throw InputError(args.input.input, "--oracle", "the survey has no truth/correspondences.csv");
+  stages.Done("read", fmt::format("{} swaths, {} pings", survey.swaths.size(), survey.NumPings()));
+
+  progress.Update("canonical images, keypoints, matching", 0.1);
+  const match::SurveyMatches matched = match::MatchSurvey(survey, dr, args.matching);
+  std::vector<PixelMatch> matches = args.oracle ? OracleMatches(survey) : matched.pixel_matches;
+  stages.Done("match", fmt::format("{} overlapping pairs, {} {}", matched.overlapping_pairs.size(), matches.size(),
+                                   args.oracle ? "oracle correspondences" : "matches"));
+
+  progress.Update("relative poses", 0.4);
+  slam::ClosureReport closure_report;
+  const std::vector<slam::LoopClosure> closures =
+      slam::EstimateLoopClosures(matches, dr, survey.sonar, args.relative, &closure_report);
+  stages.Done("relative poses", fmt::format("{} problems, {} loop closures accepted ({} not converged, {} without "
+                                            "covariance, {} not reducing the disagreement)",
+                                            closure_report.problems, closure_report.accepted,
+                                            closure_report.not_converged, closure_report.no_covariance,
+                                            closure_report.disagreement_not_reduced));
+
+  progress.Update("pose graph", 0.6);
+  slam::PoseGraphReport graph_report;
+  std::string why_unchanged;
+  std::vector<Trajectory> corrected = dr;
+  if (closures.empty()) {
+    why_unchanged = matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
+                    : matches.empty()                 ? "no matches between the overlapping swaths"
+                                                      : "no relative pose passed the acceptance tests";
+  } else {
+    corrected = slam::OptimizePoseGraph(dr, closures, args.graph, &graph_report);
+  }
+  stages.Done("pose graph", why_unchanged.empty()
+                                ? fmt::format("{} poses, {} odometry and {} loop-closure factors, {} solves, cost "
+                                              "{:.4g} -> {:.4g}",
+                                              graph_report.poses, graph_report.odometry_factors,
+                                              graph_report.closure_factors, graph_report.solves,
+                                              graph_report.initial_cost, graph_report.final_cost)
+                                : "skipped: " + why_unchanged);
+
+  progress.Update("writing", 0.75);
+  fs::create_directories(args.out);
+  const fs::path out(args.out);
+  io::WriteTrajectoryCsv(out / "trajectory_dr.csv", dr);
+  io::WriteTrajectoryCsv(out / "trajectory_slam.csv", corrected);
+  io::WriteMatchesCsv(out / "matches.csv", matches);
+  WriteLoopClosuresCsv(out / "loop_closures.csv", closures);
+  MosaicResult mosaic_dr, mosaic_slam;
+  if (args.mosaics) {
+    progress.Update("mosaics", 0.8);
+    mosaic_dr = WriteMosaic((out / "mosaic_dr").string(), survey, dr, args.matching.canonical, args.mosaic);
+    mosaic_slam = WriteMosaic((out / "mosaic_slam").string(), survey, corrected, args.matching.canonical, args.mosaic);
+    stages.Done("mosaics", fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", mosaic_dr.mean_ncc, mosaic_slam.mean_ncc));
+  }
+
+  std::optional<slam::TrajectoryError> ate_dr, ate_slam;
+  if (survey.truth) {
+    ate_dr = slam::AbsoluteTrajectoryError(dr, survey.truth->trajectory);
+    ate_slam = slam::AbsoluteTrajectoryError(corrected, survey.truth->trajectory);
+  }
+  nlohmann::json j;
+  j["input"] = args.input.input;
+  j["trajectory"] = label;
+  j["correspondences"] = args.oracle ? "oracle (truth/correspondences.csv)" : "detected";
+  j["config"] = {{"depth_prior", args.relative.depth_prior},
+                 {"group_window_m", args.relative.group_window_m},
+                 {"max_matches_per_problem", args.relative.max_matches_per_problem},
+                 {"min_disagreement_reduction", args.relative.min_disagreement_reduction},
+                 {"sigma_range_m", args.relative.sigma_range_m},
+                 {"beam_width_rad", args.relative.beam_width_rad},
+                 {"incremental", args.graph.incremental},
+                 {"closure_loss_scale", args.graph.closure_loss_scale},
+                 {"odometry_translation_fraction", args.graph.odometry_translation_fraction},
+                 {"mosaic_resolution_m", args.mosaic.resolution_m}};
+  j["counts"] = {{"swaths", survey.swaths.size()},
+                 {"pings", survey.NumPings()},
+                 {"overlapping_pairs", matched.overlapping_pairs.size()},
+                 {"matches", matches.size()},
+                 {"relative_pose_problems", closure_report.problems},
+                 {"loop_closures", closures.size()},
+                 {"pose_graph_solves", graph_report.solves}};
+  if (!why_unchanged.empty()) j["trajectory_unchanged_because"] = why_unchanged;
+  j["stages"] = stages.json();
+  if (args.mosaics)
+    j["mosaic_consistency"] = {{"dr", mosaic_dr.mean_ncc}, {"slam", mosaic_slam.mean_ncc}, {"pairs", mosaic_slam.pairs}};
+  if (ate_dr)
+    j["ate_m"] = {{"dr", ate_dr->rmse_m}, {"slam", ate_slam->rmse_m}, {"dr_horizontal", ate_dr->horizontal_rmse_m},
+                  {"slam_horizontal", ate_slam->horizontal_rmse_m}};
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  j["seconds"] = seconds;
+  j["peak_rss_mib"] = PeakRssMib();
+  io::WriteFileAtomically(out / "run.json", j.dump(2) + "\n");
+  progress.Done();
+
+  std::printf("run: %zu swaths, %d pings, %zu overlapping pairs, %zu %s, %zu loop closures\n", survey.swaths.size(),
+              survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
+              args.oracle ? "oracle correspondences" : "matches", closures.size());
+  std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, matches.csv, loop_closures.csv, %srun.json\n",
+              args.out.c_str(), args.mosaics ? "mosaic_{dr,slam}.{png,tif}, " : "");
+  if (!why_unchanged.empty()) std::printf("  trajectory unchanged (= DR): %s\n", why_unchanged.c_str());
+  if (ate_dr)
+    std::printf("  ATE against truth: DR %.2f m -> SLAM %.2f m (%+.0f %%)\n", ate_dr->rmse_m, ate_slam->rmse_m,
+                100.0 * (ate_slam->rmse_m - ate_dr->rmse_m) / std::max(ate_dr->rmse_m, 1e-12));
+  if (args.mosaics)
+    std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f\n", mosaic_dr.mean_ncc, mosaic_slam.mean_ncc);
+  PrintNotes(notes);
+  std::printf("  time: %.1f s, peak memory %.0f MiB\n", seconds, PeakRssMib());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterRun(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  AddSurveyInputOptions(app, args->input);
+  AddFrontEndOptions(app, args->front_end);
+  slam::RelativePoseOptions& r = args->relative;
+  slam::PoseGraphOptions& g = args->graph;
+  app.add_flag("--oracle", args->oracle,
+               "use the survey's oracle correspondences (truth/correspondences.csv) instead of detected matches");
+  app.add_flag("--no-depth-prior", args->no_depth_prior, "relative poses without the landmark depth prior");
+  app.add_option("--window", r.group_window_m,
+                 "matches grouped into one relative-pose problem per this much of swath a, m; 0 = one per match "
+                 "(the paper); default 20")
+      ->check(NonNegativeNumber());
+  app.add_option("--max-matches", r.max_matches_per_problem, "matches per relative-pose problem, at most; default 40")
+      ->check(PositiveNumber());
+  app.add_option("--min-reduction", r.min_disagreement_reduction,
+                 "a loop closure must shrink the landmark disagreement by more than this factor; default 2")
+      ->check(CLI::Range(1.0, 1e9));
+  app.add_option("--sigma-range", r.sigma_range_m, "keypoint slant range sigma, m; default 0.1")->check(PositiveNumber());
+  app.add_option("--odometry-fraction", g.odometry_translation_fraction,
+                 "pose graph odometry translation sigma per step, fraction of the step; default 0.02")
+      ->check(PositiveNumber());
+  app.add_option("--closure-loss", g.closure_loss_scale,
+                 "Cauchy loss scale on loop closures, sigmas (0 = no robust loss); default 2")
+      ->check(NonNegativeNumber());
+  app.add_flag("--batch", args->batch, "solve the pose graph once with everything, not swath by swath");
+  app.add_option("--resolution", args->mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
+  app.add_flag("!--no-mosaics", args->mosaics, "do not write the DR and SLAM mosaics");
+  app.add_option("--threads", args->matching.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
+  app.add_option("--out", args->out, "output folder")->required();
+  return [args] { return RunRun(*args); };
+}
+
+}  // namespace sss::app

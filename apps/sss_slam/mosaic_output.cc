@@ -1,0 +1,27 @@
+#include "mosaic_output.h"
+
+#include <cmath>
+
+#include "survey_input.h"
+#include "sss/geo/local_frame.h"
+#include "sss/io/geotiff.h"
+
+namespace sss::app {
+
+WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& m, const Survey& survey) {
+  io::RasterGeoreference georef;
+  georef.north_max_m = m.grid.north_max_m;
+  georef.east_min_m = m.grid.east_min_m;
+  georef.cell_size_m = m.grid.resolution_m;
+  if (survey.origin) georef.crs_wkt = geo::LocalFrame(*survey.origin).CrsWkt();
+  io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""));
+  io::WriteGeoTiff(base + "_coverage.tif", m.coverage, georef, std::nullopt);
+  WriteImageFile(base + ".png", mosaic::RenderMosaic(m));
+  WriteImageFile(base + "_coverage.png", mosaic::RenderCoverage(m));
+  WrittenMosaic out;
+  out.has_crs = !georef.crs_wkt.empty();
+  out.crs_description = out.has_crs ? "local transverse Mercator" : "no CRS";
+  return out;
+}
+
+}  // namespace sss::app

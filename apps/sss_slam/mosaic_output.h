@@ -1,0 +1,20 @@
+#pragma once
+// Writing a mosaic as a user gets it: GeoTIFF of the intensity and the coverage (local
+// transverse Mercator when the survey has a geodetic origin) and their PNG renderings.
+
+#include <string>
+
+#include "sss/core/survey.h"
+#include "sss/mosaic/mosaic.h"
+
+namespace sss::app {
+
+struct WrittenMosaic {
+  std::string crs_description;  // "local transverse Mercator" or "no CRS"
+  bool has_crs = false;
+};
+
+// BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
+WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& mosaic, const Survey& survey);
+
+}  // namespace sss::app

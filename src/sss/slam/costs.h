@@ -1,0 +1,200 @@
+#pragma once
+// Ceres cost functors of the back end (paper Sec. 3.3). Poses are (translation, quaternion)
+// parameter blocks: world_from_body = (t, q), q in Eigen's (x, y, z, w) order with
+// ceres::EigenQuaternionManifold (tangent = rotation vector, left-multiplied: q' = exp(d) q).
+
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <ceres/rotation.h>
+
+namespace sss::slam {
+
+// (|p_s| - r) / sigma_r and p_s.x / (r alpha): the whitened keypoint measurement residual.
+template <class T>
+void KeypointResidual(const Eigen::Matrix<T, 3, 1>& p_s, double range_m, double sigma_range_m, double sigma_plane_m,
+                      T* residual) {
+  residual[0] = (p_s.norm() - T(range_m)) / T(sigma_range_m);
+  residual[1] = p_s.x() / T(sigma_plane_m);
+}
+
+// The keypoint measurement model (paper eqs. 1-3): a landmark x_o in the world seen by the sonar
+// of a ping at slant range r, in the across-track plane x_s = 0. The residual is
+//   ( (|p_s| - r) / sigma_r,  p_s.x / (r alpha) ),  p_s = T_bs^-1 T_ob^-1 x_o,
+// i.e. whitened by the paper's covariance diag(sigma_r^2, r^2 alpha^2) (eq. 6).
+// `body_from_ping` = the DR motion from the pose variable's ping to the ping that saw the
+// keypoint (identity when they are the same ping), then the lever arm to the sensor.
+struct KeypointMeasurementCost {
+  KeypointMeasurementCost(const Eigen::Isometry3d& variable_from_sensor, double slant_range_m, double sigma_range_m,
+                          double beam_width_rad)
+      : variable_from_sensor_(variable_from_sensor),
+        range_m_(slant_range_m),
+        sigma_range_m_(sigma_range_m),
+        sigma_plane_m_(std::max(slant_range_m * beam_width_rad, 1e-6)) {}
+
+  template <class T>
+  bool operator()(const T* translation, const T* quaternion, const T* landmark, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
+    const Eigen::Map<const Eigen::Quaternion<T>> q(quaternion);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> x(landmark);
+    // Landmark in the pose variable's body frame, then in the sensor frame of the keypoint's ping.
+    const Eigen::Matrix<T, 3, 1> p_body = q.conjugate() * (x - t);
+    const Eigen::Matrix<T, 3, 3> r_vs = variable_from_sensor_.linear().cast<T>();
+    const Eigen::Matrix<T, 3, 1> t_vs = variable_from_sensor_.translation().cast<T>();
+    KeypointResidual<T>(r_vs.transpose() * (p_body - t_vs), range_m_, sigma_range_m_, sigma_plane_m_, residual);
+    return true;
+  }
+
+ private:
+  Eigen::Isometry3d variable_from_sensor_;
+  double range_m_, sigma_range_m_, sigma_plane_m_;
+};
+
+// The same measurement from a ping whose sensor pose is known and fixed: only the landmark varies.
+struct FixedPoseKeypointCost {
+  FixedPoseKeypointCost(const Eigen::Isometry3d& world_from_sensor, double slant_range_m, double sigma_range_m,
+                        double beam_width_rad)
+      : sensor_from_world_(world_from_sensor.inverse()),
+        range_m_(slant_range_m),
+        sigma_range_m_(sigma_range_m),
+        sigma_plane_m_(std::max(slant_range_m * beam_width_rad, 1e-6)) {}
+
+  template <class T>
+  bool operator()(const T* landmark, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> x(landmark);
+    const Eigen::Matrix<T, 3, 1> p_s =
+        sensor_from_world_.linear().cast<T>() * x + sensor_from_world_.translation().cast<T>();
+    KeypointResidual<T>(p_s, range_m_, sigma_range_m_, sigma_plane_m_, residual);
+    return true;
+  }
+
+ private:
+  Eigen::Isometry3d sensor_from_world_;
+  double range_m_, sigma_range_m_, sigma_plane_m_;
+};
+
+// The relative pose of the two-ping problem (paper eq. 4) as 6 Euclidean parameters around the
+// DR relative pose: a_from_b = (t, exp(omega) q_dr), t in a's frame, omega a rotation vector.
+template <class T>
+Eigen::Matrix<T, 3, 3> RelativeRotation(const T* omega, const Eigen::Quaterniond& q_dr) {
+  T q_omega[4];  // w, x, y, z
+  ceres::AngleAxisToQuaternion(omega, q_omega);
+  const Eigen::Quaternion<T> q(q_omega[0], q_omega[1], q_omega[2], q_omega[3]);
+  return (q * q_dr.cast<T>()).toRotationMatrix();
+}
+
+// A keypoint seen from swath b's side of the two-ping problem: world_from_b = world_from_a *
+// a_from_b(t, omega); `b_from_sensor` = DR motion from ping b to the keypoint's ping, then the
+// lever arm.
+struct RelativeKeypointCost {
+  RelativeKeypointCost(const Eigen::Isometry3d& world_from_a, const Eigen::Quaterniond& q_dr,
+                       const Eigen::Isometry3d& b_from_sensor, double slant_range_m, double sigma_range_m,
+                       double beam_width_rad)
+      : a_from_world_(world_from_a.inverse()),
+        q_dr_(q_dr),
+        b_from_sensor_(b_from_sensor),
+        range_m_(slant_range_m),
+        sigma_range_m_(sigma_range_m),
+        sigma_plane_m_(std::max(slant_range_m * beam_width_rad, 1e-6)) {}
+
+  template <class T>
+  bool operator()(const T* t, const T* omega, const T* landmark, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_ab(t), x(landmark);
+    const Eigen::Matrix<T, 3, 3> r_ab = RelativeRotation(omega, q_dr_);
+    const Eigen::Matrix<T, 3, 1> p_a = a_from_world_.linear().cast<T>() * x + a_from_world_.translation().cast<T>();
+    const Eigen::Matrix<T, 3, 1> p_b = r_ab.transpose() * (p_a - t_ab);
+    const Eigen::Matrix<T, 3, 1> p_s =
+        b_from_sensor_.linear().cast<T>().transpose() * (p_b - b_from_sensor_.translation().cast<T>());
+    KeypointResidual<T>(p_s, range_m_, sigma_range_m_, sigma_plane_m_, residual);
+    return true;
+  }
+
+ private:
+  Eigen::Isometry3d a_from_world_;
+  Eigen::Quaterniond q_dr_;
+  Eigen::Isometry3d b_from_sensor_;
+  double range_m_, sigma_range_m_, sigma_plane_m_;
+};
+
+// The odometry term of the two-ping problem: the relative pose stays near the DR one,
+// ((t - t_dr) / sigma_t, omega / sigma_rot), per axis.
+struct RelativePosePriorCost {
+  RelativePosePriorCost(const Eigen::Vector3d& t_dr, const Eigen::Vector3d& sigma_t_m, const Eigen::Vector3d& sigma_rot_rad)
+      : t_dr_(t_dr), sigma_t_(sigma_t_m), sigma_rot_(sigma_rot_rad) {}
+  template <class T>
+  bool operator()(const T* t, const T* omega, T* residual) const {
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = (t[i] - T(t_dr_[i])) / T(sigma_t_[i]);
+      residual[3 + i] = omega[i] / T(sigma_rot_[i]);
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d t_dr_, sigma_t_, sigma_rot_;
+};
+
+// The 6-D error between an estimated relative pose a_from_b (from two pose blocks) and a
+// measured one: (translation difference in a's frame, rotation vector of q_est q_meas^-1),
+// whitened by `sqrt_information` (6x6, upper triangular or any L with L^T L = information).
+struct RelativePoseCost {
+  RelativePoseCost(const Eigen::Isometry3d& measured_a_from_b, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+      : t_meas_(measured_a_from_b.translation()),
+        q_meas_(Eigen::Quaterniond(measured_a_from_b.linear()).normalized()),
+        sqrt_information_(sqrt_information) {}
+
+  template <class T>
+  bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
+    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
+    const Eigen::Quaternion<T> q_ab = q_a.conjugate() * q_b;
+    const Eigen::Matrix<T, 3, 1> t_ab = q_a.conjugate() * (t_b - t_a);
+    Eigen::Matrix<T, 6, 1> e;
+    e.template head<3>() = t_ab - t_meas_.cast<T>();
+    const Eigen::Quaternion<T> dq = q_ab * q_meas_.cast<T>().conjugate();
+    // Rotation vector of dq, taking the short way round; 2 vec(dq) near identity.
+    const T sign = dq.w() < T(0) ? T(-1) : T(1);
+    e.template tail<3>() = T(2) * sign * dq.vec();
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+    r = sqrt_information_.cast<T>() * e;
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d t_meas_;
+  Eigen::Quaterniond q_meas_;
+  Eigen::Matrix<double, 6, 6> sqrt_information_;
+};
+
+// A prior on one pose block: (t - t0, rotation vector of q q0^-1), whitened.
+struct PosePriorCost {
+  PosePriorCost(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+      : relative_(pose, sqrt_information) {}
+  template <class T>
+  bool operator()(const T* t, const T* q, T* residual) const {
+    // The prior is the relative pose from the world origin (identity) to the block.
+    const T origin_t[3] = {T(0), T(0), T(0)};
+    const T origin_q[4] = {T(0), T(0), T(0), T(1)};
+    return relative_(origin_t, origin_q, t, q, residual);
+  }
+
+ private:
+  RelativePoseCost relative_;
+};
+
+// A Gaussian prior on one landmark coordinate (the depth prior of paper Sec. 4.4).
+struct LandmarkDepthPriorCost {
+  LandmarkDepthPriorCost(double depth_m, double sigma_m) : depth_m_(depth_m), sigma_m_(sigma_m) {}
+  template <class T>
+  bool operator()(const T* landmark, T* residual) const {
+    residual[0] = (landmark[2] - T(depth_m_)) / T(sigma_m_);
+    return true;
+  }
+
+ private:
+  double depth_m_, sigma_m_;
+};
+
+}  // namespace sss::slam

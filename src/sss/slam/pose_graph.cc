@@ -1,0 +1,172 @@
+#include "sss/slam/pose_graph.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <ceres/ceres.h>
+
+#include "sss/core/parallel.h"
+#include "sss/core/pose.h"
+#include "sss/slam/costs.h"
+
+namespace sss::slam {
+namespace {
+
+struct PoseBlock {
+  double t[3];
+  double q[4];  // Eigen order x, y, z, w
+};
+
+Eigen::Isometry3d ToIsometry(const PoseBlock& b) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]).normalized().toRotationMatrix();
+  p.translation() = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
+  return p;
+}
+
+PoseBlock FromIsometry(const Eigen::Isometry3d& p) {
+  PoseBlock b;
+  const Eigen::Quaterniond q(p.linear());
+  b.t[0] = p.translation().x(), b.t[1] = p.translation().y(), b.t[2] = p.translation().z();
+  b.q[0] = q.x(), b.q[1] = q.y(), b.q[2] = q.z(), b.q[3] = q.w();
+  return b;
+}
+
+Eigen::Isometry3d BodyPose(const PingNav& p) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = RotationFromRollPitchYaw(p.rpy_rad);
+  pose.translation() = p.position_m;
+  return pose;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+std::string PoseGraphOptions::Check() const {
+  if (!(odometry_translation_fraction > 0.0) || !(min_odometry_translation_sigma_m > 0.0))
+    return "odometry_translation_fraction, min_odometry_translation_sigma_m: expected numbers > 0";
+  if (!(odometry_roll_pitch_rad_per_sqrt_m > 0.0) || !(odometry_yaw_rad_per_sqrt_m > 0.0))
+    return "odometry rotation sigmas: expected numbers > 0";
+  if (!(closure_covariance_scale > 0.0)) return "closure_covariance_scale: expected a number > 0";
+  if (!(closure_loss_scale >= 0.0)) return "closure_loss_scale: expected a number >= 0 (0 = no robust loss)";
+  if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
+  if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
+  return "";
+}
+
+std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, const std::vector<LoopClosure>& closures,
+                                          const PoseGraphOptions& o, PoseGraphReport* report) {
+  PoseGraphReport r;
+  // One block per ping, in survey order; index of a swath's first ping.
+  std::vector<int> first(dr.size() + 1, 0);
+  for (size_t s = 0; s < dr.size(); ++s) first[s + 1] = first[s] + static_cast<int>(dr[s].size());
+  const int n = first.back();
+  std::vector<Eigen::Isometry3d> dr_pose(n);
+  for (size_t s = 0; s < dr.size(); ++s)
+    for (size_t p = 0; p < dr[s].size(); ++p) dr_pose[first[s] + p] = BodyPose(dr[s][p]);
+  std::vector<PoseBlock> blocks(n);
+  r.poses = n;
+  if (n == 0) {
+    if (report) *report = r;
+    return dr;
+  }
+
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::EigenQuaternionManifold quaternion_manifold;
+  auto add_block = [&](int i) {
+    problem.AddParameterBlock(blocks[i].t, 3);
+    problem.AddParameterBlock(blocks[i].q, 4, &quaternion_manifold);
+  };
+  auto add_relative = [&](int i, int j, const Eigen::Isometry3d& measured, const Eigen::Matrix<double, 6, 6>& sqrt_info,
+                          ceres::LossFunction* loss) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 3, 4, 3, 4>(
+                                 new RelativePoseCost(measured, sqrt_info)),
+                             loss, blocks[i].t, blocks[i].q, blocks[j].t, blocks[j].q);
+  };
+  auto add_odometry = [&](int i) {  // between block i and i + 1
+    const Eigen::Isometry3d measured = dr_pose[i].inverse() * dr_pose[i + 1];
+    const double step = std::max(measured.translation().norm(), 0.01);
+    const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+    Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / st;
+    sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(step));
+    sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(step));
+    add_relative(i, i + 1, measured, sqrt_info, nullptr);
+    ++r.odometry_factors;
+  };
+  auto add_closure = [&](const LoopClosure& c) {
+    const int i = first[c.swath_a] + c.ping_a, j = first[c.swath_b] + c.ping_b;
+    const Eigen::Matrix<double, 6, 6> information = (o.closure_covariance_scale * c.covariance).inverse();
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(0.5 * (information + information.transpose()));
+    if (llt.info() != Eigen::Success) return;
+    const Eigen::Matrix<double, 6, 6> sqrt_info = llt.matrixU();  // U^T U = information
+    add_relative(i, j, c.a_from_b, sqrt_info, o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr);
+    ++r.closure_factors;
+  };
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  solver.num_threads = o.threads > 0 ? o.threads : HardwareThreads();
+  solver.logging_type = ceres::SILENT;
+  auto solve = [&](int iterations) {
+    const auto start = std::chrono::steady_clock::now();
+    solver.max_num_iterations = iterations;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    if (r.solves == 0) r.initial_cost = summary.initial_cost;
+    r.final_cost = summary.final_cost;
+    r.converged = summary.termination_type == ceres::CONVERGENCE;
+    ++r.solves;
+    r.solve_s.push_back(Seconds(start));
+  };
+
+  // Valid closures only (pings inside their swaths), by the later swath.
+  std::vector<std::vector<const LoopClosure*>> closures_of(dr.size());
+  for (const LoopClosure& c : closures) {
+    if (c.swath_a < 0 || c.swath_b < 0 || c.swath_a >= static_cast<int>(dr.size()) ||
+        c.swath_b >= static_cast<int>(dr.size()) || c.swath_a == c.swath_b)
+      continue;
+    if (c.ping_a < 0 || c.ping_a >= static_cast<int>(dr[c.swath_a].size()) || c.ping_b < 0 ||
+        c.ping_b >= static_cast<int>(dr[c.swath_b].size()))
+      continue;
+    closures_of[std::max(c.swath_a, c.swath_b)].push_back(&c);
+  }
+
+  blocks[0] = FromIsometry(dr_pose[0]);
+  add_block(0);
+  {
+    Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / o.prior_sigma_m, sqrt_info(3 + k, 3 + k) = 1.0 / o.prior_sigma_rad;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, 3, 4>(new PosePriorCost(dr_pose[0], sqrt_info)),
+                             nullptr, blocks[0].t, blocks[0].q);
+  }
+  for (size_t s = 0; s < dr.size(); ++s) {
+    // New poses continue from the last solved one along the DR motion.
+    for (int i = std::max(first[s], 1); i < first[s + 1]; ++i) {
+      blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * (dr_pose[i - 1].inverse() * dr_pose[i]));
+      add_block(i);
+      add_odometry(i - 1);
+    }
+    for (const LoopClosure* c : closures_of[s]) add_closure(*c);
+    if (o.incremental && !closures_of[s].empty() && s + 1 < dr.size()) solve(o.incremental_iterations);
+  }
+  if (r.closure_factors > 0) solve(o.final_iterations);
+
+  std::vector<Trajectory> out = dr;
+  for (size_t s = 0; s < dr.size(); ++s)
+    for (size_t p = 0; p < dr[s].size(); ++p) {
+      const Eigen::Isometry3d pose = ToIsometry(blocks[first[s] + p]);
+      out[s][p].position_m = pose.translation();
+      out[s][p].rpy_rad = RollPitchYawFromRotation(pose.linear());
+    }
+  if (report) *report = r;
+  return out;
+}
+
+}  // namespace sss::slam

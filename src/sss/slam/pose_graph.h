@@ -1,0 +1,55 @@
+#pragma once
+// The global pose graph (paper Sec. 3.3, eqs. 5-7): one SE(3) body pose per ping of every swath,
+// odometry factors between consecutive pings (across the turns between swaths too) from the DR
+// relative motion with noise growing with the distance travelled, loop-closure factors with their
+// covariance under a robust loss, and a prior on the first pose. Sparse Levenberg-Marquardt
+// (Ceres, SuiteSparse Cholesky).
+//
+// Incremental, as the paper solves it with iSAM2: swath k's poses are added (initialised by
+// chaining the DR motion from the last solved pose) with its closures to swaths 0..k-1, and the
+// graph is re-solved warm-started from the previous solution; then a final solve.
+
+#include <string>
+#include <vector>
+
+#include "sss/core/survey.h"
+#include "sss/slam/relative_pose.h"
+
+namespace sss::slam {
+
+struct PoseGraphOptions {
+  // Odometry noise per step between consecutive pings: translation sigma = fraction x step
+  // length (floored), rotation sigmas x sqrt(step length in m).
+  double odometry_translation_fraction = 0.02;
+  double min_odometry_translation_sigma_m = 0.005;
+  double odometry_roll_pitch_rad_per_sqrt_m = 0.0002;
+  double odometry_yaw_rad_per_sqrt_m = 0.0005;
+  // Loop closures: covariance scaled by this factor (variance), Cauchy loss with this scale on
+  // the whitened residual (sigmas).
+  double closure_covariance_scale = 1.0;
+  double closure_loss_scale = 2.0;
+  // Prior on the first pose.
+  double prior_sigma_m = 0.001;
+  double prior_sigma_rad = 0.0001;
+  bool incremental = true;
+  int incremental_iterations = 10;  // per swath
+  int final_iterations = 50;
+  int threads = 0;  // 0 = all cores
+
+  std::string Check() const;
+};
+
+struct PoseGraphReport {
+  int poses = 0, odometry_factors = 0, closure_factors = 0, solves = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  bool converged = false;
+  std::vector<double> solve_s;  // wall time per solve, s
+};
+
+// `dead_reckoning`: per swath, in survey order. Returns the corrected trajectories (same pings,
+// times, altitude and speed; positions and attitudes from the graph).
+std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dead_reckoning,
+                                          const std::vector<LoopClosure>& closures, const PoseGraphOptions& options,
+                                          PoseGraphReport* report = nullptr);
+
+}  // namespace sss::slam

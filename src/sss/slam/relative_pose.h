@@ -1,0 +1,105 @@
+#pragma once
+// Two-ping relative pose estimation (paper Sec. 3.3, eq. 4): from keypoint matches between two
+// swaths, the pose of a ping of swath b relative to a ping of swath a, with its covariance — a
+// loop-closure constraint for the pose graph.
+//
+// Variables: the relative pose a_from_b (6 parameters around the DR one) and one landmark per
+// match; ping a's pose is fixed at its DR value (the paper's prior). Costs: two keypoint
+// measurements per match (eq. 1-2, covariance eq. 6), the odometry term (the DR relative pose
+// with the reference's sigmas), and optionally a depth prior per landmark (paper Sec. 4.4).
+// Levenberg-Marquardt (Ceres), then the marginal covariance of the relative pose.
+//
+// The paper solves one problem per keypoint pair. We group the matches of a pair of swaths into
+// windows along swath a (group_window_m; 0 = the paper's one-match problems): each match's pings
+// are tied to the window's anchor pings by their DR motion (exact enough over a few tens of
+// metres), and one problem per window constrains the relative pose in all horizontal directions
+// and in yaw, instead of one direction per keypoint.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sss/core/survey.h"
+#include "sss/image/georeference.h"
+
+namespace sss::slam {
+
+struct RelativePoseOptions {
+  // Keypoint measurement noise (eq. 6): slant range sigma and the across-track beam width.
+  double sigma_range_m = 0.1;              // the reference: 0.1 m
+  double beam_width_rad = 0.1 * M_PI / 180;  // the reference: 0.1 deg
+  // Odometry term: the DR relative pose, per axis of a's body frame; the reference's values
+  // (x = 2 |dx|, y = |dy| / 10, z = 0.1 m, roll/pitch 0.1 deg, yaw 0.5 deg), floored.
+  double sigma_x_per_dx = 2.0;
+  double sigma_y_per_dy = 0.1;
+  double min_sigma_xy_m = 1.0;
+  double sigma_z_m = 0.1;
+  double sigma_roll_pitch_rad = 0.1 * M_PI / 180;
+  double sigma_yaw_rad = 0.5 * M_PI / 180;
+  // Depth prior: the landmark's depth near the seabed under the nearer ping (vehicle depth +
+  // altitude), sigma = this x horizontal distance from that ping, floored.
+  bool depth_prior = true;
+  double depth_prior_sigma_per_m = 0.05;
+  double min_depth_prior_sigma_m = 0.1;
+  // Grouping of matches into problems (see above).
+  double group_window_m = 20.0;
+  int max_matches_per_problem = 40;
+  int min_matches_per_problem = 1;
+  // Acceptance: converged, covariance computed, and the mean landmark disagreement (distance
+  // between the two geo-referenced seabed points of a match) shrunk by more than this factor.
+  double min_disagreement_reduction = 2.0;
+  int max_iterations = 50;
+  int threads = 0;  // problems solved in parallel; 0 = all cores
+
+  std::string Check() const;
+};
+
+// A loop closure between two pings: the measured relative body pose and its covariance.
+struct LoopClosure {
+  int swath_a = 0, ping_a = 0, swath_b = 0, ping_b = 0;
+  Eigen::Isometry3d a_from_b = Eigen::Isometry3d::Identity();
+  // Covariance of (translation in a's frame, m; rotation vector, rad), left perturbation.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  int matches = 0;
+  double disagreement_before_m = 0.0;  // mean, along DR
+  double disagreement_after_m = 0.0;   // mean, with the estimated relative pose
+};
+
+enum class ProblemOutcome { kAccepted, kNotConverged, kNoCovariance, kDisagreementNotReduced, kNoGeometry };
+
+struct LandmarkEstimate {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // solved, in the world frame of a's DR
+  Eigen::Vector3d initial_m = Eigen::Vector3d::Zero();   // from the geo-referenced pixels
+};
+
+struct RelativePoseResult {
+  ProblemOutcome outcome = ProblemOutcome::kNoGeometry;
+  LoopClosure closure;
+  std::vector<LandmarkEstimate> landmarks;  // one per match
+};
+
+// One problem: matches between swath a and swath b, anchored at integer pings `anchor_a` and
+// `anchor_b`.
+// `georeferences`: every swath along its DR trajectory, in raw slant-range columns (flat seabed
+// or bathymetry), for the initial landmarks and the disagreement.
+RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, int anchor_a, int anchor_b,
+                                        const std::vector<image::SwathGeoreference>& georeferences,
+                                        const SonarDescription& sonar, const RelativePoseOptions& options);
+
+struct ClosureReport {
+  int problems = 0, accepted = 0;
+  int not_converged = 0, no_covariance = 0, disagreement_not_reduced = 0, no_geometry = 0;
+};
+
+// All problems of all matches (grouped as the options say), solved in parallel; the accepted
+// closures, in a deterministic order. `landmarks` (optional) receives the solved landmarks of
+// accepted problems.
+std::vector<LoopClosure> EstimateLoopClosures(const std::vector<PixelMatch>& matches,
+                                              const std::vector<Trajectory>& navigation, const SonarDescription& sonar,
+                                              const RelativePoseOptions& options, ClosureReport* report = nullptr,
+                                              std::vector<LandmarkEstimate>* landmarks = nullptr);
+
+}  // namespace sss::slam
