@@ -60,3 +60,7 @@ sss_add_test(mosaic_presets_test
 sss_add_test(match_test
   SOURCES match/match_test.cc
   DEPS sss::match sss::sim)
+
+sss_add_test(slam_test
+  SOURCES slam/slam_test.cc
+  DEPS sss::slam sss::match sss::sim)

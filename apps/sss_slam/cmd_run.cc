@@ -198,6 +198,7 @@ int RunRun(RunArgs args) {
                  {"group_window_m", args.relative.group_window_m},
                  {"max_matches_per_problem", args.relative.max_matches_per_problem},
                  {"min_disagreement_reduction", args.relative.min_disagreement_reduction},
+                 {"accept_disagreement_m", args.relative.accept_disagreement_m},
                  {"sigma_range_m", args.relative.sigma_range_m},
                  {"beam_width_rad", args.relative.beam_width_rad},
                  {"incremental", args.graph.incremental},
@@ -260,6 +261,9 @@ CommandRunner RegisterRun(CLI::App& app) {
   app.add_option("--min-reduction", r.min_disagreement_reduction,
                  "a loop closure must shrink the landmark disagreement by more than this factor; default 2")
       ->check(CLI::Range(1.0, 1e9));
+  app.add_option("--accept-disagreement", r.accept_disagreement_m,
+                 "... or leave it below this, m (0 = the reduction rule alone, as the reference); default 0.25")
+      ->check(NonNegativeNumber());
   app.add_option("--sigma-range", r.sigma_range_m, "keypoint slant range sigma, m; default 0.1")->check(PositiveNumber());
   app.add_option("--odometry-fraction", g.odometry_translation_fraction,
                  "pose graph odometry translation sigma per step, fraction of the step; default 0.02")

@@ -104,9 +104,10 @@ std::vector<PixelObservation> ObservePoint(const std::vector<Eigen::Isometry3d>&
     const double f1 = along(world_from_body[i + 1], side);
     if (!(f0 <= 0.0 && f1 > 0.0) && !(f0 >= 0.0 && f1 < 0.0)) continue;
     if (std::abs(f0) > 50.0 || std::abs(f1) > 50.0) continue;  // far-away wrap-around
-    // Bisection on the interpolated pose: robust for any attitude change between pings.
-    double lo = 0.0, hi = 1.0, f_lo = f0;
-    for (int it = 0; it < 48; ++it) {
+    // Bisection on the interpolated pose: robust for any attitude change between pings. A point
+    // exactly in ping i's plane (f0 == 0) is seen at ping i.
+    double lo = 0.0, hi = f0 == 0.0 ? 0.0 : 1.0, f_lo = f0;
+    for (int it = 0; it < 48 && hi > lo; ++it) {
       const double mid = 0.5 * (lo + hi);
       const double f_mid =
           along(InterpolatePose(world_from_body[i], world_from_body[i + 1], mid), side);

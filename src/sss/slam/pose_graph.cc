@@ -156,7 +156,11 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (const LoopClosure* c : closures_of[s]) add_closure(*c);
     if (o.incremental && !closures_of[s].empty() && s + 1 < dr.size()) solve(o.incremental_iterations);
   }
-  if (r.closure_factors > 0) solve(o.final_iterations);
+  if (r.closure_factors == 0) {  // nothing to correct: DR exactly as it came
+    if (report) *report = r;
+    return dr;
+  }
+  solve(o.final_iterations);
 
   std::vector<Trajectory> out = dr;
   for (size_t s = 0; s < dr.size(); ++s)

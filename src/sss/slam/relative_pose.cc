@@ -31,6 +31,7 @@ std::string RelativePoseOptions::Check() const {
   if (max_matches_per_problem < 1 || min_matches_per_problem < 1)
     return "max_matches_per_problem, min_matches_per_problem: expected integers >= 1";
   if (!(min_disagreement_reduction >= 1.0)) return "min_disagreement_reduction: expected a number >= 1";
+  if (!(accept_disagreement_m >= 0.0)) return "accept_disagreement_m: expected a number >= 0";
   if (max_iterations < 1) return "max_iterations: expected an integer >= 1";
   return "";
 }
@@ -153,8 +154,8 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
     result.outcome = ProblemOutcome::kNoCovariance;
     return result;
   }
-  result.outcome = c.disagreement_after_m * o.min_disagreement_reduction < c.disagreement_before_m
-                       ? ProblemOutcome::kAccepted
+  const bool reduced = c.disagreement_after_m * o.min_disagreement_reduction < c.disagreement_before_m;
+  result.outcome = reduced || c.disagreement_after_m <= o.accept_disagreement_m ? ProblemOutcome::kAccepted
                        : ProblemOutcome::kDisagreementNotReduced;
   return result;
 }

@@ -50,7 +50,10 @@ struct RelativePoseOptions {
   int min_matches_per_problem = 1;
   // Acceptance: converged, covariance computed, and the mean landmark disagreement (distance
   // between the two geo-referenced seabed points of a match) shrunk by more than this factor.
+  // A disagreement already at the keypoints' own precision cannot halve: solutions ending below
+  // accept_disagreement_m are accepted too.
   double min_disagreement_reduction = 2.0;
+  double accept_disagreement_m = 0.25;
   int max_iterations = 50;
   int threads = 0;  // problems solved in parallel; 0 = all cores
 
