@@ -16,9 +16,7 @@ build: setup
 
 demo: build
 	$(SSS) simulate --preset paper --seed 1 --out $(DEMO_OUT)/paper
-	$(SSS) mosaic $(DEMO_OUT)/paper --out $(DEMO_OUT)/mosaic_dr
-	$(SSS) mosaic $(DEMO_OUT)/paper --truth --out $(DEMO_OUT)/mosaic_truth
-	$(SSS) match $(DEMO_OUT)/paper --out $(DEMO_OUT)/match
+	$(SSS) run $(DEMO_OUT)/paper --out $(DEMO_OUT)/run
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -14,3 +14,7 @@ sss_target_settings(bench_front_end)
 add_executable(bench_match bench_match.cc)
 target_link_libraries(bench_match PRIVATE sss::io sss::match)
 sss_target_settings(bench_match)
+
+add_executable(bench_slam bench_slam.cc)
+target_link_libraries(bench_slam PRIVATE nlohmann_json::nlohmann_json)
+sss_target_settings(bench_slam)

@@ -100,15 +100,15 @@ struct MosaicResult {
   int pairs = 0;
 };
 
+// The canonical images are the match stage's (along DR): their ground-range pixels are relative
+// to the sensor, so only the geo-referencing follows the trajectory.
 MosaicResult WriteMosaic(const std::string& base, const Survey& survey, const std::vector<Trajectory>& trajectories,
+                         const std::vector<image::CanonicalSwath>& canonical,
                          const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options) {
   const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
   std::vector<image::SwathGeoreference> geos;
-  std::vector<image::CanonicalSwath> canonical;
-  for (size_t s = 0; s < survey.swaths.size(); ++s) {
+  for (size_t s = 0; s < survey.swaths.size(); ++s)
     geos.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
-    canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, geos.back(), canonical_options));
-  }
   const mosaic::Mosaic m = mosaic::BuildMosaic(canonical, geos, options);
   const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(m, {});
   WriteMosaicFiles(base, m, survey);
@@ -180,8 +180,10 @@ int RunRun(RunArgs args) {
   MosaicResult mosaic_dr, mosaic_slam;
   if (args.mosaics) {
     progress.Update("mosaics", 0.8);
-    mosaic_dr = WriteMosaic((out / "mosaic_dr").string(), survey, dr, args.matching.canonical, args.mosaic);
-    mosaic_slam = WriteMosaic((out / "mosaic_slam").string(), survey, corrected, args.matching.canonical, args.mosaic);
+    mosaic_dr = WriteMosaic((out / "mosaic_dr").string(), survey, dr, matched.canonical, args.matching.canonical,
+                            args.mosaic);
+    mosaic_slam = WriteMosaic((out / "mosaic_slam").string(), survey, corrected, matched.canonical,
+                              args.matching.canonical, args.mosaic);
     stages.Done("mosaics", fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", mosaic_dr.mean_ncc, mosaic_slam.mean_ncc));
   }
 

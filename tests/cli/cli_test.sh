@@ -128,6 +128,24 @@ grep -q "0 overlapping pairs" "$work/out" || fail "match on one line should repo
 expect 2 "" -- "$bin" match "$work/a" --ratio 2 --out "$work/m"
 expect 2 "" -- "$bin" match "$work/missing" --out "$work/m"
 
+# run: every output, the ATE line; with one line only there is nothing to close and the SLAM
+# trajectory is the DR one, with the reason said.
+expect 0 "" -- "$bin" run "$work/a" --out "$work/run1"
+for f in trajectory_dr.csv trajectory_slam.csv matches.csv loop_closures.csv run.json mosaic_dr.png mosaic_dr.tif \
+         mosaic_slam.png mosaic_slam.tif; do
+  [ -s "$work/run1/$f" ] || fail "run did not write $f"
+done
+grep -q "ATE against truth: DR" "$work/out" || fail "run does not print the ATE: $(cat "$work/out")"
+grep -q '"loop_closures"' "$work/run1/run.json" || fail "run.json has no loop-closure count"
+expect 0 "" -- "$bin" run "$work/a" --oracle --no-mosaics --out "$work/run_oracle"
+printf 'plan:\n  lines: 1\n' > "$work/one_line.yaml"
+expect 0 "" -- "$bin" simulate --preset small --config "$work/one_line.yaml" --no-previews --out "$work/one"
+expect 0 "" -- "$bin" run "$work/one" --no-mosaics --out "$work/run_one"
+grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on one line does not say why: $(cat "$work/out")"
+cmp -s "$work/run_one/trajectory_dr.csv" "$work/run_one/trajectory_slam.csv" || fail "run on one line changed the trajectory"
+expect 2 "" -- "$bin" run "$work/a" --window -1 --out "$work/r"
+expect 2 "" -- "$bin" run "$work/missing" --out "$work/r"
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
