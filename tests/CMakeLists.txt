@@ -20,9 +20,18 @@ sss_add_test(xtf_test
           xtf/xtf_writer_test.cc
   DEPS sss::xtf sss::io sss::sim)
 
+# The tests' JSF writer (jsf/jsf_test_writer.h), and the program that writes the CLI tests' JSF
+# line with it at test time.
+add_library(sss_jsf_test_writer STATIC jsf/jsf_test_writer.cc)
+target_include_directories(sss_jsf_test_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+sss_target_settings(sss_jsf_test_writer)
+add_executable(write_test_jsf jsf/write_test_jsf.cc)
+target_link_libraries(write_test_jsf PRIVATE sss_jsf_test_writer)
+sss_target_settings(write_test_jsf)
+
 sss_add_test(jsf_test
   SOURCES jsf/jsf_reader_test.cc
-  DEPS sss::jsf sss::xtf)
+  DEPS sss::jsf sss::xtf sss_jsf_test_writer)
 
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc
@@ -39,7 +48,7 @@ sss_add_test(app_test
 
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:sss_slam_cli>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/data)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data $<TARGET_FILE:write_test_jsf>)
 
 sss_add_test(image_test
   SOURCES image/canonical_test.cc image/georeference_test.cc

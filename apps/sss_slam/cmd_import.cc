@@ -1,5 +1,5 @@
-// sss-slam import FILE... --out SURVEY: converts XTF recordings into a survey folder (one swath
-// per survey line; see docs/formats.md).
+// sss-slam import FILE... --out SURVEY: converts XTF or JSF recordings into a survey folder (one
+// swath per survey line; see docs/formats.md).
 
 #include <cstdio>
 #include <string>
@@ -9,6 +9,7 @@
 #include "sss/image/downsample.h"
 #include "sss/io/survey_io.h"
 #include "sss/xtf/xtf_survey.h"
+#include "recording.h"
 #include "survey_input.h"
 #include "xtf_args.h"
 
@@ -25,7 +26,7 @@ struct ImportArgs {
 int RunImport(const ImportArgs& args) {
   std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
   std::vector<xtf::XtfFileImport> imports;
-  Survey survey = xtf::SurveyFromXtfFiles(paths, ResolveXtfOptions(args.xtf), {}, &imports);
+  Survey survey = SurveyFromRecordings(paths, args.xtf, &imports);
   if (args.bins_per_side > 0) survey = image::DownsampleSurvey(std::move(survey), args.bins_per_side);
   io::WriteSurvey(survey, args.out);
   std::printf("import: wrote survey '%s' to %s: %zu swath(s), %d pings, %d bins per side, max range %.2f m\n",
@@ -49,7 +50,7 @@ int RunImport(const ImportArgs& args) {
 
 CommandRunner RegisterImport(CLI::App& app) {
   auto args = std::make_shared<ImportArgs>();
-  app.add_option("files", args->inputs, "XTF files of one survey (any order; sorted by time)")
+  app.add_option("files", args->inputs, "XTF or JSF recordings of one survey (any order; sorted by time)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--out", args->out, "output survey folder (replaced if it holds a survey or is empty)")->required();

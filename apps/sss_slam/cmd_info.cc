@@ -1,6 +1,6 @@
-// sss-slam info FILE...: a summary of each XTF file a person can read — sonar, channels and
-// sample formats, packets, pings, time span, range, navigation bounds, altitude source, the
-// lines the conversion finds, and the problems met on the way.
+// sss-slam info FILE...: a summary of each XTF or JSF file a person can read — sonar, channels
+// and sample formats, packets (messages), pings, time span, range, navigation bounds, altitude
+// source, the lines the conversion finds, and the problems met on the way.
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +18,7 @@
 #include "sss/core/error.h"
 #include "sss/xtf/xtf_reader.h"
 #include "sss/xtf/xtf_survey.h"
+#include "recording.h"
 #include "xtf_args.h"
 
 namespace sss::app {
@@ -27,6 +28,46 @@ struct InfoArgs {
   std::vector<std::string> inputs;
   XtfArgs xtf;
 };
+
+const char* JsfMessageName(int type) {
+  switch (type) {
+    case 80: return "sonar data";
+    case 82: return "side-scan status";
+    case 86: return "4400-SAS processed";
+    case 2002: return "NMEA string";
+    case 2020: return "pitch/roll";
+    case 2060: return "pressure";
+    case 2080: return "DVL";
+    case 2091: return "situation";
+    case 3001: return "attitude";
+    case 3003: return "altitude";
+    case 3004: return "position";
+    default: return "not decoded";
+  }
+}
+
+void PrintJsfHeader(const JsfSummary& jsf) {
+  std::printf("  format: JSF (EdgeTech); side-scan messages paired by subsystem and ping number\n");
+  std::string messages;
+  for (const auto& [type, count] : jsf.message_counts) {
+    messages += fmt::format("{}{} x type {} ({})", messages.empty() ? "" : ", ", count, type,
+                            JsfMessageName(type));
+  }
+  std::printf("  messages: %s\n", messages.empty() ? "none" : messages.c_str());
+  std::string subsystems;
+  for (const auto& [subsystem, pings] : jsf.pings_per_subsystem) {
+    subsystems += fmt::format("{}{} ({} pings{})", subsystems.empty() ? "" : ", ", subsystem, pings,
+                              subsystem == jsf.subsystem ? ", converted" : "");
+  }
+  std::printf("  side-scan subsystems: %s; %lld unpaired message(s)\n",
+              subsystems.empty() ? "none" : subsystems.c_str(),
+              static_cast<long long>(jsf.unpaired_messages));
+  if (jsf.pings_position_cleared > 0) {
+    std::printf("  %d ping(s) carry a position that is not at ping time (validity bit 13 clear): "
+                "their positions come from the navigation messages (--navigation header keeps them)\n",
+                jsf.pings_position_cleared);
+  }
+}
 
 // Smallest and largest of the values added.
 struct Bounds {
@@ -146,16 +187,22 @@ void PrintConversion(const xtf::XtfSurveyReport& report) {
 }
 
 // Prints one file; the reader's error when it could not be read at all.
-std::optional<InputError> PrintInfo(const std::string& input, const xtf::XtfSurveyOptions& options) {
+std::optional<InputError> PrintInfo(const std::string& input, const XtfArgs& args) {
   std::printf("%s\n", input.c_str());
-  xtf::XtfFile file;
+  Recording recording;
   try {
-    file = xtf::ReadXtf(input);
+    recording = ReadRecording(input, args);
   } catch (const InputError& error) {
     std::printf("  problems:\n    %s\n", error.what());
     return error;
   }
-  PrintFileHeader(file);
+  const xtf::XtfFile& file = recording.file;
+  const xtf::XtfSurveyOptions options = ResolveXtfOptions(args);
+  if (recording.format == RecordingFormat::kJsf) {
+    PrintJsfHeader(recording.jsf);
+  } else {
+    PrintFileHeader(file);
+  }
   PrintPings(file);
   PrintPackets(file);
   std::vector<std::string> problems = file.warnings;
@@ -181,17 +228,16 @@ std::optional<InputError> PrintInfo(const std::string& input, const xtf::XtfSurv
 
 CommandRunner RegisterInfo(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
-  app.add_option("files", args->inputs, "XTF files")->required()->check(CLI::ExistingFile);
+  app.add_option("files", args->inputs, "XTF or JSF recordings")->required()->check(CLI::ExistingFile);
   AddXtfOptions(app, args->xtf);
   return [args] {
-    const xtf::XtfSurveyOptions options = ResolveXtfOptions(args->xtf);
     std::vector<InputError> errors;
     for (const std::string& input : args->inputs) {
-      if (std::optional<InputError> error = PrintInfo(input, options)) errors.push_back(*error);
+      if (std::optional<InputError> error = PrintInfo(input, args->xtf)) errors.push_back(*error);
     }
     if (errors.size() == 1) throw errors.front();
     if (errors.size() > 1) {
-      throw InputError("", "", fmt::format("{} of {} files could not be read as XTF, the first: {}",
+      throw InputError("", "", fmt::format("{} of {} files could not be read as XTF or JSF, the first: {}",
                                            errors.size(), args->inputs.size(), errors.front().what()));
     }
     return 0;

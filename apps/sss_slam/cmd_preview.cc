@@ -1,6 +1,6 @@
 // sss-slam preview INPUT... --out PATH
 //   one survey folder, no --swath: --out is a folder with one PNG per swath;
-//   otherwise: --out is one PNG with each input's waterfall side by side (XTF files, or the
+//   otherwise: --out is one PNG with each input's waterfall side by side (XTF/JSF files, or the
 //   survey folder's --swath), captioned with the input's name.
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "recording.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
@@ -54,8 +55,8 @@ cv::Mat_<float> SelectPings(const cv::Mat_<float>& waterfall, const std::string&
   return waterfall.rowRange(start, std::min(start + count, waterfall.rows));
 }
 
-cv::Mat_<float> XtfInput(const fs::path& path, int bins_per_side) {
-  const xtf::XtfFile file = xtf::ReadXtf(path);
+cv::Mat_<float> RecordingInput(const fs::path& path, int bins_per_side) {
+  const xtf::XtfFile file = ReadRecording(path, XtfArgs{}).file;
   for (const std::string& warning : file.warnings)
     std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), warning.c_str());
   xtf::XtfWaterfallOptions options;
@@ -98,7 +99,7 @@ int RunPreview(const PreviewArgs& args) {
       waterfall = SelectPings(survey.swaths[index].waterfall, args.pings, input);
       caption = fmt::format("{} ({}, {})", survey.name, survey.swaths[index].name, survey.sonar.model);
     } else {
-      waterfall = XtfInput(input, args.bins_per_side);
+      waterfall = RecordingInput(input, args.bins_per_side);
     }
     images.push_back(viz::RenderWaterfallPreview(waterfall, options));
     captions.push_back(fmt::format("{}: {} pings", caption, waterfall.rows));
@@ -119,7 +120,7 @@ int RunPreview(const PreviewArgs& args) {
 
 CommandRunner RegisterPreview(CLI::App& app) {
   auto args = std::make_shared<PreviewArgs>();
-  app.add_option("inputs", args->inputs, "XTF files and/or survey folders")
+  app.add_option("inputs", args->inputs, "XTF or JSF recordings and/or survey folders")
       ->required()
       ->check(CLI::ExistingPath);
   app.add_option("--out", args->out,
@@ -128,7 +129,7 @@ CommandRunner RegisterPreview(CLI::App& app) {
   app.add_option("--swath", args->swath, "survey folders: the swath index to draw; default: all (one input) or 0");
   app.add_option("--pings", args->pings, "survey folders: draw only pings START:COUNT of each swath; default: all");
   app.add_option("--bins", args->bins_per_side,
-                 "XTF: bins per side of the waterfall; default 0 = the file's own sample count")
+                 "XTF/JSF: bins per side of the waterfall; default 0 = the file's own sample count")
       ->check(NonNegativeNumber());
   app.add_option("--max-width", args->max_width_px, "largest width of one preview, px; default 1600")
       ->check(PositiveNumber());

@@ -32,11 +32,11 @@ int main(int argc, char** argv) {
   };
   const Entry commands[] = {
       {"simulate", "simulate a side-scan survey with ground truth", &sss::app::RegisterSimulate},
-      {"info", "summarise XTF files: sonar, channels, pings, navigation, lines, problems", &sss::app::RegisterInfo},
-      {"import", "convert XTF files into a survey folder (one swath per line)", &sss::app::RegisterImport},
+      {"info", "summarise XTF or JSF files: sonar, channels, pings, navigation, lines, problems", &sss::app::RegisterInfo},
+      {"import", "convert XTF or JSF files into a survey folder (one swath per line)", &sss::app::RegisterImport},
       {"export-xtf", "copy an XTF file with its navigation replaced by a run's corrected trajectory", &sss::app::RegisterExportXtf},
       {"write-xtf", "write a survey folder (e.g. simulated) as an XTF file", &sss::app::RegisterWriteXtf},
-      {"preview", "draw waterfall previews of an XTF file or a survey folder", &sss::app::RegisterPreview},
+      {"preview", "draw waterfall previews of XTF/JSF files or survey folders", &sss::app::RegisterPreview},
       {"canonical", "write canonical images (ground range, corrected intensity) and masks", &sss::app::RegisterCanonical},
       {"mosaic", "render a geo-referenced mosaic (PNG + GeoTIFF) and score its consistency", &sss::app::RegisterMosaic},
       {"match", "detect keypoints and match every overlapping swath pair", &sss::app::RegisterMatch},

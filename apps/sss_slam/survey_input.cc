@@ -16,13 +16,14 @@
 #include "sss/io/trajectory_csv.h"
 #include "sss/xtf/xtf_reader.h"
 #include "sss/xtf/xtf_survey.h"
+#include "recording.h"
 
 namespace sss::app {
 
 namespace fs = std::filesystem;
 
 void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
-  app.add_option("input", args.input, "a survey folder or an XTF file")->required()->check(CLI::ExistingPath);
+  app.add_option("input", args.input, "a survey folder, or an XTF or JSF recording")->required()->check(CLI::ExistingPath);
   app.add_option("--trajectory", args.trajectory,
                  "trajectory CSV (docs/formats.md) to use instead of the logged navigation")
       ->check(CLI::ExistingFile);
@@ -39,7 +40,7 @@ Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* no
     survey = io::ReadSurvey(args.input);
   } else {
     std::vector<xtf::XtfFileImport> imports;
-    survey = xtf::SurveyFromXtfFiles({args.input}, ResolveXtfOptions(args.xtf), {}, &imports);
+    survey = SurveyFromRecordings({args.input}, args.xtf, &imports);
     for (const std::string& w : imports.at(0).read_warnings) notes->push_back(args.input + ": " + w);
     for (const std::string& note : imports.at(0).report.notes) notes->push_back(args.input + ": " + note);
   }

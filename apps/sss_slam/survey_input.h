@@ -1,5 +1,5 @@
 #pragma once
-// What the commands that read a survey share: a survey folder or an XTF file as input, and the
+// What the commands that read a survey share: a survey folder or a recording (XTF or JSF) as input, and the
 // choice of trajectory (logged DR, the truth, or a trajectory CSV).
 
 #include <string>
@@ -13,7 +13,7 @@
 namespace sss::app {
 
 struct SurveyInputArgs {
-  std::string input;       // survey folder or XTF file
+  std::string input;       // survey folder, or XTF or JSF file
   std::string trajectory;  // trajectory CSV replacing the logged navigation
   bool truth = false;      // use truth/trajectory.csv
   int bins_per_side = 1301;  // downsample raw pings to at most this many bins per side (the paper: 1301); 0 = keep
@@ -23,7 +23,7 @@ struct SurveyInputArgs {
 // Registers INPUT, --trajectory, --truth, --bins and the XTF conversion options on `app`.
 void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
 
-// Reads the input (survey folder, or an XTF file converted on the fly), downsampled if asked.
+// Reads the input (survey folder, or an XTF/JSF file converted on the fly), downsampled if asked.
 // Notes about the conversion (dropped pings, defaults used) are appended to `notes`.
 Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* notes);
 

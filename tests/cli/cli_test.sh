@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end checks of the sss-slam binary: exit codes, one-line errors, determinism of files.
-# Usage: cli_test.sh SSS_SLAM_BINARY TEST_DATA_DIR
+# Usage: cli_test.sh SSS_SLAM_BINARY TEST_DATA_DIR WRITE_TEST_JSF_BINARY
 set -u
 bin="$1"
 data="$2"
+write_test_jsf="$3"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -111,6 +112,42 @@ expect 0 "" -- "$bin" write-xtf "$work/a" --out "$work/small.xtf"
 expect 0 "" -- "$bin" info "$work/small.xtf"
 grep -q "lines: 3 " "$work/out" || fail "info of the simulated XTF did not find 3 lines: $(cat "$work/out")"
 expect 0 "" -- "$bin" import "$work/small.xtf" --out "$work/small_imported"
+
+# JSF input: a synthetic EdgeTech line (120 pings, subsystems 20 of 1000 and 21 of 500 samples,
+# 2091 fixes 0.1 s before each ping) written at test time by the tests' JSF writer.
+"$write_test_jsf" "$work/line.jsf" 120 1000 dual || fail "write_test_jsf failed"
+expect 0 "" -- "$bin" info "$work/line.jsf"
+for pattern in "format: JSF \(EdgeTech\)" "480 x type 80 \(sonar data\), 120 x type 2091 \(situation\)" \
+               "side-scan subsystems: 20 \(120 pings, converted\), 21 \(120 pings\); 0 unpaired" \
+               "pings: 120, 2023-11-14 22:13:20.00 .. 2023-11-14 22:13:49.75 UTC" \
+               "samples per channel: 1000; slant range: 14.80 m" "120 ping\(s\) carry a position that is not at ping time" \
+               "120 fixes \(lat 58.250000, lon 11.450000 .. 11.451190" "altitude: from the file for 119 ping" \
+               "lines: 1 " "line: pings 0-118 \(119\), 29.5 s" "problems: none"; do
+  grep -qE "$pattern" "$work/out" || fail "info of the JSF file lacks '$pattern': $(cat "$work/out")"
+done
+expect 0 "" -- "$bin" info "$work/line.jsf" --frequency high
+grep -qE "21 \(120 pings, converted\)" "$work/out" && grep -q "slant range: 7.40 m" "$work/out" \
+  || fail "info --frequency high did not convert subsystem 21: $(cat "$work/out")"
+cp "$work/line.jsf" "$work/jsf_named.xtf"
+expect 0 "" -- "$bin" info "$work/jsf_named.xtf"
+grep -q "format: JSF" "$work/out" || fail "a JSF file named .xtf was not recognised by its content"
+expect 0 "" -- "$bin" import "$work/line.jsf" --out "$work/jsf_survey"
+grep -q "wrote survey 'line' to $work/jsf_survey: 1 swath(s), 119 pings, 1000 bins per side, max range 14.80 m" "$work/out" \
+  || fail "import of the JSF file did not say what it wrote: $(cat "$work/out")"
+[ -s "$work/jsf_survey/waterfalls/line.tif" ] || fail "import of the JSF file wrote no waterfall"
+awk -F, 'NR==2{if ($4 != 0 || $5 != 0) exit 1} NR==101{if ($5 < 58.0 || $5 > 59.2) exit 1}' "$work/jsf_survey/navigation.csv" \
+  || fail "JSF navigation not ~0.587 m east per ping: $(sed -n '2p;101p' "$work/jsf_survey/navigation.csv")"
+expect 0 "" -- "$bin" preview "$work/line.jsf" --out "$work/jsf_preview.png"
+[ -s "$work/jsf_preview.png" ] || fail "preview of the JSF file wrote nothing"
+expect 0 "" -- "$bin" canonical "$work/line.jsf" --out "$work/jsf_canonical"
+[ -s "$work/jsf_canonical/line.png" ] && [ -s "$work/jsf_canonical/line_mask.png" ] || fail "canonical of the JSF file wrote no images"
+expect 0 "" -- "$bin" mosaic "$work/line.jsf" --resolution 0.25 --out "$work/jsf_mosaic"
+[ -s "$work/jsf_mosaic.tif" ] || fail "mosaic of the JSF file wrote no GeoTIFF"
+expect 0 "" -- "$bin" match "$work/line.jsf" --no-pictures --out "$work/jsf_match"
+grep -q "0 overlapping pairs" "$work/out" || fail "match on one JSF line should report 0 overlapping pairs: $(cat "$work/out")"
+head -c 3000 /dev/zero | tr '\0' 'U' > "$work/noise.jsf"
+expect 2 "noise.jsf: no JSF message found" -- "$bin" import "$work/noise.jsf" --out "$work/x"
+[ -e "$work/x" ] && fail "a failed JSF import left $work/x behind"
 
 # match: matches, pictures and quality on a simulated survey; the same input gives the same file;
 # a one-line real recording has no pair to match and says so; bad options exit 2.

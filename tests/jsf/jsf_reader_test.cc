@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -14,96 +12,20 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "jsf/jsf_test_writer.h"
 #include "sss/xtf/xtf_survey.h"
 
 namespace sss::jsf {
 namespace {
 
 namespace fs = std::filesystem;
-using Bytes = std::vector<std::uint8_t>;
-
-template <typename T>
-void Put(Bytes* b, std::size_t offset, T value) {
-  if (b->size() < offset + sizeof(T)) b->resize(offset + sizeof(T));
-  std::memcpy(b->data() + offset, &value, sizeof(T));
-}
-
-// A message: 16-byte header + `body`.
-Bytes Message(int type, int subsystem, int channel, const Bytes& body) {
-  Bytes m(16, 0);
-  Put<std::uint16_t>(&m, 0, 0x1601);
-  Put<std::uint8_t>(&m, 2, 11);
-  Put<std::uint16_t>(&m, 4, static_cast<std::uint16_t>(type));
-  Put<std::uint8_t>(&m, 6, 2);
-  Put<std::uint8_t>(&m, 7, static_cast<std::uint8_t>(subsystem));
-  Put<std::uint8_t>(&m, 8, static_cast<std::uint8_t>(channel));
-  Put<std::int32_t>(&m, 12, static_cast<std::int32_t>(body.size()));
-  m.insert(m.end(), body.begin(), body.end());
-  return m;
-}
-
-constexpr std::int32_t kT0 = 1700000000;  // 2023-11-14 22:13:20 UTC
-
-struct SonarSpec {
-  int subsystem = 20;
-  int channel = 0;
-  std::uint32_t ping = 0;
-  int samples = 1000;
-  std::int16_t format = 0;
-  std::int16_t weight = 0;
-  std::uint32_t starting_depth = 0;
-  double latitude_deg = 58.25;
-  double longitude_deg = 11.45;
-};
-
-// A message 80 at kT0 + ping / 4 s whose sample i is 100 + i + 10 * channel (envelope) or the
-// I/Q pair (3 k, 4 k) with k = i + 1 (magnitude 5 k).
-Bytes Sonar(const SonarSpec& s) {
-  const int bytes_per_sample = s.format == 0 ? 2 : 4;
-  Bytes body(240 + s.samples * bytes_per_sample, 0);
-  const std::uint32_t ms = (s.ping % 4) * 250;
-  Put<std::int32_t>(&body, 0, kT0 + static_cast<std::int32_t>(s.ping / 4));
-  Put<std::uint32_t>(&body, 4, s.starting_depth);
-  Put<std::uint32_t>(&body, 8, s.ping);
-  Put<std::uint16_t>(&body, 16, static_cast<std::uint16_t>(((s.samples >> 16) & 0xF) << 8));
-  Put<std::uint16_t>(&body, 30, static_cast<std::uint16_t>(1 | (1 << 14)));
-  Put<std::int16_t>(&body, 34, s.format);
-  Put<std::int32_t>(&body, 80, static_cast<std::int32_t>(std::lround(s.longitude_deg * 600000)));
-  Put<std::int32_t>(&body, 84, static_cast<std::int32_t>(std::lround(s.latitude_deg * 600000)));
-  Put<std::int16_t>(&body, 88, 2);
-  Put<std::uint16_t>(&body, 114, static_cast<std::uint16_t>(s.samples & 0xFFFF));
-  Put<std::uint32_t>(&body, 116, 20000);  // 20 us
-  Put<std::int32_t>(&body, 136, 12500);   // 12.5 m
-  Put<std::int32_t>(&body, 144, 8250);    // 8.25 m
-  Put<float>(&body, 148, 1480.0f);
-  Put<std::int16_t>(&body, 168, s.weight);
-  Put<std::uint16_t>(&body, 172, 9000);                            // 90 deg
-  Put<std::int16_t>(&body, 174, static_cast<std::int16_t>(182));   // ~1 deg
-  Put<std::int16_t>(&body, 176, static_cast<std::int16_t>(-364));  // ~-2 deg
-  Put<std::int16_t>(&body, 194, 40);                               // 4 kn
-  Put<std::uint32_t>(&body, 200, 80000000 + ms);
-  Put<std::uint16_t>(&body, 220, 1);
-  for (int i = 0; i < s.samples; ++i) {
-    if (s.format == 0) {
-      Put<std::uint16_t>(&body, 240 + 2 * i, static_cast<std::uint16_t>(100 + i + 10 * s.channel));
-    } else {
-      Put<std::int16_t>(&body, 240 + 4 * i, static_cast<std::int16_t>(3 * (i + 1)));
-      Put<std::int16_t>(&body, 242 + 4 * i, static_cast<std::int16_t>(-4 * (i + 1)));
-    }
-  }
-  return Message(80, s.subsystem, s.channel, body);
-}
-
-// A 2091 situation message at `time_s` at lat/lon.
-Bytes Situation(double time_s, double latitude_deg, double longitude_deg) {
-  Bytes body(84, 0);
-  Put<std::uint64_t>(&body, 20, static_cast<std::uint64_t>(std::llround(time_s * 1e7)));
-  Put<double>(&body, 28, latitude_deg);
-  Put<double>(&body, 36, longitude_deg);
-  return Message(2091, 0, 0, body);
-}
-
-void Append(Bytes* a, const Bytes& b) { a->insert(a->end(), b.begin(), b.end()); }
+using test::Append;
+using test::Bytes;
+using test::kT0;
+using test::Message;
+using test::Put;
+using test::Situation;
+using test::Sonar;
 
 fs::path WriteTemp(const Bytes& bytes) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -199,6 +121,44 @@ TEST(JsfReaderTest, ConvertsToASurveyWithSlantRangeFromIntervalAndSoundSpeed) {
   const int n = survey.sonar.bins_per_side;
   EXPECT_EQ(survey.swaths[0].waterfall(0, n + 99), 0.0f);
   EXPECT_NEAR(survey.swaths[0].waterfall(0, n + 100), 110.0f, 1e-3);
+}
+
+TEST(JsfReaderTest, PingPositionsNotAtPingTimeYieldToNavigationMessages) {
+  // 60 pings whose message-80 position (58.0, 11.0) is not valid at ping time (bit 13 clear),
+  // with 2091 fixes moving east 1e-5 deg of longitude per ping.
+  const fs::path path = WriteTemp(test::SurveyLine(60, 200, /*dual=*/false));
+  const JsfFile file = ReadJsf(path);
+  const xtf::XtfFile cleared = JsfAsXtf(file);
+  ASSERT_EQ(cleared.pings.size(), 60u);
+  EXPECT_EQ(cleared.pings[5].sensor_y, 0.0);
+  EXPECT_EQ(cleared.pings[5].sensor_x, 0.0);
+  JsfReadOptions always;
+  always.ping_position = JsfPingPosition::kAlways;
+  EXPECT_NEAR(JsfAsXtf(file, -1, always).pings[5].sensor_y, 58.0, 1e-6);
+
+  // The default (kAuto) conversion now takes every position from the 2091 messages: the
+  // origin is the fix interpolated 0.1 s (0.4 ping) past the first one, and the track runs
+  // east at 1e-5 deg x N cos(58.25 deg) pi / 180 = 0.5872 m per ping (N: the WGS84 prime
+  // vertical radius of curvature, 6393675 m there).
+  xtf::XtfSurveyOptions options;
+  options.line_split.mode = xtf::LineSplitMode::kNone;
+  xtf::XtfSurveyReport report;
+  const Survey survey = xtf::SurveyFromXtf(cleared, options, &report);
+  EXPECT_EQ(report.pings_navigation_from_packets, 59);  // the last ping is after the last fix
+  EXPECT_NEAR(survey.origin->latitude_deg, 58.25, 1e-9);
+  EXPECT_NEAR(survey.origin->longitude_deg, 11.45 + 0.4e-5, 1e-9);
+  const Trajectory& nav = survey.swaths.at(0).nav;
+  EXPECT_NEAR(nav[40].position_m.y() - nav[0].position_m.y(), 40 * 0.5872, 0.004);
+  EXPECT_NEAR(nav[40].position_m.x() - nav[0].position_m.x(), 0.0, 1e-3);
+
+  // A ping whose position is valid at ping time (bit 13) keeps it.
+  Bytes bytes;
+  for (const int channel : {0, 1}) {
+    Append(&bytes, Situation(kT0 - 0.1, 58.25, 11.45));
+    Append(&bytes, Sonar({.channel = channel, .samples = 10, .latitude_deg = 58.5,
+                          .validity = 1 | (1 << 13) | (1 << 14)}));
+  }
+  EXPECT_NEAR(JsfAsXtf(ReadJsf(WriteTemp(bytes))).pings.at(0).sensor_y, 58.5, 1e-6);
 }
 
 TEST(JsfReaderTest, SurvivesTruncationGarbageAndRandomBytes) {

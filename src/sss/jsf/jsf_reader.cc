@@ -316,8 +316,12 @@ xtf::XtfFile JsfAsXtf(const JsfFile& file, int subsystem, const JsfReadOptions& 
     info.frequency_khz = static_cast<float>(options.assumed_frequency_khz);
     out.header.channels.push_back(info);
   }
+  constexpr int kPositionAtPingTime = 1 << 13;  // message 80 validity bit 13
   for (const JsfPing& ping : file.pings) {
     if (ping.subsystem != subsystem) continue;
+    const bool keep_position = options.ping_position == JsfPingPosition::kAlways ||
+                               (ping.validity & kPositionAtPingTime) != 0 ||
+                               file.position_fixes.empty();
     const double c =
         ping.sound_speed_mps > 0.0 ? ping.sound_speed_mps : options.default_sound_speed_mps;
     xtf::XtfSonarPing p;
@@ -326,8 +330,8 @@ xtf::XtfFile JsfAsXtf(const JsfFile& file, int subsystem, const JsfReadOptions& 
     p.time_s = ping.time_s;
     p.ping_number = ping.ping_number;
     p.sound_velocity_mps = static_cast<float>(c / 2.0);
-    p.sensor_y = ping.latitude_deg;
-    p.sensor_x = ping.longitude_deg;
+    p.sensor_y = keep_position ? ping.latitude_deg : 0.0;
+    p.sensor_x = keep_position ? ping.longitude_deg : 0.0;
     p.sensor_depth_m = static_cast<float>(ping.depth_m);
     p.sensor_primary_altitude_m = static_cast<float>(ping.altitude_m);
     p.sensor_pitch_deg = static_cast<float>(ping.pitch_deg);

@@ -57,12 +57,23 @@ struct JsfFile {
   std::vector<std::string> warnings;
 };
 
+// Which message-80 positions JsfAsXtf keeps in the ping headers.
+enum class JsfPingPosition {
+  // Only positions valid at the ping time (validity bit 13) or in files without navigation
+  // messages; the others are cleared, so that XtfNavigationSource::kAuto interpolates the
+  // time-stamped navigation messages to those pings (JSF.md pitfall 4: without bit 13 the ping's
+  // position is the last fix before it, with no layback).
+  kAtPingTime,
+  kAlways  // every position as recorded
+};
+
 struct JsfReadOptions {
   double default_sound_speed_mps = 1500.0;  // when the ping has no valid sound speed, m/s
   // Message 80 carries no centre frequency in the fields decoded here; the sonar description
   // takes this one, kHz.
   double assumed_frequency_khz = 400.0;
   std::int64_t max_warnings = 100;
+  JsfPingPosition ping_position = JsfPingPosition::kAtPingTime;  // JsfAsXtf only
 
   // Empty when valid, else a description of the first invalid field.
   std::string Check() const;
@@ -72,9 +83,9 @@ struct JsfReadOptions {
 JsfFile ReadJsf(const std::filesystem::path& path, const JsfReadOptions& options = {});
 
 // The side-scan pings of one subsystem as an XtfFile (two channels: 0 port, 1 starboard; slant
-// range from the sample interval and the sound speed; navigation packets copied), so that
-// sss::xtf::SurveyFromXtf converts JSF like XTF. `subsystem` -1 = the lowest side-scan
-// subsystem present.
+// range from the sample interval and the sound speed; navigation packets copied; ping positions
+// as options.ping_position says), so that sss::xtf::SurveyFromXtf converts JSF like XTF.
+// `subsystem` -1 = the lowest side-scan subsystem present.
 xtf::XtfFile JsfAsXtf(const JsfFile& file, int subsystem = -1, const JsfReadOptions& options = {});
 
 }  // namespace sss::jsf

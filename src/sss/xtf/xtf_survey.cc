@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "sss/core/error.h"
 #include "sss/core/pose.h"
@@ -639,6 +640,12 @@ Survey SurveyFromXtfFiles(const std::vector<std::filesystem::path>& paths,
   if (paths.empty()) throw std::invalid_argument("SurveyFromXtfFiles: no files");
   std::vector<XtfFile> files;
   for (const std::filesystem::path& path : paths) files.push_back(ReadXtf(path, read_options));
+  return SurveyFromXtfFiles(std::move(files), options, imports);
+}
+
+Survey SurveyFromXtfFiles(std::vector<XtfFile> files, const XtfSurveyOptions& options,
+                          std::vector<XtfFileImport>* imports) {
+  if (files.empty()) throw std::invalid_argument("SurveyFromXtfFiles: no files");
   auto start_time = [](const XtfFile& file) {
     for (const XtfSonarPing& ping : file.pings) {
       if (std::isfinite(ping.time_s)) return ping.time_s;

@@ -136,4 +136,9 @@ sss::Survey SurveyFromXtfFiles(const std::vector<std::filesystem::path>& paths,
                                const XtfReadOptions& read_options = {},
                                std::vector<XtfFileImport>* imports = nullptr);
 
+// The same for files already decoded (e.g. JSF recordings through sss::jsf::JsfAsXtf, or a mix
+// of XTF and JSF): each XtfFile's path names it in errors and in the swath names.
+sss::Survey SurveyFromXtfFiles(std::vector<XtfFile> files, const XtfSurveyOptions& options,
+                               std::vector<XtfFileImport>* imports = nullptr);
+
 }  // namespace sss::xtf
