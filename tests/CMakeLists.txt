@@ -42,6 +42,10 @@ sss_add_test(io_test
           io/geotiff_test.cc
   DEPS sss::io sss::geo)
 
+sss_add_test(reference_layout_test
+  SOURCES io/reference_layout_test.cc
+  DEPS sss::io sss::image)
+
 sss_add_test(app_test
   SOURCES app/sim_config_test.cc
   DEPS sss_app_config)

@@ -149,6 +149,45 @@ head -c 3000 /dev/zero | tr '\0' 'U' > "$work/noise.jsf"
 expect 2 "noise.jsf: no JSF message found" -- "$bin" import "$work/noise.jsf" --out "$work/x"
 [ -e "$work/x" ] && fail "a failed JSF import left $work/x behind"
 
+# import --reference-layout: the paper's reference-code layout (OpenCV FileStorage XML + text),
+# two lines of 40 pings x 40 columns written here; one annotation; a malformed pose file.
+matrix_xml() {  # FIELD ROWS COLS EXPR > FILE: an opencv-matrix of doubles, element (r, c) = EXPR
+  local program='BEGIN {
+    printf "<?xml version=\"1.0\"?>\n<opencv_storage>\n<%s type_id=\"opencv-matrix\">\n", f
+    printf "  <rows>%d</rows>\n  <cols>%d</cols>\n  <dt>d</dt>\n  <data>\n", rows, cols
+    for (r = 0; r < rows; r++) { for (c = 0; c < cols; c++) printf " %.17g", EXPR; printf "\n" }
+    printf "  </data></%s>\n</opencv_storage>\n", f }'
+  awk -v f="$1" -v rows="$2" -v cols="$3" "${program//EXPR/$4}"
+}
+ref="$work/reference"
+mkdir -p "$ref/image" "$ref/pose" "$ref/altitude" "$ref/groundrange" "$ref/annotation"
+for l in 0 1; do
+  matrix_xml ct_img 40 40 "1 + c + (r % 7)" > "$ref/image/line_0$l.xml"
+  if [ $l -eq 0 ]; then pose='(c == 2 ? 0.3 : c == 3 ? 5 + r : c == 4 ? -2 : c == 5 ? -12 : 0)'
+  else pose='(c == 2 ? 1.8708 : c == 3 ? 5 + r : c == 4 ? 20 : c == 5 ? -12 : 0)'; fi
+  matrix_xml auv_pose 40 6 "$pose" > "$ref/pose/line_0$l.xml"
+  for r in $(seq 40); do echo 10; done > "$ref/altitude/line_0$l.txt"
+  for k in $(seq 0 19); do echo $((k + 2)); done > "$ref/groundrange/line_0$l.txt"
+done
+matrix_xml anno_kps 1 7 "(c == 0 ? 0 : c == 1 ? 1 : c == 6 ? 1850000 : 10 + c)" > "$ref/annotation/line_00.xml"
+expect 0 "" -- "$bin" import --reference-layout "$ref" --out "$work/ref_survey"
+grep -q "wrote survey 'reference' to $work/ref_survey: 2 swath(s), 80 pings, 20 bins per side, max range 23.26 m, 1 annotation(s) in annotations.csv" "$work/out" \
+  || fail "import --reference-layout did not say what it wrote: $(cat "$work/out")"
+head -1 "$work/ref_survey/annotations.csv" | grep -qx "swath_a,ping_a,bin_a,swath_b,ping_b,bin_b,prior_depth_m" \
+  || fail "annotations.csv has the wrong header: $(head -1 "$work/ref_survey/annotations.csv")"
+awk -F, 'NR==2 && ($1 != 0 || $2 != 12 || $4 != 1 || $5 != 14 || $7 != 18.5) {exit 1}' "$work/ref_survey/annotations.csv" \
+  || fail "annotations.csv row wrong: $(sed -n 2p "$work/ref_survey/annotations.csv")"
+awk -F, 'NR==9 && ($4 != 12 || $5 != -2 || $6 != 12 || $9 != 0.3) {exit 1}' "$work/ref_survey/navigation.csv" \
+  || fail "reference pose not converted to NED: $(sed -n 9p "$work/ref_survey/navigation.csv")"
+# (20 bins per side: the default nadir and outer masks would hide every pixel)
+expect 0 "" -- "$bin" mosaic "$work/ref_survey" --resolution 0.5 --nadir-mask 0 --outer-mask 0 --out "$work/ref_mosaic"
+grep -q "no CRS" "$work/out" || fail "mosaic of a survey without origin should say it has no CRS: $(cat "$work/out")"
+matrix_xml auv_pose 40 5 "0" > "$ref/pose/line_01.xml"
+expect 2 "reference/pose/line_01.xml: auv_pose: expected 40 x 6 .*got 40 x 5" -- "$bin" import --reference-layout "$ref" --out "$work/x"
+[ -e "$work/x" ] && fail "a failed reference-layout import left $work/x behind"
+expect 2 "either recordings" -- "$bin" import "$scotsman" --reference-layout "$ref" --out "$work/x"
+expect 2 "either recordings" -- "$bin" import --out "$work/x"
+
 # match: matches, pictures and quality on a simulated survey; the same input gives the same file;
 # a one-line real recording has no pair to match and says so; bad options exit 2.
 expect 0 "" -- "$bin" match "$work/a" --out "$work/match1"
