@@ -7,6 +7,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +19,7 @@
 #include "front_end_args.h"
 #include "mosaic_output.h"
 #include "progress.h"
+#include "run_config.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/core/pose.h"
@@ -46,6 +50,10 @@ struct RunArgs {
   bool no_depth_prior = false;
   bool batch = false;
   bool mosaics = true;
+  std::string config;
+  bool print_config = false;
+  // Flags that override the config file when given: the option and how to copy its value.
+  std::vector<std::pair<CLI::Option*, std::function<void(const RunArgs&, RunArgs&)>>> given_flags;
   std::string out;
 };
 
@@ -117,6 +125,23 @@ MosaicResult WriteMosaic(const std::string& base, const Survey& survey, const st
 
 int RunRun(RunArgs args) {
   const auto start = std::chrono::steady_clock::now();
+  // The config file applies on top of the defaults; flags given on the command line override it.
+  const RunConfigTargets targets{&args.matching, &args.relative, &args.graph};
+  if (!args.config.empty()) {
+    RunArgs merged = args;
+    merged.matching.features = {};
+    merged.matching.matching = {};
+    merged.relative = {};
+    merged.graph = {};
+    ApplyRunConfig(args.config, {&merged.matching, &merged.relative, &merged.graph});
+    for (const auto& [given, copy] : args.given_flags)
+      if (given->count() > 0) copy(args, merged);
+    args = merged;
+  }
+  if (args.print_config) {
+    std::printf("%s", RunConfigYaml(targets).c_str());
+    return 0;
+  }
   if (args.no_depth_prior) args.relative.depth_prior = false;
   if (args.batch) args.graph.incremental = false;
   args.relative.threads = args.graph.threads = args.matching.threads;
@@ -253,32 +278,49 @@ CommandRunner RegisterRun(CLI::App& app) {
   slam::PoseGraphOptions& g = args->graph;
   app.add_flag("--oracle", args->oracle,
                "use the survey's oracle correspondences (truth/correspondences.csv) instead of detected matches");
-  app.add_flag("--no-depth-prior", args->no_depth_prior, "relative poses without the landmark depth prior");
-  app.add_option("--window", r.group_window_m,
-                 "matches grouped into one relative-pose problem per this much of swath a, m; 0 = one per match "
-                 "(the paper); default 20")
-      ->check(NonNegativeNumber());
-  app.add_option("--max-matches", r.max_matches_per_problem, "matches per relative-pose problem, at most; default 40")
-      ->check(PositiveNumber());
-  app.add_option("--min-reduction", r.min_disagreement_reduction,
-                 "a loop closure must shrink the landmark disagreement by more than this factor; default 2")
-      ->check(CLI::Range(1.0, 1e9));
-  app.add_option("--accept-disagreement", r.accept_disagreement_m,
-                 "... or leave it below this, m (0 = the reduction rule alone, as the reference); default 0.25")
-      ->check(NonNegativeNumber());
-  app.add_option("--sigma-range", r.sigma_range_m, "keypoint slant range sigma, m; default 0.1")->check(PositiveNumber());
-  app.add_option("--odometry-fraction", g.odometry_translation_fraction,
-                 "pose graph odometry translation sigma per step, fraction of the step; default 0.02")
-      ->check(PositiveNumber());
-  app.add_option("--closure-loss", g.closure_loss_scale,
-                 "Cauchy loss scale on loop closures, sigmas (0 = no robust loss); default 2")
-      ->check(NonNegativeNumber());
+  auto track = [args](CLI::Option* option, std::function<void(const RunArgs&, RunArgs&)> copy) {
+    args->given_flags.emplace_back(option, std::move(copy));
+  };
+  track(app.add_flag("--no-depth-prior", args->no_depth_prior, "relative poses without the landmark depth prior"),
+        [](const RunArgs& f, RunArgs& m) { m.no_depth_prior = f.no_depth_prior; });
+  track(app.add_option("--window", r.group_window_m,
+                       "matches grouped into one relative-pose problem per this much of swath a, m; 0 = one per match "
+                       "(the paper); default 20")
+            ->check(NonNegativeNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.relative.group_window_m = f.relative.group_window_m; });
+  track(app.add_option("--max-matches", r.max_matches_per_problem, "matches per relative-pose problem, at most; default 40")
+            ->check(PositiveNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.relative.max_matches_per_problem = f.relative.max_matches_per_problem; });
+  track(app.add_option("--min-reduction", r.min_disagreement_reduction,
+                       "a loop closure must shrink the landmark disagreement by more than this factor; default 2")
+            ->check(CLI::Range(1.0, 1e9)),
+        [](const RunArgs& f, RunArgs& m) { m.relative.min_disagreement_reduction = f.relative.min_disagreement_reduction; });
+  track(app.add_option("--accept-disagreement", r.accept_disagreement_m,
+                       "... or leave it below this, m (0 = the reduction rule alone, as the reference); default 0.25")
+            ->check(NonNegativeNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.relative.accept_disagreement_m = f.relative.accept_disagreement_m; });
+  track(app.add_option("--sigma-range", r.sigma_range_m, "keypoint slant range sigma, m; default 0.1")->check(PositiveNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.relative.sigma_range_m = f.relative.sigma_range_m; });
+  track(app.add_option("--odometry-fraction", g.odometry_translation_fraction,
+                       "pose graph odometry translation sigma per step, fraction of the step; default 0.02")
+            ->check(PositiveNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.graph.odometry_translation_fraction = f.graph.odometry_translation_fraction; });
+  track(app.add_option("--closure-loss", g.closure_loss_scale,
+                       "Cauchy loss scale on loop closures, sigmas (0 = no robust loss); default 2")
+            ->check(NonNegativeNumber()),
+        [](const RunArgs& f, RunArgs& m) { m.graph.closure_loss_scale = f.graph.closure_loss_scale; });
   app.add_flag("--batch", args->batch, "solve the pose graph once with everything, not swath by swath");
   app.add_option("--resolution", args->mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
   app.add_flag("!--no-mosaics", args->mosaics, "do not write the DR and SLAM mosaics");
   app.add_option("--threads", args->matching.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
-  app.add_option("--out", args->out, "output folder")->required();
-  return [args] { return RunRun(*args); };
+  app.add_option("--config", args->config, "YAML file of back-end options (sections matching, relative_pose, pose_graph; see --print-config)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--print-config", args->print_config, "print every config key with its value, unit and meaning, and exit");
+  app.add_option("--out", args->out, "output folder (required unless --print-config)");
+  return [args] {
+    if (args->out.empty() && !args->print_config) throw InputError("", "--out", "an output folder is required");
+    return RunRun(*args);
+  };
 }
 
 }  // namespace sss::app

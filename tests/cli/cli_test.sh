@@ -220,6 +220,13 @@ expect 0 "" -- "$bin" run "$work/one" --no-mosaics --out "$work/run_one"
 grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on one line does not say why: $(cat "$work/out")"
 cmp -s "$work/run_one/trajectory_dr.csv" "$work/run_one/trajectory_slam.csv" || fail "run on one line changed the trajectory"
 expect 2 "" -- "$bin" run "$work/a" --window -1 --out "$work/r"
+printf 'pose_graph:\n  closure_los: 3\n' > "$work/run_typo.yaml"
+expect 2 "run_typo.yaml: line 2: unknown key 'pose_graph.closure_los'" -- "$bin" run "$work/a" --config "$work/run_typo.yaml" --out "$work/r"
+expect 0 "" -- "$bin" run "$work/a" --print-config
+grep -q "group_window_m: 20" "$work/out" || fail "run --print-config does not list group_window_m"
+"$bin" run "$work/a" --print-config > "$work/run_config.yaml"
+expect 0 "" -- "$bin" run "$work/a" --config "$work/run_config.yaml" --no-mosaics --out "$work/run_cfg"
+cmp -s "$work/run1/trajectory_slam.csv" "$work/run_cfg/trajectory_slam.csv" || fail "run with its own printed config differs"
 expect 2 "" -- "$bin" run "$work/missing" --out "$work/r"
 
 # A folder that is not a survey is never overwritten.

@@ -1,0 +1,145 @@
+#include "run_config.h"
+
+#include <fstream>
+#include <sstream>
+#include <variant>
+#include <vector>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "sss/core/error.h"
+
+namespace sss::app {
+namespace {
+
+using Ref = std::variant<double*, int*, bool*>;
+
+struct Field {
+  std::string section, key;
+  Ref ref;
+  std::string doc;
+};
+
+std::vector<Field> Fields(const RunConfigTargets& t) {
+  match::FeatureOptions& f = t.matching->features;
+  match::MatchOptions& m = t.matching->matching;
+  slam::RelativePoseOptions& r = *t.relative;
+  slam::PoseGraphOptions& g = *t.graph;
+  return {
+      {"matching", "grid_cell_px", &f.grid_cell_px, "FAST grid cell, matching-image px"},
+      {"matching", "per_cell", &f.per_cell, "corners kept per cell"},
+      {"matching", "keypoint_size_px", &f.keypoint_size_px, "SIFT keypoint size, px"},
+      {"matching", "radius_m", &m.radius_m, "search radius (floor of the DR-uncertainty radius), m"},
+      {"matching", "drift_fraction", &m.drift_fraction, "radius growth per metre travelled, 1"},
+      {"matching", "ratio", &m.ratio, "coarse-stage ratio test, 1"},
+      {"matching", "geo_threshold_m", &m.geo_threshold_m, "sliding check inlier threshold, m"},
+      {"matching", "guided", &m.guided, "guided second stage, true/false"},
+      {"matching", "guided_radius_m", &m.guided_radius_m, "guided stage radius, m"},
+      {"relative_pose", "sigma_range_m", &r.sigma_range_m, "keypoint slant-range sigma, m"},
+      {"relative_pose", "beam_width_rad", &r.beam_width_rad, "across-track beam width (plane sigma / range), rad"},
+      {"relative_pose", "sigma_x_per_dx", &r.sigma_x_per_dx, "odometry sigma x per |dx|, 1"},
+      {"relative_pose", "sigma_y_per_dy", &r.sigma_y_per_dy, "odometry sigma y per |dy|, 1"},
+      {"relative_pose", "min_sigma_xy_m", &r.min_sigma_xy_m, "floor of the odometry x, y sigmas, m"},
+      {"relative_pose", "sigma_z_m", &r.sigma_z_m, "odometry sigma z, m"},
+      {"relative_pose", "sigma_roll_pitch_rad", &r.sigma_roll_pitch_rad, "odometry sigma roll, pitch, rad"},
+      {"relative_pose", "sigma_yaw_rad", &r.sigma_yaw_rad, "odometry sigma yaw, rad"},
+      {"relative_pose", "depth_prior", &r.depth_prior, "landmark depth prior, true/false"},
+      {"relative_pose", "depth_prior_sigma_per_m", &r.depth_prior_sigma_per_m, "depth prior sigma per m of horizontal distance, 1"},
+      {"relative_pose", "min_depth_prior_sigma_m", &r.min_depth_prior_sigma_m, "depth prior sigma floor, m"},
+      {"relative_pose", "group_window_m", &r.group_window_m, "window along swath a per problem, m (0 = one match per problem)"},
+      {"relative_pose", "max_matches_per_problem", &r.max_matches_per_problem, "matches per problem, at most"},
+      {"relative_pose", "min_disagreement_reduction", &r.min_disagreement_reduction, "required disagreement reduction, factor"},
+      {"relative_pose", "accept_disagreement_m", &r.accept_disagreement_m, "or a final disagreement below this, m"},
+      {"relative_pose", "max_iterations", &r.max_iterations, "Levenberg-Marquardt iterations, at most"},
+      {"pose_graph", "odometry_translation_fraction", &g.odometry_translation_fraction, "odometry translation sigma per step, fraction of the step"},
+      {"pose_graph", "min_odometry_translation_sigma_m", &g.min_odometry_translation_sigma_m, "its floor, m"},
+      {"pose_graph", "odometry_roll_pitch_rad_per_sqrt_m", &g.odometry_roll_pitch_rad_per_sqrt_m, "odometry roll/pitch sigma, rad per sqrt(m)"},
+      {"pose_graph", "odometry_yaw_rad_per_sqrt_m", &g.odometry_yaw_rad_per_sqrt_m, "odometry yaw sigma, rad per sqrt(m)"},
+      {"pose_graph", "closure_covariance_scale", &g.closure_covariance_scale, "loop-closure covariance scale, 1"},
+      {"pose_graph", "closure_loss_scale", &g.closure_loss_scale, "Cauchy loss scale, sigmas (0 = none)"},
+      {"pose_graph", "prior_sigma_m", &g.prior_sigma_m, "first-pose prior sigma, m"},
+      {"pose_graph", "prior_sigma_rad", &g.prior_sigma_rad, "first-pose prior sigma, rad"},
+      {"pose_graph", "incremental", &g.incremental, "solve swath by swath, true/false"},
+      {"pose_graph", "incremental_iterations", &g.incremental_iterations, "iterations per incremental solve"},
+      {"pose_graph", "final_iterations", &g.final_iterations, "iterations of the final solve"},
+  };
+}
+
+std::string Where(const YAML::Node& node) {
+  return node.Mark().line >= 0 ? fmt::format("line {}", node.Mark().line + 1) : "";
+}
+
+void Assign(const Field& field, const YAML::Node& node, const std::string& source) {
+  const std::string name = field.section + "." + field.key;
+  std::visit(
+      [&](auto* target) {
+        using T = std::remove_pointer_t<decltype(target)>;
+        const char* expected = std::is_same_v<T, double> ? "a number" : std::is_same_v<T, int> ? "an integer" : "true or false";
+        if (!node.IsScalar()) throw InputError(source, Where(node), name + ": expected " + expected);
+        try {
+          *target = node.as<T>();
+        } catch (const YAML::BadConversion&) {
+          throw InputError(source, Where(node), name + ": expected " + expected);
+        }
+      },
+      field.ref);
+}
+
+}  // namespace
+
+void ApplyRunConfigText(const std::string& yaml, const std::string& source, const RunConfigTargets& targets) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, fmt::format("line {}", e.mark.line + 1), "not valid YAML: " + e.msg);
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw InputError(source, Where(root), "expected sections matching, relative_pose, pose_graph");
+  const std::vector<Field> fields = Fields(targets);
+  for (const auto& section : root) {
+    const std::string name = section.first.as<std::string>();
+    if (name != "matching" && name != "relative_pose" && name != "pose_graph")
+      throw InputError(source, Where(section.first),
+                       "unknown section '" + name + "' (expected matching, relative_pose, pose_graph)");
+    if (!section.second.IsMap()) throw InputError(source, Where(section.second), name + ": expected a mapping");
+    for (const auto& entry : section.second) {
+      const std::string key = entry.first.as<std::string>();
+      const Field* field = nullptr;
+      for (const Field& f : fields)
+        if (f.section == name && f.key == key) field = &f;
+      if (!field) throw InputError(source, Where(entry.first), "unknown key '" + name + "." + key + "'");
+      Assign(*field, entry.second, source);
+    }
+  }
+  for (const std::string& e : {targets.matching->matching.Check(), targets.matching->features.Check(),
+                               targets.relative->Check(), targets.graph->Check()})
+    if (!e.empty()) throw InputError(source, "", e);
+}
+
+void ApplyRunConfig(const std::filesystem::path& file, const RunConfigTargets& targets) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "cannot open the config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  ApplyRunConfigText(text.str(), file.string(), targets);
+}
+
+std::string RunConfigYaml(const RunConfigTargets& targets) {
+  std::string out = "# sss-slam run config: every key, its value, unit and meaning.\n";
+  std::string section;
+  for (const Field& f : Fields(targets)) {
+    if (f.section != section) out += "\n" + (section = f.section) + ":\n";
+    const std::string value = std::visit(
+        [](auto* v) -> std::string {
+          if constexpr (std::is_same_v<std::remove_pointer_t<decltype(v)>, bool>) return *v ? "true" : "false";
+          else return fmt::format("{}", *v);
+        },
+        f.ref);
+    out += fmt::format("  {}: {}  # {}\n", f.key, value, f.doc);
+  }
+  return out;
+}
+
+}  // namespace sss::app
