@@ -3,12 +3,16 @@
 #include <cmath>
 
 #include "survey_input.h"
+#include "sss/core/error.h"
 #include "sss/geo/local_frame.h"
 #include "sss/io/geotiff.h"
 
 namespace sss::app {
 
 WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& m, const Survey& survey) {
+  if (m.grid.rows <= 0 || m.grid.cols <= 0 || m.intensity.empty())
+    throw InputError(survey.name, "mosaic",
+                     "no usable pixel to draw: the masks cover every canonical pixel (see --nadir-mask, --outer-mask)");
   io::RasterGeoreference georef;
   georef.north_max_m = m.grid.north_max_m;
   georef.east_min_m = m.grid.east_min_m;
