@@ -261,8 +261,11 @@ int RunRun(RunArgs args) {
   if (ate_dr)
     std::printf("  ATE against truth: DR %.2f m -> SLAM %.2f m (%+.0f %%)\n", ate_dr->rmse_m, ate_slam->rmse_m,
                 100.0 * (ate_slam->rmse_m - ate_dr->rmse_m) / std::max(ate_dr->rmse_m, 1e-12));
-  if (args.mosaics)
-    std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f\n", mosaic_dr.mean_ncc, mosaic_slam.mean_ncc);
+  if (args.mosaics && mosaic_slam.pairs > 0)
+    std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f (%d pairs)\n", mosaic_dr.mean_ncc, mosaic_slam.mean_ncc,
+                mosaic_slam.pairs);
+  else if (args.mosaics)
+    std::printf("  mosaic consistency: not scored (no overlapping swaths)\n");
   PrintNotes(notes);
   std::printf("  time: %.1f s, peak memory %.0f MiB\n", seconds, PeakRssMib());
   return 0;

@@ -219,6 +219,8 @@ expect 0 "" -- "$bin" simulate --preset small --config "$work/one_line.yaml" --n
 expect 0 "" -- "$bin" run "$work/one" --no-mosaics --out "$work/run_one"
 grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on one line does not say why: $(cat "$work/out")"
 cmp -s "$work/run_one/trajectory_dr.csv" "$work/run_one/trajectory_slam.csv" || fail "run on one line changed the trajectory"
+expect 0 "" -- "$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/run_real"
+grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on the one-line Iver2 file does not say why"
 expect 2 "" -- "$bin" run "$work/a" --window -1 --out "$work/r"
 printf 'pose_graph:\n  closure_los: 3\n' > "$work/run_typo.yaml"
 expect 2 "run_typo.yaml: line 2: unknown key 'pose_graph.closure_los'" -- "$bin" run "$work/a" --config "$work/run_typo.yaml" --out "$work/r"
