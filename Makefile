@@ -5,7 +5,7 @@ WERROR  ?= ON
 SSS     := $(BUILD)/apps/sss_slam/sss-slam
 DEMO_OUT ?= out/demo
 
-.PHONY: setup build demo test bench sanitize format clean
+.PHONY: setup build demo test bench sanitize fuzz format clean
 
 setup:
 	@scripts/setup
@@ -31,8 +31,13 @@ sanitize: setup
 	@cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 
+# The libFuzzer targets of the XTF and JSF readers (clang), FUZZ_SECONDS each (make test runs 30 s).
+FUZZ_SECONDS ?= 300
+fuzz: build
+	tests/fuzz/run_fuzz.sh $(CURDIR) $(CURDIR)/build-fuzz $(FUZZ_SECONDS) $(BUILD)/tests/write_test_jsf
+
 format:
 	@find src apps tests bench -name '*.cc' -o -name '*.h' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-fuzz

@@ -77,3 +77,12 @@ sss_add_test(match_test
 sss_add_test(slam_test
   SOURCES slam/slam_test.cc
   DEPS sss::slam sss::match sss::sim)
+
+# A short libFuzzer run of the XTF and JSF readers (needs clang; scripts/setup installs it).
+find_program(SSS_CLANGXX clang++)
+if(SSS_CLANGXX)
+  add_test(NAME fuzz_xtf_jsf_readers
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/fuzz-build 30
+                   $<TARGET_FILE:write_test_jsf>)
+  set_tests_properties(fuzz_xtf_jsf_readers PROPERTIES TIMEOUT 1200)
+endif()

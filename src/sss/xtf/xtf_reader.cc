@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -209,10 +210,26 @@ SampleType SampleTypeOf(const XtfChannelInfo& info, int channel_number, const st
   }
 }
 
+// One bounds check for the whole channel, then a loop the compiler vectorises (the per-sample
+// checked Get<T> kept the reader below disk speed on 40k-sample pings).
 template <typename T>
 void DecodeAs(Bytes bytes, std::uint64_t offset, float scale, std::vector<float>* samples) {
-  for (std::size_t i = 0; i < samples->size(); ++i) {
-    (*samples)[i] = static_cast<float>(Get<T>(bytes, offset + i * sizeof(T))) * scale;
+  const std::size_t n = samples->size();
+  if (offset > bytes.size() || (bytes.size() - offset) / sizeof(T) < n) {
+    throw std::out_of_range("xtf: samples read past the end of their buffer");
+  }
+  const std::uint8_t* source = bytes.data() + offset;
+  float* out = samples->data();
+  if constexpr (std::is_same_v<T, float>) {
+    std::memcpy(out, source, n * sizeof(float));
+    if (scale != 1.0f)
+      for (std::size_t i = 0; i < n; ++i) out[i] *= scale;
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      T value;
+      std::memcpy(&value, source + i * sizeof(T), sizeof(T));
+      out[i] = static_cast<float>(value) * scale;
+    }
   }
 }
 
