@@ -66,6 +66,7 @@ Recording ReadRecording(const std::filesystem::path& path, const XtfArgs& args) 
   if (DetectRecordingFormat(path) == RecordingFormat::kJsf) return ReadJsfRecording(path, args);
   Recording recording;
   recording.file = xtf::ReadXtf(path);
+  if (!args.crs.empty()) xtf::ConvertProjectedNavigation(&recording.file, args.crs);
   return recording;
 }
 

@@ -25,6 +25,9 @@ void AddXtfOptions(CLI::App& app, XtfArgs& args) {
       ->check(PositiveNumber());
   app.add_option("--max-turn", args.max_turn_deg, "XTF: heading change over the window that marks a turn, deg; default 30")
       ->check(PositiveNumber());
+  app.add_option("--crs", args.crs,
+                 "XTF: projected CRS of files with easting/northing navigation (NavUnits 0), e.g. EPSG:32632; "
+                 "default none (such files are refused)");
   app.add_option("--max-gap", split.max_time_gap_s, "XTF: a longer pause between pings ends a line, s; default 5")
       ->check(PositiveNumber());
   app.add_option("--min-line", split.min_line_duration_s, "XTF: shorter lines are dropped, s; default 10")

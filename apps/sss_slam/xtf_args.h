@@ -16,6 +16,7 @@ struct XtfArgs {
   std::string altitude = "auto";     // auto | file | bottom-track
   std::string split = "turns";       // turns | none
   double max_turn_deg = 30.0;        // heading change over the turn window that marks a turn
+  std::string crs;                   // projected CRS of NavUnits 0 files (easting/northing); "" = none
   xtf::XtfSurveyOptions options;     // the rest, with the library's defaults
 };
 

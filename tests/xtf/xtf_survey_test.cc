@@ -13,6 +13,8 @@
 
 #include "common/input_error.h"
 #include "sss/core/error.h"
+#include "sss/geo/local_frame.h"
+#include "sss/geo/projected_crs.h"
 #include "sss/io/survey_io.h"
 #include "xtf_test_util.h"
 
@@ -389,6 +391,39 @@ TEST(XtfSurveyTest, RejectsInvalidOptions) {
   options.default_sound_speed_mps = 0.0;
   EXPECT_NE(options.Check(), "");
   EXPECT_THROW(SurveyFromXtf(ReadXtf(kScotsman, {.max_pings = 3}), options), std::invalid_argument);
+}
+
+// Easting/northing files (NavUnits 0): the real file's fixes turned into UTM zone 19N metres are
+// refused without a CRS (the message says what to give) and read back, with --crs, to the same
+// latitude/longitude within 1e-8 deg and the same world positions within 1 mm.
+TEST(XtfSurveyTest, EastingNorthingFilesNeedTheirCrsAndConvertBack) {
+  const XtfFile original = ReadXtf(testing::kScotsman);
+  const std::string crs = "EPSG:" + std::to_string(geo::UtmEpsg(48.4455, -68.828));
+  ASSERT_EQ(crs, "EPSG:32619");
+  const geo::ProjectedToGeodetic utm(crs);
+  XtfFile projected = original;
+  for (XtfSonarPing& ping : projected.pings) {
+    if (ping.sensor_x == 0.0 && ping.sensor_y == 0.0) continue;
+    const Eigen::Vector2d en = utm.EastingNorthing(ping.sensor_y, ping.sensor_x);
+    ping.sensor_x = en.x();
+    ping.sensor_y = en.y();
+  }
+  projected.header.nav_units = 0;
+  EXPECT_NE(InputErrorMessage([&] { SurveyFromXtf(projected, {}); }).find("--crs"), std::string::npos);
+  EXPECT_NE(InputErrorMessage([&] { ConvertProjectedNavigation(&projected, "EPSG:4326"); })
+                .find("not a projected CRS"),
+            std::string::npos);
+  EXPECT_EQ(ConvertProjectedNavigation(&projected, crs), 460);
+  EXPECT_EQ(projected.header.nav_units, 3);
+  for (size_t i = 0; i < original.pings.size(); ++i) {
+    EXPECT_NEAR(projected.pings[i].sensor_y, original.pings[i].sensor_y, 1e-8);
+    EXPECT_NEAR(projected.pings[i].sensor_x, original.pings[i].sensor_x, 1e-8);
+  }
+  const Survey a = SurveyFromXtf(original, {}), b = SurveyFromXtf(projected, {});
+  ASSERT_EQ(a.swaths.size(), b.swaths.size());
+  for (size_t s = 0; s < a.swaths.size(); ++s)
+    for (size_t p = 0; p < a.swaths[s].nav.size(); ++p)
+      EXPECT_LT((a.swaths[s].nav[p].position_m - b.swaths[s].nav[p].position_m).norm(), 1e-3);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "sss/core/error.h"
 #include "sss/core/pose.h"
 #include "sss/geo/local_frame.h"
+#include "sss/geo/projected_crs.h"
 
 namespace sss::xtf {
 namespace {
@@ -72,8 +74,8 @@ void CheckNavUnits(const XtfFile& file) {
   if (units == kNavUnitsDegrees) return;
   if (units == kNavUnitsMetres) {
     throw InputError(file.path.string(), "file header",
-                     "easting/northing navigation (NavUnits 0) needs a CRS, which is not "
-                     "supported yet");
+                     "easting/northing navigation (NavUnits 0): give the file's projected CRS "
+                     "with --crs (e.g. --crs EPSG:32632)");
   }
   throw InputError(file.path.string(), "file header",
                    fmt::format("NavUnits {}: expected 3 (latitude/longitude in degrees)", units));
@@ -690,6 +692,35 @@ Survey SurveyFromXtfFiles(std::vector<XtfFile> files, const XtfSurveyOptions& op
     if (imports != nullptr) imports->push_back(std::move(import));
   }
   return survey;
+}
+
+int ConvertProjectedNavigation(XtfFile* file, const std::string& crs) {
+  if (file->header.nav_units != kNavUnitsMetres) return 0;
+  std::unique_ptr<geo::ProjectedToGeodetic> to_geodetic;
+  try {
+    to_geodetic = std::make_unique<geo::ProjectedToGeodetic>(crs);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file->path.string(), "--crs", e.what());
+  }
+  int converted = 0;
+  auto convert = [&](double* y, double* x, const std::string& where) {
+    if (*x == 0.0 && *y == 0.0) return;  // no fix
+    try {
+      const Eigen::Vector2d lat_lon = to_geodetic->LatLon(*x, *y);
+      *y = lat_lon.x();
+      *x = lat_lon.y();
+      ++converted;
+    } catch (const std::invalid_argument&) {
+      throw InputError(file->path.string(), where,
+                       fmt::format("easting {} m, northing {} m cannot be converted from {}", *x, *y, crs));
+    }
+  };
+  for (XtfSonarPing& ping : file->pings)
+    convert(&ping.sensor_y, &ping.sensor_x, fmt::format("packet {}", ping.record_index));
+  for (XtfPositionFix& fix : file->position_fixes)
+    convert(&fix.y, &fix.x, fmt::format("navigation packet at byte {}", fix.file_offset));
+  file->header.nav_units = kNavUnitsDegrees;
+  return converted;
 }
 
 }  // namespace sss::xtf

@@ -4,8 +4,8 @@
 // the first valid fix, or the one given in the options).
 //
 // Navigation rules (each counted or noted in XtfSurveyReport):
-//   - Only NavUnits 3 (latitude/longitude, deg) is supported; NavUnits 0 (projected metres in an
-//     unstated CRS) is an sss::InputError.
+//   - NavUnits 3 (latitude/longitude, deg); NavUnits 0 (projected metres in an unstated CRS) is
+//     an sss::InputError unless ConvertProjectedNavigation converted it first.
 //   - Pings must have strictly increasing time: a ping whose timestamp is not after the last
 //     kept ping's (or is invalid) is dropped with a note. Ties are dropped rather than spread,
 //     because spreading would invent timing the 10 ms XTF clock never recorded.
@@ -140,5 +140,13 @@ sss::Survey SurveyFromXtfFiles(const std::vector<std::filesystem::path>& paths,
 // of XTF and JSF): each XtfFile's path names it in errors and in the swath names.
 sss::Survey SurveyFromXtfFiles(std::vector<XtfFile> files, const XtfSurveyOptions& options,
                                std::vector<XtfFileImport>* imports = nullptr);
+
+// XTF files with NavUnits 0 store easting/northing (m) in a CRS the file does not name. Converts
+// every ping's SensorX/SensorY and every navigation packet's position from `crs` (e.g.
+// "EPSG:32632") to longitude/latitude in place and sets NavUnits to 3, so the rest of the
+// conversion applies. All-zero positions (no fix) stay zero. Returns the number of positions
+// converted. Throws sss::InputError naming the file when the CRS is not a projected CRS PROJ
+// knows, or a position cannot be converted; does nothing for files already in degrees.
+int ConvertProjectedNavigation(XtfFile* file, const std::string& crs);
 
 }  // namespace sss::xtf
