@@ -75,10 +75,11 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     return dr;
   }
 
+  // The manifold outlives the problem that refers to it.
+  ceres::EigenQuaternionManifold quaternion_manifold;
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  ceres::EigenQuaternionManifold quaternion_manifold;
   auto add_block = [&](int i) {
     problem.AddParameterBlock(blocks[i].t, 3);
     problem.AddParameterBlock(blocks[i].q, 4, &quaternion_manifold);

@@ -15,6 +15,7 @@
 // metres), and one problem per window constrains the relative pose in all horizontal directions
 // and in yaw, instead of one direction per keypoint.
 
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,15 +31,15 @@ namespace sss::slam {
 struct RelativePoseOptions {
   // Keypoint measurement noise (eq. 6): slant range sigma and the across-track beam width.
   double sigma_range_m = 0.1;              // the reference: 0.1 m
-  double beam_width_rad = 0.1 * M_PI / 180;  // the reference: 0.1 deg
+  double beam_width_rad = 0.1 * std::numbers::pi / 180;  // the reference: 0.1 deg
   // Odometry term: the DR relative pose, per axis of a's body frame; the reference's values
   // (x = 2 |dx|, y = |dy| / 10, z = 0.1 m, roll/pitch 0.1 deg, yaw 0.5 deg), floored.
   double sigma_x_per_dx = 2.0;
   double sigma_y_per_dy = 0.1;
   double min_sigma_xy_m = 1.0;
   double sigma_z_m = 0.1;
-  double sigma_roll_pitch_rad = 0.1 * M_PI / 180;
-  double sigma_yaw_rad = 0.5 * M_PI / 180;
+  double sigma_roll_pitch_rad = 0.1 * std::numbers::pi / 180;
+  double sigma_yaw_rad = 0.5 * std::numbers::pi / 180;
   // Depth prior: the landmark's depth near the seabed under the nearer ping (vehicle depth +
   // altitude), sigma = this x horizontal distance from that ping, floored.
   bool depth_prior = true;
