@@ -77,3 +77,7 @@ sss_add_test(match_test
 sss_add_test(slam_test
   SOURCES slam/slam_test.cc
   DEPS sss::slam sss::match sss::sim)
+
+sss_add_test(eval_test
+  SOURCES eval/eval_test.cc
+  DEPS sss::eval)

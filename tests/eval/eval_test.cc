@@ -1,0 +1,294 @@
+// Evaluation metrics on hand-built trajectories and seabeds with known answers: ATE and RPE of
+// offset, scaled and rotated copies of a trajectory, ray casting against the analytic seabed
+// point on flat, sloped and stepped grids, and landmark consistency of two lines seeing the same
+// seabed points, along the truth and along shifted trajectories.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "sss/core/pose.h"
+#include "sss/core/sonar_geometry.h"
+#include "sss/eval/error_stats.h"
+#include "sss/eval/landmark_consistency.h"
+#include "sss/eval/trajectory_metrics.h"
+
+namespace sss::eval {
+namespace {
+
+// A straight line of `pings` pings 1 m apart, starting at (north0, east), heading `yaw_rad`.
+Trajectory Line(int pings, double north0, double east, double yaw_rad, double depth_m = 0.0, double altitude_m = 20.0) {
+  Trajectory t;
+  const Eigen::Vector2d dir(std::cos(yaw_rad), std::sin(yaw_rad));
+  for (int p = 0; p < pings; ++p) {
+    PingNav n;
+    n.time_s = p;
+    n.position_m = {north0 + p * dir.x(), east + p * dir.y(), depth_m};
+    n.rpy_rad = {0.0, 0.0, yaw_rad};
+    n.altitude_m = altitude_m;
+    n.speed_mps = 1.0;
+    t.push_back(n);
+  }
+  return t;
+}
+
+std::vector<Trajectory> Shifted(std::vector<Trajectory> t, const Eigen::Vector3d& by) {
+  for (Trajectory& s : t)
+    for (PingNav& n : s) n.position_m += by;
+  return t;
+}
+
+TEST(ErrorStatsTest, SummarizesKnownValues) {
+  const ErrorStats s = SummarizeErrors({6.0, 1.0, 2.0});
+  EXPECT_EQ(s.count, 3);
+  EXPECT_DOUBLE_EQ(s.mean, 3.0);
+  EXPECT_DOUBLE_EQ(s.median, 2.0);
+  EXPECT_DOUBLE_EQ(s.max, 6.0);
+  EXPECT_DOUBLE_EQ(s.rmse, std::sqrt(41.0 / 3.0));
+  EXPECT_DOUBLE_EQ(SummarizeErrors({1.0, 4.0}).median, 2.5);
+  EXPECT_EQ(SummarizeErrors({}).count, 0);
+}
+
+TEST(AbsoluteTrajectoryErrorTest, IdenticalTrajectoriesGiveZero) {
+  const std::vector<Trajectory> truth = {Line(50, 0, 0, 0), Line(50, 60, 30, std::numbers::pi)};
+  const AbsoluteTrajectoryError ate = ComputeAbsoluteTrajectoryError(truth, truth);
+  EXPECT_EQ(ate.error_m.count, 100);
+  EXPECT_EQ(ate.error_m.rmse, 0.0);
+  EXPECT_EQ(ate.error_m.max, 0.0);
+  ASSERT_EQ(ate.per_ping.size(), 100u);
+  // Travelled: 49 m along line 0, the 60.2 m gap to line 1's start (60 north - 49, 30 east),
+  // then 49 m.
+  EXPECT_NEAR(ate.per_ping.back().travelled_m, 49.0 + std::hypot(11.0, 30.0) + 49.0, 1e-9);
+}
+
+TEST(AbsoluteTrajectoryErrorTest, ConstantOffsetOfOneMetreGivesOneMetre) {
+  const std::vector<Trajectory> truth = {Line(50, 0, 0, 0), Line(30, 10, 40, 1.0)};
+  const AbsoluteTrajectoryError horizontal = ComputeAbsoluteTrajectoryError(Shifted(truth, {0.6, 0.8, 0.0}), truth);
+  EXPECT_NEAR(horizontal.error_m.rmse, 1.0, 1e-12);
+  EXPECT_NEAR(horizontal.error_m.mean, 1.0, 1e-12);
+  EXPECT_NEAR(horizontal.error_m.median, 1.0, 1e-12);
+  EXPECT_NEAR(horizontal.error_m.max, 1.0, 1e-12);
+  EXPECT_NEAR(horizontal.horizontal_rmse_m, 1.0, 1e-12);
+  EXPECT_NEAR(horizontal.vertical_rmse_m, 0.0, 1e-12);
+  EXPECT_NEAR(horizontal.end_m, 1.0, 1e-12);
+  const AbsoluteTrajectoryError vertical = ComputeAbsoluteTrajectoryError(Shifted(truth, {0.0, 0.0, -1.0}), truth);
+  EXPECT_NEAR(vertical.error_m.rmse, 1.0, 1e-12);
+  EXPECT_NEAR(vertical.horizontal_rmse_m, 0.0, 1e-12);
+  EXPECT_NEAR(vertical.vertical_rmse_m, 1.0, 1e-12);
+}
+
+TEST(AbsoluteTrajectoryErrorTest, GrowingErrorGivesItsStatistics) {
+  // Error p metres east at ping p of 5: errors 0..4, RMSE sqrt(30 / 5), mean 2, median 2, max 4.
+  const std::vector<Trajectory> truth = {Line(5, 0, 0, 0)};
+  std::vector<Trajectory> estimate = truth;
+  for (int p = 0; p < 5; ++p) estimate[0][p].position_m.y() += p;
+  const AbsoluteTrajectoryError ate = ComputeAbsoluteTrajectoryError(estimate, truth);
+  EXPECT_NEAR(ate.error_m.rmse, std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(ate.error_m.mean, 2.0, 1e-12);
+  EXPECT_NEAR(ate.error_m.median, 2.0, 1e-12);
+  EXPECT_NEAR(ate.error_m.max, 4.0, 1e-12);
+  EXPECT_NEAR(ate.per_ping[3].error_m, 3.0, 1e-12);
+  EXPECT_NEAR(ate.per_ping[3].travelled_m, 3.0, 1e-12);
+}
+
+TEST(AbsoluteTrajectoryErrorTest, DifferentShapesAreRefused) {
+  EXPECT_THROW(ComputeAbsoluteTrajectoryError({Line(5, 0, 0, 0)}, {Line(6, 0, 0, 0)}), std::invalid_argument);
+  EXPECT_THROW(ComputeAbsoluteTrajectoryError({Line(5, 0, 0, 0)}, {}), std::invalid_argument);
+}
+
+TEST(RelativePoseErrorTest, RigidMotionOfTheWholeTrajectoryGivesZero) {
+  const std::vector<Trajectory> truth = {Line(301, 0, 0, 0.3)};
+  const RelativePoseError offset = ComputeRelativePoseError(Shifted(truth, {5.0, -3.0, 1.0}), truth);
+  // Starts every 10 m while a full 100 m segment fits: 0, 10, ..., 200.
+  EXPECT_EQ(offset.translation_m.count, 21);
+  EXPECT_NEAR(offset.translation_m.max, 0.0, 1e-9);
+  // The whole survey rotated by 30 degrees about the origin (positions and headings).
+  const double yaw = 30.0 * std::numbers::pi / 180.0;
+  std::vector<Trajectory> rotated = truth;
+  for (PingNav& n : rotated[0]) {
+    n.position_m = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * n.position_m;
+    n.rpy_rad.z() += yaw;
+  }
+  const RelativePoseError r = ComputeRelativePoseError(rotated, truth);
+  EXPECT_NEAR(r.translation_m.max, 0.0, 1e-9);
+  EXPECT_NEAR(r.rotation_rad.max, 0.0, 1e-9);
+}
+
+TEST(RelativePoseErrorTest, OnePercentScaleErrorGivesOneMetrePer100Metres) {
+  const std::vector<Trajectory> truth = {Line(301, 0, 0, 0)};
+  std::vector<Trajectory> scaled = truth;
+  for (PingNav& n : scaled[0]) n.position_m *= 1.01;
+  const RelativePoseError rpe = ComputeRelativePoseError(scaled, truth);
+  EXPECT_NEAR(rpe.translation_m.mean, 1.0, 1e-9);
+  EXPECT_NEAR(rpe.translation_m.max, 1.0, 1e-9);
+  EXPECT_NEAR(rpe.mean_percent, 1.0, 1e-9);
+  EXPECT_NEAR(rpe.rotation_rad.max, 0.0, 1e-12);
+  // A constant 1 degree heading error with the line turned alike: body-frame relative poses
+  // are unchanged, so no RPE (the ATE sees it).
+  std::vector<Trajectory> turned = {Line(301, 0, 0, std::numbers::pi / 180.0)};
+  EXPECT_NEAR(ComputeRelativePoseError(turned, truth).translation_m.max, 0.0, 1e-9);
+  EXPECT_GT(ComputeAbsoluteTrajectoryError(turned, truth).error_m.max, 5.0);
+  RelativePoseErrorOptions options;
+  options.segment_length_m = 50.0;
+  EXPECT_NEAR(ComputeRelativePoseError(scaled, truth, options).translation_m.mean, 0.5, 1e-9);
+  options.segment_length_m = 0.0;
+  EXPECT_THROW(ComputeRelativePoseError(scaled, truth, options), std::invalid_argument);
+}
+
+TEST(RelativePoseErrorTest, DriftingHeadingGivesTheChordError) {
+  // The estimate's position drifts sideways by 1 cm per metre while its heading stays right:
+  // over 100 m the relative translation is off by 1 m across track.
+  const std::vector<Trajectory> truth = {Line(201, 0, 0, 0)};
+  std::vector<Trajectory> estimate = truth;
+  for (int p = 0; p < 201; ++p) estimate[0][p].position_m.y() += 0.01 * p;
+  const RelativePoseError rpe = ComputeRelativePoseError(estimate, truth);
+  EXPECT_EQ(rpe.translation_m.count, 11);
+  EXPECT_NEAR(rpe.translation_m.mean, 1.0, 1e-9);
+}
+
+// Ray casting into bathymetry grids against the analytic seabed point. The sensor is at the
+// origin heading north, level: starboard looks east (+y), port west; the across-track plane is
+// north = 0.
+BathymetryGrid Grid(double cell_m, const std::function<double(double east)>& depth_of_east) {
+  BathymetryGrid g;
+  g.origin_north_m = -20.0;
+  g.origin_east_m = -60.0;
+  g.cell_size_m = cell_m;
+  const int n = static_cast<int>(std::lround(120.0 / cell_m)) + 1;
+  g.depth_m = cv::Mat_<float>(static_cast<int>(std::lround(40.0 / cell_m)) + 1, n);
+  for (int r = 0; r < g.depth_m.rows; ++r)
+    for (int c = 0; c < n; ++c) g.depth_m(r, c) = static_cast<float>(depth_of_east(g.origin_east_m + c * cell_m));
+  return g;
+}
+
+TEST(RayCastTest, FlatSeabedGivesThePythagoreanGroundRange) {
+  const BathymetryGrid flat = Grid(0.5, [](double) { return 20.0; });
+  const Eigen::Isometry3d sensor = Eigen::Isometry3d::Identity();
+  for (const double range : {20.5, 25.0, 40.0, 58.0}) {
+    const auto starboard = CastSlantRangeOntoSeabed(sensor, Side::kStarboard, range, flat);
+    const auto port = CastSlantRangeOntoSeabed(sensor, Side::kPort, range, flat);
+    ASSERT_TRUE(starboard && port) << range;
+    const double ground = std::sqrt(range * range - 400.0);
+    EXPECT_NEAR(starboard->y(), ground, 1e-3) << range;
+    EXPECT_NEAR(port->y(), -ground, 1e-3) << range;
+    EXPECT_NEAR(starboard->z(), 20.0, 1e-4);
+    EXPECT_NEAR(starboard->x(), 0.0, 1e-12);
+  }
+  EXPECT_FALSE(CastSlantRangeOntoSeabed(sensor, Side::kStarboard, 19.0, flat));  // water column
+}
+
+TEST(RayCastTest, SlopedSeabedGivesTheCircleLineIntersection) {
+  // depth = 20 + 0.2 east; on the range circle y^2 + z^2 = r^2:
+  // (1 + s^2) y^2 + 2 d0 s y + d0^2 - r^2 = 0, the positive root to starboard, negative to port.
+  const double d0 = 20.0, s = 0.2, r = 40.0;
+  const BathymetryGrid sloped = Grid(0.5, [&](double east) { return d0 + s * east; });
+  const double a = 1 + s * s, b = 2 * d0 * s, c = d0 * d0 - r * r;
+  const double y_starboard = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);  // 30.34
+  const double y_port = (-b - std::sqrt(b * b - 4 * a * c)) / (2 * a);       // -38.03
+  const auto starboard = CastSlantRangeOntoSeabed(Eigen::Isometry3d::Identity(), Side::kStarboard, r, sloped);
+  const auto port = CastSlantRangeOntoSeabed(Eigen::Isometry3d::Identity(), Side::kPort, r, sloped);
+  ASSERT_TRUE(starboard && port);
+  EXPECT_NEAR(starboard->y(), y_starboard, 1e-3);
+  EXPECT_NEAR(starboard->z(), d0 + s * y_starboard, 1e-3);
+  EXPECT_NEAR(port->y(), y_port, 1e-3);
+  EXPECT_NEAR(port->z(), d0 + s * y_port, 1e-3);
+  EXPECT_NEAR(y_starboard, 30.34, 0.01);
+  EXPECT_NEAR(y_port, -38.03, 0.01);
+}
+
+TEST(RayCastTest, StepInTheSeabedIsHitOnTheSideTheCircleReachesFirst) {
+  // A 5 m step up at 30 m east: 20 m deep before it, 15 m after (within one 0.1 m cell).
+  const BathymetryGrid step = Grid(0.1, [](double east) { return east < 29.99 ? 20.0 : 15.0; });
+  const Eigen::Isometry3d sensor = Eigen::Isometry3d::Identity();
+  // r = 40: the circle meets the upper level at y = sqrt(40^2 - 15^2) = 37.08 > 30.
+  const auto far = CastSlantRangeOntoSeabed(sensor, Side::kStarboard, 40.0, step);
+  ASSERT_TRUE(far);
+  EXPECT_NEAR(far->y(), std::sqrt(1600.0 - 225.0), 1e-3);
+  EXPECT_NEAR(far->z(), 15.0, 1e-3);
+  // r = 33: at y = 30 the circle is at z = 13.7, above the step's top; it reaches the seabed
+  // before the step, on the lower level, at y = sqrt(33^2 - 20^2) = 26.25.
+  const auto near = CastSlantRangeOntoSeabed(sensor, Side::kStarboard, 33.0, step);
+  ASSERT_TRUE(near);
+  EXPECT_NEAR(near->y(), std::sqrt(1089.0 - 400.0), 1e-3);
+  EXPECT_NEAR(near->z(), 20.0, 1e-3);
+  // Port sees no step: the lower level at y = -26.25.
+  const auto port = CastSlantRangeOntoSeabed(sensor, Side::kPort, 33.0, step);
+  ASSERT_TRUE(port);
+  EXPECT_NEAR(port->y(), -std::sqrt(1089.0 - 400.0), 1e-3);
+}
+
+// Two lines 40 m apart in opposite directions over a flat seabed 20 m deep; both see a row of
+// seabed points half way between them, at 28.28 m slant range on their starboard sides.
+class LandmarkConsistencyTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    sonar_.max_range_m = 60.0;
+    sonar_.bins_per_side = 600;
+    bathymetry_ = Grid(0.5, [](double) { return 20.0; });
+    bathymetry_.origin_north_m = -20.0;
+    bathymetry_.depth_m = cv::Mat_<float>(321, bathymetry_.depth_m.cols, 20.0f);  // north -20..140
+    truth_ = {Line(101, 0, 0, 0), Line(101, 100, 40, std::numbers::pi)};
+    const double column = sonar_.ColumnOfSlantRange(std::sqrt(800.0), Side::kStarboard);
+    for (int north = 20; north <= 80; north += 10) {
+      // Swath 0 passes north n at ping n; swath 1 at ping 100 - n.
+      correspondences_.push_back({0, double(north), column, 1, double(100 - north), column, 0.0});
+    }
+  }
+  SonarDescription sonar_;
+  BathymetryGrid bathymetry_;
+  std::vector<Trajectory> truth_;
+  std::vector<PixelMatch> correspondences_;
+};
+
+TEST_F(LandmarkConsistencyTest, TrueTrajectoryGivesZero) {
+  const LandmarkConsistency c = MeasureLandmarkConsistency(correspondences_, truth_, sonar_, &bathymetry_);
+  EXPECT_EQ(c.overall.correspondences, 7);
+  EXPECT_EQ(c.overall.distance_m.count, 7);
+  EXPECT_LT(c.overall.distance_m.max, 1e-3);
+  ASSERT_EQ(c.pairs.size(), 1u);
+  EXPECT_EQ(c.pairs[0].swath_a, 0);
+  EXPECT_EQ(c.pairs[0].swath_b, 1);
+}
+
+TEST_F(LandmarkConsistencyTest, ShiftedLineGivesTheShift) {
+  // Line 1 placed 1 m north and 2 m east of the truth: its seabed points move by the same
+  // (the seabed is flat), so every correspondence is sqrt(5) m inconsistent.
+  std::vector<Trajectory> shifted = truth_;
+  for (PingNav& n : shifted[1]) n.position_m += Eigen::Vector3d(1.0, 2.0, 0.0);
+  const LandmarkConsistency c = MeasureLandmarkConsistency(correspondences_, shifted, sonar_, &bathymetry_);
+  EXPECT_NEAR(c.overall.distance_m.mean, std::sqrt(5.0), 2e-3);
+  EXPECT_NEAR(c.overall.distance_m.max, std::sqrt(5.0), 2e-3);
+  // Both lines shifted alike: consistent again.
+  const LandmarkConsistency both =
+      MeasureLandmarkConsistency(correspondences_, Shifted(truth_, {3.0, -1.0, 0.0}), sonar_, &bathymetry_);
+  EXPECT_LT(both.overall.distance_m.max, 1e-3);
+  // The flat-seabed model (depth + altitude = 20 m) gives the same answer here.
+  LandmarkConsistencyOptions flat;
+  flat.seabed = image::SeabedModel::kFlat;
+  EXPECT_NEAR(MeasureLandmarkConsistency(correspondences_, shifted, sonar_, nullptr, flat).overall.distance_m.mean,
+              std::sqrt(5.0), 2e-3);
+}
+
+TEST_F(LandmarkConsistencyTest, ReportsPerPairAndSkipsPixelsInTheWaterColumn) {
+  std::vector<Trajectory> three = truth_;
+  three.push_back(truth_[0]);  // a repeat of line 0: same pixels, same points
+  three[2] = Shifted({three[2]}, {0.0, 0.5, 0.0})[0];
+  std::vector<PixelMatch> c = correspondences_;
+  const double column = sonar_.ColumnOfSlantRange(std::sqrt(800.0), Side::kStarboard);
+  c.push_back({0, 50.0, column, 2, 50.0, column, 0.0});                                                 // 0.5 m
+  c.push_back({0, 50.0, sonar_.ColumnOfSlantRange(10.0, Side::kStarboard), 2, 50.0, column, 0.0});  // water
+  const LandmarkConsistency m = MeasureLandmarkConsistency(c, three, sonar_, &bathymetry_);
+  ASSERT_EQ(m.pairs.size(), 2u);
+  EXPECT_EQ(m.pairs[1].swath_b, 2);
+  EXPECT_EQ(m.pairs[1].correspondences, 2);
+  EXPECT_EQ(m.pairs[1].distance_m.count, 1);
+  EXPECT_NEAR(m.pairs[1].distance_m.mean, 0.5, 1e-3);
+  EXPECT_LT(m.distance_m.back(), 0.0);
+  EXPECT_EQ(m.overall.distance_m.count, 8);
+  c.push_back({0, 1.0, column, 3, 1.0, column, 0.0});
+  EXPECT_THROW(MeasureLandmarkConsistency(c, three, sonar_, &bathymetry_), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sss::eval
