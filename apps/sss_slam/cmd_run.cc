@@ -219,6 +219,8 @@ int RunRun(RunArgs args) {
   }
   nlohmann::json j;
   j["input"] = args.input.input;
+  j["input_absolute"] = fs::absolute(args.input.input).string();
+  j["bins_per_side"] = survey.sonar.bins_per_side;  // after --bins: the pixels of matches.csv
   j["trajectory"] = label;
   j["correspondences"] = args.oracle ? "oracle (truth/correspondences.csv)" : "detected";
   j["config"] = {{"depth_prior", args.relative.depth_prior},

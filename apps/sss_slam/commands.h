@@ -24,5 +24,6 @@ CommandRunner RegisterInfo(CLI::App& app);
 CommandRunner RegisterImport(CLI::App& app);
 CommandRunner RegisterExportXtf(CLI::App& app);
 CommandRunner RegisterWriteXtf(CLI::App& app);
+CommandRunner RegisterEvaluate(CLI::App& app);
 
 }  // namespace sss::app

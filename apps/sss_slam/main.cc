@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
       {"mosaic", "render a geo-referenced mosaic (PNG + GeoTIFF) and score its consistency", &sss::app::RegisterMosaic},
       {"match", "detect keypoints and match every overlapping swath pair", &sss::app::RegisterMatch},
       {"run", "all stages: matches, loop closures, pose graph -> corrected trajectory and mosaics", &sss::app::RegisterRun},
+      {"evaluate", "measure a run against truth or annotations: ATE, RPE, landmark consistency, match quality -> metrics.json", &sss::app::RegisterEvaluate},
   };
   std::map<CLI::App*, sss::app::CommandRunner> runners;
   for (const Entry& entry : commands) {

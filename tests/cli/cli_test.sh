@@ -231,6 +231,30 @@ expect 0 "" -- "$bin" run "$work/a" --config "$work/run_config.yaml" --no-mosaic
 cmp -s "$work/run1/trajectory_slam.csv" "$work/run_cfg/trajectory_slam.csv" || fail "run with its own printed config differs"
 expect 2 "" -- "$bin" run "$work/missing" --out "$work/r"
 
+# evaluate: metrics.json with DR and SLAM side by side on the simulated run (its survey found
+# through run.json); on the real one-line file only what needs no truth, the rest skipped with
+# the reason; bad input exits 2 with one line.
+expect 0 "" -- "$bin" evaluate "$work/run1"
+[ -s "$work/run1/metrics.json" ] || fail "evaluate wrote no metrics.json"
+for key in '"ate"' '"rpe"' '"landmark_consistency"' '"match_quality"' '"per_ping"' '"mosaic_consistency"' '"stages"'; do
+  grep -q "$key" "$work/run1/metrics.json" || fail "metrics.json lacks $key"
+done
+grep -qE "ATE \(truth\): DR [0-9.]+ m -> SLAM [0-9.]+ m" "$work/out" || fail "evaluate does not print the ATE: $(cat "$work/out")"
+grep -q "landmark consistency (" "$work/out" || fail "evaluate does not print the landmark consistency: $(cat "$work/out")"
+grep -q "skipped landmark_depth_error" "$work/out" || fail "evaluate does not list its skipped metrics"
+# The ATE agrees with run's.
+ate_run=$(printf '%.2f' "$(grep -A4 '"ate_m"' "$work/run1/run.json" | grep '"slam":' | grep -oE '[0-9.e+-]+' | head -1)")
+grep -q "SLAM $ate_run m RMSE" "$work/out" || fail "evaluate's ATE differs from run.json's ($ate_run): $(cat "$work/out")"
+expect 0 "" -- "$bin" evaluate "$work/run_real"
+grep -q '"skipped"' "$work/run_real/metrics.json" || fail "metrics.json of the real run has no skipped list"
+grep -q "skipped ate: the survey has no truth" "$work/out" || fail "evaluate on real data does not say why ATE is skipped: $(cat "$work/out")"
+grep -q "mosaic consistency: DR" "$work/out" || fail "evaluate on real data does not report the mosaic consistency"
+expect 2 "run.json: missing file" -- "$bin" evaluate "$work/previews"
+expect 2 "no such survey folder" -- "$bin" evaluate "$work/run1" --truth "$work/missing"
+expect 2 "short.csv" -- "$bin" evaluate "$work/run1" --reference "$work/short.csv"
+expect 2 "expected a survey of" -- "$bin" evaluate "$work/run1" --truth "$work/one"
+expect 2 "" -- "$bin" evaluate "$work/run1" --segment 0
+
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"

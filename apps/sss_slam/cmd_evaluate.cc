@@ -1,0 +1,345 @@
+// sss-slam evaluate RUN_DIR: the measurements of paper Sec. 5 for a run's DR and SLAM
+// trajectories side by side — ATE and RPE against the truth or a reference trajectory, landmark
+// consistency of the oracle or annotated correspondences, match quality — plus what needs no
+// truth (mosaic consistency, counts, timings from run.json). Writes RUN_DIR/metrics.json;
+// says which metrics it skipped and why.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "survey_input.h"
+#include "sss/core/error.h"
+#include "sss/eval/landmark_consistency.h"
+#include "sss/eval/trajectory_metrics.h"
+#include "sss/image/downsample.h"
+#include "sss/io/atomic_file.h"
+#include "sss/io/matches_csv.h"
+#include "sss/io/reference_layout.h"
+#include "sss/io/trajectory_csv.h"
+#include "sss/match/evaluate.h"
+
+namespace sss::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct EvaluateArgs {
+  std::string run_dir;
+  std::string truth;        // survey folder; default: run.json "input"
+  std::string reference;    // trajectory CSV; default: the survey's truth
+  std::string annotations;  // annotations.csv; default: SURVEY/annotations.csv, then the oracle
+  eval::RelativePoseErrorOptions rpe;
+  match::EvaluationOptions match;
+};
+
+// Numbers rounded for a compact file (to 0.1 mm by default; 1e-6 rad for angles).
+double Round(double value, double unit = 1e-4) {
+  const double per_unit = std::round(1.0 / unit);  // dividing by an integer keeps the shortest decimal form
+  return std::round(value * per_unit) / per_unit;
+}
+
+json StatsJson(const eval::ErrorStats& s, const std::string& unit = "m") {
+  const double u = unit == "rad" ? 1e-6 : 1e-4;
+  return {{"count", s.count}, {"rmse_" + unit, Round(s.rmse, u)}, {"mean_" + unit, Round(s.mean, u)},
+          {"median_" + unit, Round(s.median, u)}, {"max_" + unit, Round(s.max, u)}};
+}
+
+json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "", "missing file (is this a 'sss-slam run' output folder?)");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), "", std::string("expected JSON: ") + e.what());
+  }
+}
+
+std::vector<Trajectory> ReadRunTrajectory(const fs::path& path) { return io::ReadTrajectoryCsv(path); }
+
+// The survey the run read (its sonar, bathymetry, truth), downsampled as the run's was.
+std::optional<Survey> LoadRunSurvey(const EvaluateArgs& args, const json& run, std::string* path,
+                                    std::string* why_not) {
+  if (!args.truth.empty()) {
+    *path = args.truth;
+  } else {
+    for (const char* key : {"input", "input_absolute"}) {
+      if (!run.contains(key) || !run[key].is_string()) continue;
+      const std::string candidate = run[key].get<std::string>();
+      if (fs::exists(candidate)) {
+        *path = candidate;
+        break;
+      }
+    }
+    if (path->empty()) {
+      *why_not = fmt::format("the run's survey ('{}' in run.json) is not found; give --truth SURVEY",
+                             run.value("input", std::string()));
+      return std::nullopt;
+    }
+  }
+  if (!fs::exists(*path)) throw InputError(*path, "--truth", "no such survey folder");
+  SurveyInputArgs input;
+  input.input = *path;
+  input.bins_per_side = run.value("bins_per_side", 1301);
+  std::vector<std::string> notes;
+  return LoadSurveyInput(input, &notes);
+}
+
+void CheckTrajectoryShape(const std::vector<Trajectory>& trajectory, const std::vector<Trajectory>& reference,
+                          const std::string& file, const std::string& what) {
+  try {
+    eval::CheckSameShape(trajectory, reference);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, "", fmt::format("{} does not fit the run: {}", what, e.what()));
+  }
+}
+
+json AteJson(const eval::AbsoluteTrajectoryError& ate) {
+  json j = StatsJson(ate.error_m);
+  j["horizontal_rmse_m"] = Round(ate.horizontal_rmse_m);
+  j["vertical_rmse_m"] = Round(ate.vertical_rmse_m);
+  j["end_m"] = Round(ate.end_m);
+  return j;
+}
+
+json RpeJson(const eval::RelativePoseError& rpe) {
+  return {{"translation", StatsJson(rpe.translation_m)},
+          {"rotation", StatsJson(rpe.rotation_rad, "rad")},
+          {"mean_percent", Round(rpe.mean_percent)}};
+}
+
+json ConsistencyJson(const eval::LandmarkConsistency& c) {
+  json pairs = json::array();
+  for (const eval::PairLandmarkConsistency& p : c.pairs)
+    pairs.push_back({{"swath_a", p.swath_a}, {"swath_b", p.swath_b}, {"correspondences", p.correspondences},
+                     {"distance", StatsJson(p.distance_m)}});
+  return {{"overall", {{"correspondences", c.overall.correspondences}, {"distance", StatsJson(c.overall.distance_m)}}},
+          {"pairs", pairs}};
+}
+
+// Merges per-trajectory consistency results into one row per pair: {"swath_a", "swath_b",
+// "correspondences", "dr": stats, "slam": stats, ["reference": stats]}.
+json ConsistencyPairsSideBySide(const std::map<std::string, eval::LandmarkConsistency>& by_trajectory) {
+  std::map<std::pair<int, int>, json> rows;
+  for (const auto& [name, c] : by_trajectory)
+    for (const eval::PairLandmarkConsistency& p : c.pairs) {
+      json& row = rows[{p.swath_a, p.swath_b}];
+      row["swath_a"] = p.swath_a;
+      row["swath_b"] = p.swath_b;
+      row["correspondences"] = p.correspondences;
+      row[name] = StatsJson(p.distance_m);
+    }
+  json out = json::array();
+  for (auto& [pair, row] : rows) out.push_back(row);
+  return out;
+}
+
+json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
+  json pairs = json::array();
+  int matches = 0, correct = 0;
+  for (const match::MatchQuality& q : quality) {
+    pairs.push_back({{"swath_a", q.swath_a}, {"swath_b", q.swath_b}, {"matches", q.matches}, {"correct", q.correct},
+                     {"precision", Round(q.precision)}, {"epe_u_median_pings", Round(q.epe_u_median)},
+                     {"epe_v_median_bins", Round(q.epe_v_median)}, {"epe_u_mean_pings", Round(q.epe_u_mean)},
+                     {"epe_v_mean_bins", Round(q.epe_v_mean)}});
+    matches += q.matches;
+    correct += q.correct;
+  }
+  return {{"pairs", pairs},
+          {"overall", {{"matches", matches}, {"correct", correct},
+                       {"precision", Round(matches > 0 ? static_cast<double>(correct) / matches : 0.0)}}}};
+}
+
+int RunEvaluate(const EvaluateArgs& args) {
+  if (const std::string e = args.rpe.Check(); !e.empty()) throw InputError("", "--segment", e);
+  const fs::path run_dir(args.run_dir);
+  const json run = ReadJson(run_dir / "run.json");
+  const std::vector<Trajectory> dr = ReadRunTrajectory(run_dir / "trajectory_dr.csv");
+  const std::vector<Trajectory> slam = ReadRunTrajectory(run_dir / "trajectory_slam.csv");
+  CheckTrajectoryShape(slam, dr, (run_dir / "trajectory_slam.csv").string(), "the SLAM trajectory");
+  const std::vector<PixelMatch> matches = io::ReadMatchesCsv(run_dir / "matches.csv", static_cast<int>(dr.size()));
+
+  json metrics;
+  json skipped = json::array();
+  auto skip = [&](const std::string& metric, const std::string& reason) {
+    skipped.push_back({{"metric", metric}, {"reason", reason}});
+  };
+  metrics["run"] = args.run_dir;
+  metrics["correspondences_used_by_run"] = run.value("correspondences", std::string("detected"));
+  for (const char* key : {"counts", "stages", "config", "mosaic_consistency", "seconds", "peak_rss_mib",
+                          "trajectory_unchanged_because"})
+    if (run.contains(key)) metrics[key] = run[key];
+  {
+    std::map<std::pair<int, int>, int> per_pair;
+    for (const PixelMatch& m : matches) ++per_pair[{m.swath_a, m.swath_b}];
+    json j = json::array();
+    for (const auto& [pair, n] : per_pair) j.push_back({{"swath_a", pair.first}, {"swath_b", pair.second}, {"matches", n}});
+    metrics["matches_per_pair"] = j;
+  }
+  if (!run.contains("mosaic_consistency")) skip("mosaic_consistency", "the run wrote no mosaics (--no-mosaics)");
+
+  std::string survey_path, why_no_survey;
+  const std::optional<Survey> survey = LoadRunSurvey(args, run, &survey_path, &why_no_survey);
+  metrics["survey"] = survey ? json(survey_path) : json(nullptr);
+  if (survey && survey->swaths.size() != dr.size())
+    throw InputError(survey_path, "", fmt::format("expected a survey of {} swaths (as the run's), got {}", dr.size(),
+                                                  survey->swaths.size()));
+  const bool has_truth = survey && survey->truth;
+
+  // ATE and RPE against the reference.
+  std::optional<std::vector<Trajectory>> reference;
+  std::string reference_label;
+  if (!args.reference.empty()) {
+    io::TrajectoryCsvOptions options;
+    options.expected_swaths = static_cast<int>(dr.size());
+    reference = io::ReadTrajectoryCsv(args.reference, options);
+    CheckTrajectoryShape(*reference, dr, args.reference, "the reference trajectory");
+    reference_label = args.reference;
+  } else if (has_truth) {
+    reference = survey->truth->trajectory;
+    CheckTrajectoryShape(*reference, dr, survey_path, "the survey's truth/trajectory.csv");
+    reference_label = "truth";
+  }
+  const std::string no_reference =
+      survey ? "the survey has no truth/trajectory.csv and no --reference was given" : why_no_survey;
+  std::optional<eval::AbsoluteTrajectoryError> ate_dr, ate_slam;
+  if (reference) {
+    ate_dr = eval::ComputeAbsoluteTrajectoryError(dr, *reference);
+    ate_slam = eval::ComputeAbsoluteTrajectoryError(slam, *reference);
+    json curve = {{"swath", json::array()}, {"ping", json::array()}, {"travelled_m", json::array()},
+                  {"dr_m", json::array()}, {"slam_m", json::array()}};
+    for (size_t k = 0; k < ate_dr->per_ping.size(); ++k) {
+      curve["swath"].push_back(ate_dr->per_ping[k].swath);
+      curve["ping"].push_back(ate_dr->per_ping[k].ping);
+      curve["travelled_m"].push_back(Round(ate_dr->per_ping[k].travelled_m, 1e-2));
+      curve["dr_m"].push_back(Round(ate_dr->per_ping[k].error_m, 1e-3));
+      curve["slam_m"].push_back(Round(ate_slam->per_ping[k].error_m, 1e-3));
+    }
+    metrics["ate"] = {{"reference", reference_label}, {"dr", AteJson(*ate_dr)}, {"slam", AteJson(*ate_slam)},
+                      {"per_ping", curve}};
+    metrics["rpe"] = {{"reference", reference_label},
+                      {"segment_length_m", args.rpe.segment_length_m},
+                      {"start_spacing_m", args.rpe.start_spacing_m},
+                      {"dr", RpeJson(eval::ComputeRelativePoseError(dr, *reference, args.rpe))},
+                      {"slam", RpeJson(eval::ComputeRelativePoseError(slam, *reference, args.rpe))}};
+  } else {
+    skip("ate", no_reference);
+    skip("rpe", no_reference);
+  }
+
+  // Landmark consistency of the annotated or oracle correspondences.
+  std::vector<PixelMatch> correspondences;
+  std::string source;
+  std::string annotations = args.annotations;
+  if (annotations.empty() && survey && fs::is_directory(survey_path) && fs::exists(fs::path(survey_path) / "annotations.csv"))
+    annotations = (fs::path(survey_path) / "annotations.csv").string();
+  if (!annotations.empty()) {
+    for (const io::ReferenceAnnotation& a : io::ReadAnnotationsCsv(annotations, static_cast<int>(dr.size())))
+      correspondences.push_back({a.swath_a, a.ping_a, a.bin_a, a.swath_b, a.ping_b, a.bin_b, 0.0});
+    source = annotations;
+  } else if (has_truth) {
+    correspondences = eval::PixelPairsOf(survey->truth->correspondences);
+    source = "oracle (truth/correspondences.csv)";
+  }
+  std::map<std::string, eval::LandmarkConsistency> consistency;
+  if (!survey) {
+    skip("landmark_consistency", why_no_survey);
+  } else if (correspondences.empty()) {
+    skip("landmark_consistency", "no correspondences: the survey has no truth/correspondences.csv or annotations.csv "
+                                 "and no --annotations was given");
+  } else {
+    eval::LandmarkConsistencyOptions options;
+    const BathymetryGrid* bathymetry = survey->bathymetry ? &*survey->bathymetry : nullptr;
+    if (!bathymetry) options.seabed = image::SeabedModel::kFlat;
+    consistency["dr"] = eval::MeasureLandmarkConsistency(correspondences, dr, survey->sonar, bathymetry, options);
+    consistency["slam"] = eval::MeasureLandmarkConsistency(correspondences, slam, survey->sonar, bathymetry, options);
+    if (reference)
+      consistency["reference"] =
+          eval::MeasureLandmarkConsistency(correspondences, *reference, survey->sonar, bathymetry, options);
+    json j = {{"correspondences", source},
+              {"seabed", bathymetry ? "bathymetry (truth/bathymetry.tif, ray casting)"
+                                    : "flat (no bathymetry: depth + altitude per ping)"},
+              {"pairs", ConsistencyPairsSideBySide(consistency)}};
+    for (const auto& [name, c] : consistency) j[name] = ConsistencyJson(c)["overall"];
+    metrics["landmark_consistency"] = j;
+  }
+
+  // Match quality against the truth.
+  if (has_truth && survey->bathymetry) {
+    std::set<std::pair<int, int>> pairs;
+    for (const PixelMatch& m : matches) pairs.insert({m.swath_a, m.swath_b});
+    for (const Correspondence& c : survey->truth->correspondences) pairs.insert({c.swath_a, c.swath_b});
+    json j = MatchQualityJson(
+        match::EvaluateMatches(matches, *survey, {pairs.begin(), pairs.end()}, args.match));
+    j["correct_distance_m"] = args.match.correct_distance_m;
+    j["matches"] = metrics["correspondences_used_by_run"];
+    metrics["match_quality"] = j;
+  } else {
+    skip("match_quality", survey ? "needs the survey's truth trajectory and bathymetry" : why_no_survey);
+  }
+  skip("landmark_depth_error", "needs the relative-pose landmarks, which run does not write (paper Fig. 12: see "
+                               "bench/ and docs/results.md)");
+  metrics["skipped"] = skipped;
+  io::WriteFileAtomically(run_dir / "metrics.json", metrics.dump(1) + "\n");
+
+  std::printf("evaluate: %s\n", args.run_dir.c_str());
+  if (ate_dr)
+    std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", reference_label.c_str(),
+                ate_dr->error_m.rmse, ate_slam->error_m.rmse, ate_dr->error_m.max, ate_slam->error_m.max);
+  if (metrics.contains("rpe"))
+    std::printf("  RPE per %.0f m: DR %.2f m -> SLAM %.2f m (mean)\n", args.rpe.segment_length_m,
+                metrics["rpe"]["dr"]["translation"]["mean_m"].get<double>(),
+                metrics["rpe"]["slam"]["translation"]["mean_m"].get<double>());
+  if (!consistency.empty())
+    std::printf("  landmark consistency (%zu correspondences): DR %.2f m -> SLAM %.2f m (mean)\n",
+                correspondences.size(), consistency["dr"].overall.distance_m.mean,
+                consistency["slam"].overall.distance_m.mean);
+  if (metrics.contains("match_quality")) {
+    std::string per_pair;
+    for (const json& p : metrics["match_quality"]["pairs"])
+      per_pair += fmt::format(" {}-{}:{}", p["swath_a"].get<int>(), p["swath_b"].get<int>(), p["matches"].get<int>());
+    std::printf("  matches per pair:%s (precision %.2f %%)\n", per_pair.c_str(),
+                100.0 * metrics["match_quality"]["overall"]["precision"].get<double>());
+  }
+  if (run.contains("mosaic_consistency"))
+    std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f\n", run["mosaic_consistency"]["dr"].get<double>(),
+                run["mosaic_consistency"]["slam"].get<double>());
+  for (const json& s : skipped)
+    std::printf("  skipped %s: %s\n", s["metric"].get<std::string>().c_str(), s["reason"].get<std::string>().c_str());
+  std::printf("  wrote %s\n", (run_dir / "metrics.json").string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterEvaluate(CLI::App& app) {
+  auto args = std::make_shared<EvaluateArgs>();
+  app.add_option("run_dir", args->run_dir, "an output folder of 'sss-slam run'")->required()->check(CLI::ExistingDirectory);
+  app.add_option("--truth", args->truth,
+                 "survey folder with truth/ (trajectory, correspondences, bathymetry); default: the run's input "
+                 "(run.json)");
+  app.add_option("--reference", args->reference, "trajectory CSV to measure ATE and RPE against; default: the truth")
+      ->check(CLI::ExistingFile);
+  app.add_option("--annotations", args->annotations,
+                 "annotations.csv of hand-made correspondences for the landmark consistency; default: the survey's "
+                 "annotations.csv, else its oracle correspondences")
+      ->check(CLI::ExistingFile);
+  app.add_option("--segment", args->rpe.segment_length_m, "RPE segment length travelled, m; default 100")
+      ->check(PositiveNumber());
+  app.add_option("--correct-distance", args->match.correct_distance_m,
+                 "a match is correct when its two seabed points are this close, m; default 1")
+      ->check(PositiveNumber());
+  return [args] { return RunEvaluate(*args); };
+}
+
+}  // namespace sss::app
