@@ -1,8 +1,8 @@
 // sss-slam evaluate RUN_DIR: the measurements of paper Sec. 5 for a run's DR and SLAM
 // trajectories side by side — ATE and RPE against the truth or a reference trajectory, landmark
 // consistency of the oracle or annotated correspondences, match quality — plus what needs no
-// truth (mosaic consistency, counts, timings from run.json). Writes RUN_DIR/metrics.json;
-// says which metrics it skipped and why.
+// truth (mosaic consistency, counts, timings from run.json). Writes RUN_DIR/metrics.json and
+// RUN_DIR/report.html; says which metrics it skipped and why.
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "evaluation_report.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/eval/landmark_consistency.h"
@@ -41,6 +42,8 @@ struct EvaluateArgs {
   std::string annotations;  // annotations.csv; default: SURVEY/annotations.csv, then the oracle
   eval::RelativePoseErrorOptions rpe;
   match::EvaluationOptions match;
+  std::string plotly;  // plotly.min.js; default: $SSS_PLOTLY_JS, then the one found at build time
+  bool report = true;
 };
 
 // Numbers rounded for a compact file (to 0.1 mm by default; 1e-6 rad for angles).
@@ -292,6 +295,9 @@ int RunEvaluate(const EvaluateArgs& args) {
   metrics["skipped"] = skipped;
   io::WriteFileAtomically(run_dir / "metrics.json", metrics.dump(1) + "\n");
 
+  std::string report_note;
+  if (args.report) report_note = WriteEvaluationReport(run_dir, metrics, reference, dr, slam, args.plotly);
+
   std::printf("evaluate: %s\n", args.run_dir.c_str());
   if (ate_dr)
     std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", reference_label.c_str(),
@@ -311,12 +317,15 @@ int RunEvaluate(const EvaluateArgs& args) {
     std::printf("  matches per pair:%s (precision %.2f %%)\n", per_pair.c_str(),
                 100.0 * metrics["match_quality"]["overall"]["precision"].get<double>());
   }
-  if (run.contains("mosaic_consistency"))
+  if (run.contains("mosaic_consistency") && run["mosaic_consistency"].value("pairs", 0) > 0)
     std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f\n", run["mosaic_consistency"]["dr"].get<double>(),
                 run["mosaic_consistency"]["slam"].get<double>());
+  else if (run.contains("mosaic_consistency"))
+    std::printf("  mosaic consistency: not scored (no overlapping swaths)\n");
   for (const json& s : skipped)
     std::printf("  skipped %s: %s\n", s["metric"].get<std::string>().c_str(), s["reason"].get<std::string>().c_str());
   std::printf("  wrote %s\n", (run_dir / "metrics.json").string().c_str());
+  if (args.report) std::printf("  %s\n", report_note.c_str());
   return 0;
 }
 
@@ -339,6 +348,11 @@ CommandRunner RegisterEvaluate(CLI::App& app) {
   app.add_option("--correct-distance", args->match.correct_distance_m,
                  "a match is correct when its two seabed points are this close, m; default 1")
       ->check(PositiveNumber());
+  app.add_option("--plotly", args->plotly,
+                 "plotly.min.js embedded in report.html; default: $SSS_PLOTLY_JS, else the one scripts/setup "
+                 "installed (found at build time)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("!--no-report", args->report, "write metrics.json only");
   return [args] { return RunEvaluate(*args); };
 }
 

@@ -248,7 +248,12 @@ grep -q "SLAM $ate_run m RMSE" "$work/out" || fail "evaluate's ATE differs from 
 expect 0 "" -- "$bin" evaluate "$work/run_real"
 grep -q '"skipped"' "$work/run_real/metrics.json" || fail "metrics.json of the real run has no skipped list"
 grep -q "skipped ate: the survey has no truth" "$work/out" || fail "evaluate on real data does not say why ATE is skipped: $(cat "$work/out")"
-grep -q "mosaic consistency: DR" "$work/out" || fail "evaluate on real data does not report the mosaic consistency"
+grep -q "mosaic consistency: not scored (no overlapping swaths)" "$work/out" || fail "evaluate on real data does not say why the mosaic consistency is not scored"
+[ -s "$work/run_real/report.html" ] || fail "evaluate on real data wrote no report.html"
+rm -f "$work/run_real/report.html"
+expect 0 "" -- "$bin" evaluate "$work/run_real" --no-report
+[ -e "$work/run_real/report.html" ] && fail "evaluate --no-report wrote report.html"
+grep -q '<script id="sss-data" type="application/json">' "$work/run1/report.html" || fail "run1/report.html has no inline data"
 expect 2 "run.json: missing file" -- "$bin" evaluate "$work/previews"
 expect 2 "no such survey folder" -- "$bin" evaluate "$work/run1" --truth "$work/missing"
 expect 2 "short.csv" -- "$bin" evaluate "$work/run1" --reference "$work/short.csv"

@@ -1,0 +1,369 @@
+#include "evaluation_report.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sss/io/atomic_file.h"
+#include "sss/io/csv.h"
+
+#ifndef SSS_PLOTLY_JS_DEFAULT
+#define SSS_PLOTLY_JS_DEFAULT ""
+#endif
+
+namespace sss::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kMaxPointsPerTrajectory = 4000;  // top-down plot, decimated beyond
+constexpr int kMaxMosaicWidthPx = 1400;         // mosaics are downscaled to this width at most
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Base64(const std::vector<uchar>& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned n = (bytes[i] << 16) | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) |
+                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
+  }
+  return out;
+}
+
+// The mosaic PNG as a data URI, downscaled to kMaxMosaicWidthPx; empty when absent.
+std::string MosaicDataUri(const fs::path& path) {
+  if (!fs::exists(path)) return "";
+  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (image.empty()) return "";
+  if (image.cols > kMaxMosaicWidthPx) {
+    const double scale = static_cast<double>(kMaxMosaicWidthPx) / image.cols;
+    cv::resize(image, image, cv::Size(), scale, scale, cv::INTER_AREA);
+  }
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) return "";
+  return "data:image/png;base64," + Base64(png);
+}
+
+// East (x) and north (y) of every swath, null between swaths, decimated.
+json TopDown(const std::vector<Trajectory>& trajectories) {
+  size_t pings = 0;
+  for (const Trajectory& t : trajectories) pings += t.size();
+  const size_t step = std::max<size_t>(1, pings / kMaxPointsPerTrajectory);
+  json x = json::array(), y = json::array();
+  for (const Trajectory& t : trajectories) {
+    for (size_t p = 0; p < t.size(); p += step) {
+      x.push_back(std::round(t[p].position_m.y() * 100) / 100);
+      y.push_back(std::round(t[p].position_m.x() * 100) / 100);
+    }
+    if (!t.empty()) {
+      x.push_back(std::round(t.back().position_m.y() * 100) / 100);
+      y.push_back(std::round(t.back().position_m.x() * 100) / 100);
+    }
+    x.push_back(nullptr);
+    y.push_back(nullptr);
+  }
+  return {{"x", x}, {"y", y}};
+}
+
+// The loop closures of loop_closures.csv as segments between the SLAM positions of their pings.
+json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) {
+  json x = json::array(), y = json::array();
+  if (!fs::exists(path)) return {{"x", x}, {"y", y}};
+  const io::CsvTable table = io::CsvTable::Read(path);
+  const int sa = table.RequireColumn("swath_a"), pa = table.RequireColumn("ping_a");
+  const int sb = table.RequireColumn("swath_b"), pb = table.RequireColumn("ping_b");
+  auto valid = [&](int s, int p) { return s >= 0 && s < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[s].size()); };
+  for (const io::CsvRow& row : table.rows()) {
+    const int a = table.Int(row, sa), i = table.Int(row, pa), b = table.Int(row, sb), j = table.Int(row, pb);
+    if (!valid(a, i) || !valid(b, j)) continue;
+    for (const Eigen::Vector3d& p : {slam[a][i].position_m, slam[b][j].position_m}) {
+      x.push_back(std::round(p.y() * 100) / 100);
+      y.push_back(std::round(p.x() * 100) / 100);
+    }
+    x.push_back(nullptr);
+    y.push_back(nullptr);
+  }
+  return {{"x", x}, {"y", y}};
+}
+
+// JSON that is safe inside <script>: no "</" sequence.
+std::string ScriptSafe(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += "\\";
+  }
+  return out;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+// The page's own code: builds the plots from the inline data and records its status.
+constexpr const char* kPageScript = R"JS(
+(function () {
+  const data = JSON.parse(document.getElementById('sss-data').textContent);
+  const m = data.metrics;
+  const layout = (title, x, y, extra) => Object.assign({title: {text: title}, margin: {t: 40, r: 10, b: 90, l: 60},
+      xaxis: {title: {text: x}}, yaxis: {title: {text: y}}, legend: {orientation: 'h', y: -0.25}}, extra || {});
+  const pairAxis = {title: {text: 'swath pair'}, type: 'category', categoryorder: 'category ascending'};
+  const config = {responsive: true, displaylogo: false};
+  const empty = (id, why) => {
+    const div = document.getElementById(id);
+    div.innerHTML = '<p class="sss-empty">Not available: ' + why + '</p>';
+    return Promise.resolve();
+  };
+  const skippedReason = (metric) => {
+    const s = (m.skipped || []).find(e => e.metric === metric);
+    return s ? s.reason : 'no data';
+  };
+  const pairName = p => p.swath_a + '-' + p.swath_b;
+  const plots = [];
+
+  // Top-down trajectories and loop closures.
+  const traj = [];
+  if (data.reference) traj.push({x: data.reference.x, y: data.reference.y, name: 'reference (' + data.reference_label + ')',
+                                 mode: 'lines', line: {color: '#222', width: 2}});
+  traj.push({x: data.dr.x, y: data.dr.y, name: 'DR', mode: 'lines', line: {color: '#d62728'}});
+  traj.push({x: data.slam.x, y: data.slam.y, name: 'SLAM', mode: 'lines', line: {color: '#1f77b4'}});
+  if (data.closures.x.length > 0)
+    traj.push({x: data.closures.x, y: data.closures.y, name: 'loop closures', mode: 'lines',
+               line: {color: 'rgba(44,160,44,0.5)', width: 1}});
+  plots.push(Plotly.newPlot('plot-trajectory', traj,
+      layout('Trajectories, top down', 'east [m]', 'north [m]', {yaxis: {title: {text: 'north [m]'}, scaleanchor: 'x'}}),
+      config));
+
+  // ATE per ping.
+  if (m.ate) {
+    const c = m.ate.per_ping;
+    plots.push(Plotly.newPlot('plot-ate', [
+        {x: c.travelled_m, y: c.dr_m, name: 'DR', mode: 'lines', line: {color: '#d62728'}},
+        {x: c.travelled_m, y: c.slam_m, name: 'SLAM', mode: 'lines', line: {color: '#1f77b4'}}],
+        layout('Absolute position error per ping', 'distance travelled [m]', 'error [m]'), config));
+  } else {
+    plots.push(empty('plot-ate', skippedReason('ate')));
+  }
+
+  // Landmark consistency per pair.
+  if (m.landmark_consistency) {
+    const pairs = m.landmark_consistency.pairs;
+    const bar = (key, name, color) => ({x: pairs.map(pairName), y: pairs.map(p => p[key] ? p[key].mean_m : null),
+                                        name: name, type: 'bar', marker: {color: color}});
+    const traces = [bar('dr', 'DR', '#d62728'), bar('slam', 'SLAM', '#1f77b4')];
+    if (pairs.length > 0 && pairs[0].reference) traces.push(bar('reference', 'reference', '#7f7f7f'));
+    plots.push(Plotly.newPlot('plot-consistency', traces,
+        layout('Landmark consistency per swath pair (mean)', 'swath pair', 'distance between seabed points [m]',
+               {barmode: 'group', xaxis: pairAxis}), config));
+  } else {
+    plots.push(empty('plot-consistency', skippedReason('landmark_consistency')));
+  }
+
+  // Match counts per pair.
+  const mp = m.matches_per_pair || [];
+  if (mp.length > 0) {
+    const traces = [{x: mp.map(pairName), y: mp.map(p => p.matches), name: 'matches', type: 'bar',
+                     marker: {color: '#9467bd'}}];
+    if (m.match_quality) {
+      const q = m.match_quality.pairs;
+      traces.push({x: q.map(pairName), y: q.map(p => p.correct), name: 'correct', type: 'bar', marker: {color: '#2ca02c'}});
+    }
+    if (m.landmark_consistency)
+      traces.push({x: m.landmark_consistency.pairs.map(pairName), y: m.landmark_consistency.pairs.map(p => p.correspondences),
+                   name: 'correspondences (' + m.landmark_consistency.correspondences + ')', type: 'bar',
+                   marker: {color: '#bcbd22'}});
+    plots.push(Plotly.newPlot('plot-matches', traces,
+        layout('Matches per swath pair', 'swath pair', 'count', {barmode: 'group', xaxis: pairAxis}), config));
+  } else {
+    plots.push(empty('plot-matches', 'the run has no matches'));
+  }
+
+  Promise.all(plots).then(() => {
+    const missing = Array.from(document.querySelectorAll('.sss-plot'))
+        .filter(div => !div.querySelector('.main-svg') && !div.querySelector('.sss-empty')).map(div => div.id);
+    if (missing.length > 0) window.sssErrors.push('empty plots: ' + missing.join(', '));
+    setStatus();
+  }).catch(e => { window.sssErrors.push(String(e)); setStatus(); });
+  function setStatus() {
+    const status = document.getElementById('sss-status');
+    status.textContent = window.sssErrors.length === 0 ? 'ok' : 'errors: ' + window.sssErrors.join(' | ');
+    document.body.setAttribute('data-status', window.sssErrors.length === 0 ? 'ok' : 'error');
+  }
+})();
+)JS";
+
+// Records errors before anything else runs.
+constexpr const char* kErrorCapture = R"JS(
+window.sssErrors = [];
+window.addEventListener('error', e => window.sssErrors.push('error: ' + e.message));
+window.addEventListener('unhandledrejection', e => window.sssErrors.push('rejection: ' + e.reason));
+(function () {
+  const original = console.error;
+  console.error = function () {
+    window.sssErrors.push('console.error: ' + Array.from(arguments).join(' '));
+    original.apply(console, arguments);
+  };
+})();
+)JS";
+
+constexpr const char* kStyle = R"CSS(
+body { font-family: system-ui, sans-serif; margin: 1.5em; color: #222; max-width: 1500px; }
+h1 { font-size: 1.4em; } h2 { font-size: 1.15em; margin-top: 1.6em; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.9em; }
+td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: left; vertical-align: top; }
+.grid { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
+.sss-plot { min-height: 420px; border: 1px solid #eee; }
+.mosaics { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
+.mosaics img { width: 100%; background: #000; }
+.sss-empty { color: #777; padding: 2em; }
+#sss-status { color: #777; font-size: 0.8em; }
+)CSS";
+
+std::string Number(const json& j, const char* unit, int decimals = 2) {
+  if (!j.is_number()) return "—";
+  return fmt::format("{:.{}f}{}", j.get<double>(), decimals, unit);
+}
+
+std::string HeadlineTable(const json& m) {
+  std::string rows;
+  auto row = [&](const std::string& what, const std::string& dr, const std::string& slam) {
+    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", Escape(what), dr, slam);
+  };
+  if (m.contains("ate")) {
+    row("ATE RMSE (" + m["ate"]["reference"].get<std::string>() + ")", Number(m["ate"]["dr"]["rmse_m"], " m"),
+        Number(m["ate"]["slam"]["rmse_m"], " m"));
+    row("ATE median / max", Number(m["ate"]["dr"]["median_m"], "") + " / " + Number(m["ate"]["dr"]["max_m"], " m"),
+        Number(m["ate"]["slam"]["median_m"], "") + " / " + Number(m["ate"]["slam"]["max_m"], " m"));
+    row("ATE horizontal / vertical RMSE",
+        Number(m["ate"]["dr"]["horizontal_rmse_m"], "") + " / " + Number(m["ate"]["dr"]["vertical_rmse_m"], " m"),
+        Number(m["ate"]["slam"]["horizontal_rmse_m"], "") + " / " + Number(m["ate"]["slam"]["vertical_rmse_m"], " m"));
+  }
+  if (m.contains("rpe"))
+    row(fmt::format("RPE per {:.0f} m (mean)", m["rpe"]["segment_length_m"].get<double>()),
+        Number(m["rpe"]["dr"]["translation"]["mean_m"], " m"), Number(m["rpe"]["slam"]["translation"]["mean_m"], " m"));
+  if (m.contains("landmark_consistency"))
+    row("landmark consistency (mean)", Number(m["landmark_consistency"]["dr"]["distance"]["mean_m"], " m"),
+        Number(m["landmark_consistency"]["slam"]["distance"]["mean_m"], " m"));
+  if (m.contains("mosaic_consistency"))
+    row("mosaic consistency (NCC)", Number(m["mosaic_consistency"]["dr"], "", 3),
+        Number(m["mosaic_consistency"]["slam"], "", 3));
+  if (m.contains("match_quality"))
+    rows += fmt::format("<tr><td>matches ({})</td><td colspan=2>{} matches, {} correct ({:.2f} %)</td></tr>\n",
+                        Escape(m["match_quality"]["matches"].get<std::string>()),
+                        m["match_quality"]["overall"]["matches"].get<int>(),
+                        m["match_quality"]["overall"]["correct"].get<int>(),
+                        100.0 * m["match_quality"]["overall"]["precision"].get<double>());
+  return "<table><tr><th>metric</th><th>DR</th><th>SLAM</th></tr>\n" + rows + "</table>\n";
+}
+
+std::string KeyValueTable(const json& object) {
+  std::string rows;
+  for (const auto& [key, value] : object.items())
+    rows += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(key), Escape(value.dump()));
+  return "<table>\n" + rows + "</table>\n";
+}
+
+std::string StagesTable(const json& stages) {
+  std::string rows;
+  for (const json& s : stages)
+    rows += fmt::format("<tr><td>{}</td><td>{:.2f}</td><td>{:.0f}</td><td>{}</td></tr>\n",
+                        Escape(s.value("stage", "")), s.value("seconds", 0.0), s.value("peak_rss_mib", 0.0),
+                        Escape(s.value("summary", "")));
+  return "<table><tr><th>stage</th><th>time [s]</th><th>peak memory [MiB]</th><th>summary</th></tr>\n" + rows +
+         "</table>\n";
+}
+
+}  // namespace
+
+std::string FindPlotlyJs(const std::string& explicit_path) {
+  if (!explicit_path.empty()) return explicit_path;
+  if (const char* env = std::getenv("SSS_PLOTLY_JS"); env && *env && fs::exists(env)) return env;
+  if (const std::string built = SSS_PLOTLY_JS_DEFAULT; !built.empty() && fs::exists(built)) return built;
+  return "";
+}
+
+std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
+                                  const std::optional<std::vector<Trajectory>>& reference,
+                                  const std::vector<Trajectory>& dr, const std::vector<Trajectory>& slam,
+                                  const std::string& plotly_path) {
+  const std::string plotly_file = FindPlotlyJs(plotly_path);
+  if (plotly_file.empty())
+    return "report.html not written: plotly.min.js not found (run scripts/setup, or give --plotly FILE or "
+           "SSS_PLOTLY_JS)";
+  const std::string plotly = ReadText(plotly_file);
+
+  json data;
+  data["metrics"] = metrics;
+  data["dr"] = TopDown(dr);
+  data["slam"] = TopDown(slam);
+  if (reference) {
+    data["reference"] = TopDown(*reference);
+    data["reference_label"] = metrics.contains("ate") ? metrics["ate"]["reference"] : json("reference");
+  }
+  data["closures"] = ClosureSegments(run_dir / "loop_closures.csv", slam);
+
+  const std::string dr_mosaic = MosaicDataUri(run_dir / "mosaic_dr.png");
+  const std::string slam_mosaic = MosaicDataUri(run_dir / "mosaic_slam.png");
+  auto mosaic = [](const std::string& uri, const char* name) {
+    return uri.empty() ? fmt::format("<div><h3>{}</h3><p class=\"sss-empty\">no mosaic in the run</p></div>", name)
+                       : fmt::format("<div><h3>{}</h3><img alt=\"{} mosaic\" src=\"{}\"></div>", name, name, uri);
+  };
+  std::string skipped;
+  for (const json& s : metrics.value("skipped", json::array()))
+    skipped += fmt::format("<li><b>{}</b>: {}</li>\n", Escape(s.value("metric", "")), Escape(s.value("reason", "")));
+
+  std::string html;
+  html += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
+  html += "<title>sss-slam evaluation: " + Escape(run_dir.string()) + "</title>\n";
+  html += "<style>" + std::string(kStyle) + "</style>\n";
+  html += "<script>" + std::string(kErrorCapture) + "</script>\n";
+  html += "<script>" + plotly + "\n</script>\n</head><body>\n";
+  html += "<h1>sss-slam evaluation: " + Escape(run_dir.string()) + "</h1>\n";
+  html += "<p>Survey: " + Escape(metrics.value("survey", json("not found")).dump()) +
+          "; correspondences used by the run: " + Escape(metrics.value("correspondences_used_by_run", "")) + "</p>\n";
+  html += HeadlineTable(metrics);
+  html += "<div class=\"grid\">\n<div id=\"plot-trajectory\" class=\"sss-plot\"></div>\n"
+          "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n"
+          "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n"
+          "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n</div>\n";
+  html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
+          "</div>\n";
+  if (metrics.contains("stages")) html += "<h2>Stages</h2>\n" + StagesTable(metrics["stages"]);
+  if (metrics.contains("counts")) html += "<h2>Counts</h2>\n" + KeyValueTable(metrics["counts"]);
+  if (metrics.contains("config")) html += "<h2>Configuration</h2>\n" + KeyValueTable(metrics["config"]);
+  if (!skipped.empty()) html += "<h2>Skipped metrics</h2>\n<ul>\n" + skipped + "</ul>\n";
+  html += "<pre id=\"sss-status\">running</pre>\n";
+  html += "<script id=\"sss-data\" type=\"application/json\">" + ScriptSafe(data.dump()) + "</script>\n";
+  html += "<script>" + std::string(kPageScript) + "</script>\n</body></html>\n";
+  const fs::path path = run_dir / "report.html";
+  io::WriteFileAtomically(path, html);
+  return "wrote " + path.string();
+}
+
+}  // namespace sss::app
