@@ -81,3 +81,10 @@ sss_add_test(slam_test
 sss_add_test(eval_test
   SOURCES eval/eval_test.cc
   DEPS sss::eval)
+
+# report.html in headless Chromium (skipped, exit 77, only when Chromium is missing or cannot start);
+# the screenshot stays in the build folder.
+add_test(NAME report_browser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.sh $<TARGET_FILE:sss_slam_cli>
+                 ${CMAKE_BINARY_DIR}/report_browser/report.png)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Browser test of report.html: simulate `small` -> run -> evaluate, then headless Chromium loads
+# the report offline; the page must report no errors (console errors included: the page records
+# them into <pre id="sss-status">), every plot div must hold a drawn Plotly plot, and a
+# screenshot is saved. Exit 77 (CTest: skipped) only when Chromium is missing or cannot start.
+# Usage: report_browser_test.sh SSS_SLAM_BINARY SCREENSHOT_PNG
+set -u
+bin="$1"
+screenshot="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+chrome=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$chrome" ]; then
+  echo "SKIP: chromium is not installed (scripts/setup installs the Debian package)"
+  exit 77
+fi
+# Root in a container: no sandbox, no GPU, no /dev/shm, a throw-away profile.
+flags=(--headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run --hide-scrollbars
+       --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
+printf '<html><body><pre id="s">no</pre><script>document.getElementById("s").textContent="yes"</script></body></html>' \
+  > "$work/probe.html"
+if ! timeout 60 "$chrome" "${flags[@]}" --dump-dom "file://$work/probe.html" 2> "$work/probe.log" | grep -q '>yes<'; then
+  echo "SKIP: chromium cannot run here (even with --no-sandbox --disable-gpu): $(grep -m1 -iE 'error|fatal' "$work/probe.log")"
+  exit 77
+fi
+
+"$bin" simulate --preset small --seed 1 --out "$work/survey" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+"$bin" run "$work/survey" --out "$work/run" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+"$bin" evaluate "$work/run" > "$work/evaluate.out" 2>&1 || { cat "$work/evaluate.out"; exit 1; }
+report="$work/run/report.html"
+[ -s "$report" ] || { echo "FAIL: evaluate wrote no report.html: $(cat "$work/evaluate.out")"; exit 1; }
+# Offline: nothing loaded from the network.
+grep -qE '<script[^>]+src=|<link[^>]+href="http' "$report" && fail "report.html loads external resources"
+
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$report" \
+  > "$work/dom.html" 2> "$work/chrome.log"
+status=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom.html" | sed 's/<[^>]*>//g')
+[ "$status" = "ok" ] || fail "the page's status is '$status' (expected ok)"
+# Console errors as Chromium logs them (uncaught exceptions, failed loads), beside the page's own record.
+grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome.log" && fail "console errors in the Chromium log"
+# Every plot div is there, drawn by Plotly, with at least one trace (the DOM cut at each plot div).
+sed 's/<div id="plot-/\n&/g' "$work/dom.html" > "$work/plots.txt"
+for id in plot-trajectory plot-ate plot-consistency plot-matches; do
+  section=$(grep "^<div id=\"$id\"" "$work/plots.txt")
+  [ -n "$section" ] || { fail "plot div $id is missing"; continue; }
+  echo "$section" | grep -q '<div class="plot-container plotly"' || fail "plot div $id was not drawn"
+  echo "$section" | grep -q '<g class="trace' || fail "plot $id has no trace"
+done
+traces=$(grep -oE '<g class="trace (scatter|bars)' "$work/dom.html" | wc -l)
+grep -q 'src="data:image/png;base64,' "$work/dom.html" || fail "no embedded mosaic image"
+
+mkdir -p "$(dirname "$screenshot")"
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
+  --screenshot="$screenshot" "file://$report" > /dev/null 2> "$work/shot.log"
+[ -s "$screenshot" ] || fail "no screenshot at $screenshot"
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s); report status: $status"
+  exit 1
+fi
+echo "report browser test passed: status ok, 4 plots drawn ($traces trace layers), screenshot $screenshot"
