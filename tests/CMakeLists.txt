@@ -80,7 +80,7 @@ sss_add_test(slam_test
 
 sss_add_test(eval_test
   SOURCES eval/eval_test.cc
-  DEPS sss::eval)
+  DEPS sss::eval sss::slam)
 
 # report.html in headless Chromium (skipped, exit 77, only when Chromium is missing or cannot start);
 # the screenshot stays in the build folder.

@@ -1,6 +1,7 @@
 // sss-slam evaluate RUN_DIR: the measurements of paper Sec. 5 for a run's DR and SLAM
 // trajectories side by side — ATE and RPE against the truth or a reference trajectory, landmark
-// consistency of the oracle or annotated correspondences, match quality — plus what needs no
+// consistency of the oracle or annotated correspondences, match quality, landmark depth error
+// with and without the depth prior — plus what needs no
 // truth (mosaic consistency, counts, timings from run.json). Writes RUN_DIR/metrics.json and
 // RUN_DIR/report.html; says which metrics it skipped and why.
 
@@ -21,6 +22,7 @@
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/eval/landmark_consistency.h"
+#include "sss/eval/landmark_depth.h"
 #include "sss/eval/trajectory_metrics.h"
 #include "sss/image/downsample.h"
 #include "sss/io/atomic_file.h"
@@ -28,6 +30,7 @@
 #include "sss/io/reference_layout.h"
 #include "sss/io/trajectory_csv.h"
 #include "sss/match/evaluate.h"
+#include "sss/slam/relative_pose.h"
 
 namespace sss::app {
 namespace {
@@ -163,6 +166,20 @@ json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
                        {"precision", Round(matches > 0 ? static_cast<double>(correct) / matches : 0.0)}}}};
 }
 
+// The relative-pose options the run used (run.json "config"; the rest at their defaults).
+slam::RelativePoseOptions RelativePoseOptionsOfRun(const json& run) {
+  slam::RelativePoseOptions o;
+  const json config = run.value("config", json::object());
+  o.group_window_m = config.value("group_window_m", o.group_window_m);
+  o.max_matches_per_problem = config.value("max_matches_per_problem", o.max_matches_per_problem);
+  o.min_disagreement_reduction = config.value("min_disagreement_reduction", o.min_disagreement_reduction);
+  o.accept_disagreement_m = config.value("accept_disagreement_m", o.accept_disagreement_m);
+  o.sigma_range_m = config.value("sigma_range_m", o.sigma_range_m);
+  o.beam_width_rad = config.value("beam_width_rad", o.beam_width_rad);
+  if (const std::string e = o.Check(); !e.empty()) throw InputError("run.json", "config", e);
+  return o;
+}
+
 int RunEvaluate(const EvaluateArgs& args) {
   if (const std::string e = args.rpe.Check(); !e.empty()) throw InputError("", "--segment", e);
   const fs::path run_dir(args.run_dir);
@@ -290,8 +307,29 @@ int RunEvaluate(const EvaluateArgs& args) {
   } else {
     skip("match_quality", survey ? "needs the survey's truth trajectory and bathymetry" : why_no_survey);
   }
-  skip("landmark_depth_error", "needs the relative-pose landmarks, which run does not write (paper Fig. 12: see "
-                               "bench/ and docs/results.md)");
+  // Landmark depth error with and without the depth prior: the run's relative-pose problems
+  // solved again both ways (the run does not write its landmarks).
+  if (survey && survey->bathymetry && !matches.empty()) {
+    slam::RelativePoseOptions options = RelativePoseOptionsOfRun(run);
+    json j = {{"matches", metrics["correspondences_used_by_run"]}};
+    for (const bool prior : {true, false}) {
+      options.depth_prior = prior;
+      slam::ClosureReport report;
+      std::vector<slam::LandmarkEstimate> landmarks;
+      slam::EstimateLoopClosures(matches, dr, survey->sonar, options, &report, &landmarks);
+      const eval::LandmarkDepthError e = eval::MeasureLandmarkDepthError(landmarks, *survey->bathymetry);
+      j[prior ? "with_prior" : "without_prior"] = {{"problems", report.problems},
+                                                   {"accepted_problems", report.accepted},
+                                                   {"absolute", StatsJson(e.absolute_m)},
+                                                   {"mean_signed_m", Round(e.mean_signed_m)},
+                                                   {"initial_absolute", StatsJson(e.initial_absolute_m)}};
+    }
+    metrics["landmark_depth_error"] = j;
+  } else {
+    skip("landmark_depth_error", !survey              ? why_no_survey
+                                 : matches.empty()    ? "the run has no matches"
+                                                      : "needs a bathymetry grid (truth/bathymetry.tif)");
+  }
   metrics["skipped"] = skipped;
   io::WriteFileAtomically(run_dir / "metrics.json", metrics.dump(1) + "\n");
 
@@ -316,6 +354,14 @@ int RunEvaluate(const EvaluateArgs& args) {
       per_pair += fmt::format(" {}-{}:{}", p["swath_a"].get<int>(), p["swath_b"].get<int>(), p["matches"].get<int>());
     std::printf("  matches per pair:%s (precision %.2f %%)\n", per_pair.c_str(),
                 100.0 * metrics["match_quality"]["overall"]["precision"].get<double>());
+  }
+  if (metrics.contains("landmark_depth_error")) {
+    const json& d = metrics["landmark_depth_error"];
+    std::printf("  landmark depth error (mean |depth - seabed|): with the depth prior %.2f m (%d landmarks), "
+                "without %.2f m (%d)\n",
+                d["with_prior"]["absolute"]["mean_m"].get<double>(), d["with_prior"]["absolute"]["count"].get<int>(),
+                d["without_prior"]["absolute"]["mean_m"].get<double>(),
+                d["without_prior"]["absolute"]["count"].get<int>());
   }
   if (run.contains("mosaic_consistency") && run["mosaic_consistency"].value("pairs", 0) > 0)
     std::printf("  mosaic consistency: DR %.3f -> SLAM %.3f\n", run["mosaic_consistency"]["dr"].get<double>(),

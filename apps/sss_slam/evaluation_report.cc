@@ -157,7 +157,9 @@ constexpr const char* kPageScript = R"JS(
     traj.push({x: data.closures.x, y: data.closures.y, name: 'loop closures', mode: 'lines',
                line: {color: 'rgba(44,160,44,0.5)', width: 1}});
   plots.push(Plotly.newPlot('plot-trajectory', traj,
-      layout('Trajectories, top down', 'east [m]', 'north [m]', {yaxis: {title: {text: 'north [m]'}, scaleanchor: 'x'}}),
+      layout('Trajectories, top down', 'east [m]', 'north [m]',
+             {xaxis: {title: {text: 'east [m]'}, constrain: 'domain'},
+              yaxis: {title: {text: 'north [m]'}, scaleanchor: 'x', scaleratio: 1, constrain: 'domain'}}),
       config));
 
   // ATE per ping.
@@ -270,6 +272,10 @@ std::string HeadlineTable(const json& m) {
   if (m.contains("landmark_consistency"))
     row("landmark consistency (mean)", Number(m["landmark_consistency"]["dr"]["distance"]["mean_m"], " m"),
         Number(m["landmark_consistency"]["slam"]["distance"]["mean_m"], " m"));
+  if (m.contains("landmark_depth_error"))
+    rows += fmt::format("<tr><td>landmark depth error (mean)</td><td colspan=2>{} with the depth prior, {} without</td></tr>\n",
+                        Number(m["landmark_depth_error"]["with_prior"]["absolute"]["mean_m"], " m"),
+                        Number(m["landmark_depth_error"]["without_prior"]["absolute"]["mean_m"], " m"));
   if (m.contains("mosaic_consistency"))
     row("mosaic consistency (NCC)", Number(m["mosaic_consistency"]["dr"], "", 3),
         Number(m["mosaic_consistency"]["slam"], "", 3));

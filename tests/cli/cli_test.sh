@@ -241,12 +241,13 @@ for key in '"ate"' '"rpe"' '"landmark_consistency"' '"match_quality"' '"per_ping
 done
 grep -qE "ATE \(truth\): DR [0-9.]+ m -> SLAM [0-9.]+ m" "$work/out" || fail "evaluate does not print the ATE: $(cat "$work/out")"
 grep -q "landmark consistency (" "$work/out" || fail "evaluate does not print the landmark consistency: $(cat "$work/out")"
-grep -q "skipped landmark_depth_error" "$work/out" || fail "evaluate does not list its skipped metrics"
+grep -q "landmark depth error (mean |depth - seabed|): with the depth prior" "$work/out" || fail "evaluate does not print the landmark depth error: $(cat "$work/out")"
 # The ATE agrees with run's.
 ate_run=$(printf '%.2f' "$(grep -A4 '"ate_m"' "$work/run1/run.json" | grep '"slam":' | grep -oE '[0-9.e+-]+' | head -1)")
 grep -q "SLAM $ate_run m RMSE" "$work/out" || fail "evaluate's ATE differs from run.json's ($ate_run): $(cat "$work/out")"
 expect 0 "" -- "$bin" evaluate "$work/run_real"
 grep -q '"skipped"' "$work/run_real/metrics.json" || fail "metrics.json of the real run has no skipped list"
+grep -q "skipped landmark_depth_error: the run has no matches" "$work/out" || fail "evaluate on real data does not say why the depth error is skipped"
 grep -q "skipped ate: the survey has no truth" "$work/out" || fail "evaluate on real data does not say why ATE is skipped: $(cat "$work/out")"
 grep -q "mosaic consistency: not scored (no overlapping swaths)" "$work/out" || fail "evaluate on real data does not say why the mosaic consistency is not scored"
 [ -s "$work/run_real/report.html" ] || fail "evaluate on real data wrote no report.html"

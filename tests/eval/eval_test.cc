@@ -12,6 +12,7 @@
 #include "sss/core/sonar_geometry.h"
 #include "sss/eval/error_stats.h"
 #include "sss/eval/landmark_consistency.h"
+#include "sss/eval/landmark_depth.h"
 #include "sss/eval/trajectory_metrics.h"
 
 namespace sss::eval {
@@ -288,6 +289,33 @@ TEST_F(LandmarkConsistencyTest, ReportsPerPairAndSkipsPixelsInTheWaterColumn) {
   EXPECT_EQ(m.overall.distance_m.count, 8);
   c.push_back({0, 1.0, column, 3, 1.0, column, 0.0});
   EXPECT_THROW(MeasureLandmarkConsistency(c, three, sonar_, &bathymetry_), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sss::eval
+
+namespace sss::eval {
+namespace {
+
+TEST(LandmarkDepthErrorTest, MeasuresDepthAgainstTheSeabed) {
+  BathymetryGrid seabed;
+  seabed.origin_north_m = 0.0;
+  seabed.origin_east_m = 0.0;
+  seabed.cell_size_m = 1.0;
+  seabed.depth_m = cv::Mat_<float>(11, 11);
+  for (int r = 0; r < 11; ++r)
+    for (int c = 0; c < 11; ++c) seabed.depth_m(r, c) = static_cast<float>(20.0 + 0.1 * c);  // 20 m + 0.1 east
+  std::vector<slam::LandmarkEstimate> landmarks(2);
+  landmarks[0].position_m = {5.0, 5.0, 21.0};  // seabed 20.5: 0.5 m below it
+  landmarks[1].position_m = {2.0, 8.0, 19.3};  // seabed 20.8: 1.5 m above it
+  landmarks[0].initial_m = {5.0, 5.0, 20.5};
+  landmarks[1].initial_m = {2.0, 8.0, 22.8};
+  const LandmarkDepthError e = MeasureLandmarkDepthError(landmarks, seabed);
+  EXPECT_NEAR(e.absolute_m.mean, 1.0, 1e-5);
+  EXPECT_NEAR(e.absolute_m.max, 1.5, 1e-5);
+  EXPECT_NEAR(e.mean_signed_m, -0.5, 1e-5);
+  EXPECT_NEAR(e.initial_absolute_m.mean, 1.0, 1e-5);
+  EXPECT_EQ(MeasureLandmarkDepthError({}, seabed).absolute_m.count, 0);
 }
 
 }  // namespace
