@@ -17,6 +17,7 @@ build: setup
 demo: build
 	$(SSS) simulate --preset paper --seed 1 --out $(DEMO_OUT)/paper
 	$(SSS) run $(DEMO_OUT)/paper --out $(DEMO_OUT)/run
+	$(SSS) evaluate $(DEMO_OUT)/run
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
