@@ -52,22 +52,24 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
 
   double t[3] = {t_dr.x(), t_dr.y(), t_dr.z()};
   double omega[3] = {0.0, 0.0, 0.0};
+  // The matches whose two pixels both reach the seabed, with their DR seabed points.
+  std::vector<const PixelMatch*> used;
   std::vector<Eigen::Vector3d> landmark;
-  std::vector<Eigen::Vector3d> point_a, point_b;  // DR seabed points of the two pixels
-  ceres::Problem problem;
+  std::vector<Eigen::Vector3d> point_a, point_b;
   for (const PixelMatch& m : matches) {
     const std::optional<Eigen::Vector3d> pa = SeabedPoint(geos[sa], m.ping_a, m.bin_a);
     const std::optional<Eigen::Vector3d> pb = SeabedPoint(geos[sb], m.ping_b, m.bin_b);
     if (!pa || !pb) continue;
+    used.push_back(&m);
     point_a.push_back(*pa);
     point_b.push_back(*pb);
     landmark.push_back(0.5 * (*pa + *pb));
   }
   if (landmark.empty()) return result;
   result.landmarks.resize(landmark.size());
-  int k = 0;
-  for (const PixelMatch& m : matches) {
-    if (!SeabedPoint(geos[sa], m.ping_a, m.bin_a) || !SeabedPoint(geos[sb], m.ping_b, m.bin_b)) continue;
+  ceres::Problem problem;
+  for (size_t k = 0; k < used.size(); ++k) {
+    const PixelMatch& m = *used[k];
     double* x = landmark[k].data();
     result.landmarks[k].initial_m = landmark[k];
     const Side side_a = sonar.SideOfColumn(m.bin_a), side_b = sonar.SideOfColumn(m.bin_b);
@@ -93,7 +95,6 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
                                    new LandmarkDepthPriorCost(nearer.position_m.z() + nearer.altitude_m, sigma)),
                                nullptr, x);
     }
-    ++k;
   }
   const Eigen::Vector3d sigma_t(std::max(o.min_sigma_xy_m, o.sigma_x_per_dx * std::abs(t_dr.x())),
                                 std::max(o.min_sigma_xy_m, o.sigma_y_per_dy * std::abs(t_dr.y())), o.sigma_z_m);
