@@ -78,6 +78,10 @@ sss_add_test(slam_test
   SOURCES slam/slam_test.cc
   DEPS sss::slam sss::match sss::sim)
 
+sss_add_test(closure_test
+  SOURCES slam/closure_test.cc
+  DEPS sss::slam)
+
 # A short libFuzzer run of the XTF and JSF readers (needs clang; scripts/setup installs it).
 find_program(SSS_CLANGXX clang++)
 if(SSS_CLANGXX)

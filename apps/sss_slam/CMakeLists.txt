@@ -4,7 +4,7 @@ target_include_directories(sss_app_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_app_config PUBLIC sss::sim yaml-cpp fmt::fmt)
 sss_target_settings(sss_app_config)
 
-add_executable(sss_slam_cli main.cc cmd_canonical.cc cmd_evaluate.cc cmd_export_xtf.cc cmd_import.cc cmd_info.cc cmd_match.cc cmd_mosaic.cc cmd_preview.cc cmd_run.cc cmd_simulate.cc
+add_executable(sss_slam_cli main.cc closures_csv.cc cmd_canonical.cc cmd_evaluate.cc cmd_export_xtf.cc cmd_import.cc cmd_info.cc cmd_match.cc cmd_mosaic.cc cmd_preview.cc cmd_run.cc cmd_simulate.cc
                             evaluation_report.cc front_end_args.cc mosaic_output.cc progress.cc recording.cc run_config.cc survey_input.cc validators.cc xtf_args.cc)
 set_target_properties(sss_slam_cli PROPERTIES OUTPUT_NAME sss-slam)
 target_link_libraries(sss_slam_cli PRIVATE sss_app_config sss::eval sss::geo sss::image sss::io sss::match sss::mosaic sss::sim sss::slam

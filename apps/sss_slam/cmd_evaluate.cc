@@ -17,10 +17,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "closures_csv.h"
 #include "commands.h"
 #include "evaluation_report.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
+#include "sss/eval/closure_error.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
 #include "sss/eval/trajectory_metrics.h"
@@ -166,6 +168,49 @@ json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
                        {"precision", Round(matches > 0 ? static_cast<double>(correct) / matches : 0.0)}}}};
 }
 
+json SignedJson(const eval::SignedErrorStats& s, const std::string& unit) {
+  const double u = unit == "rad" ? 1e-6 : 1e-4;
+  return {{"count", s.count}, {"median_" + unit, Round(s.median, u)}, {"rms_" + unit, Round(s.rms, u)},
+          {"median_abs_normalized", Round(s.median_abs_normalized, 1e-3)}};
+}
+
+json PairClosureJson(const eval::PairClosureQuality& q) {
+  json j = {{"problems", q.problems}, {"accepted", q.accepted}, {"rejected", json(q.rejected)},
+            {"along", SignedJson(q.along_m, "m")}, {"across", SignedJson(q.across_m, "m")},
+            {"yaw", SignedJson(q.yaw_rad, "rad")}};
+  if (q.swath_a >= 0) j["swath_a"] = q.swath_a, j["swath_b"] = q.swath_b;
+  return j;
+}
+
+// Every relative-pose problem of the run against the true relative pose of its two pings.
+json ClosureQualityJson(const std::vector<slam::LoopClosure>& problems, const std::vector<Trajectory>& truth,
+                        const std::string& file) {
+  std::vector<eval::ClosureError> errors;
+  json rows = {{"swath_a", json::array()}, {"swath_b", json::array()}, {"ping_a", json::array()},
+               {"status", json::array()}, {"along_m", json::array()}, {"across_m", json::array()},
+               {"yaw_rad", json::array()}, {"sigma_across_m", json::array()}};
+  for (const slam::LoopClosure& c : problems) {
+    try {
+      errors.push_back(eval::MeasureClosureError(c, truth));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(file, "", std::string(e.what()) + " (does it belong to this run?)");
+    }
+    const eval::ClosureError& e = errors.back();
+    rows["swath_a"].push_back(e.swath_a);
+    rows["swath_b"].push_back(e.swath_b);
+    rows["ping_a"].push_back(e.ping_a);
+    rows["status"].push_back(slam::OutcomeName(e.outcome));
+    rows["along_m"].push_back(Round(e.along_m, 1e-3));
+    rows["across_m"].push_back(Round(e.across_m, 1e-3));
+    rows["yaw_rad"].push_back(Round(e.yaw_rad, 1e-5));
+    rows["sigma_across_m"].push_back(Round(e.sigma_across_m, 1e-3));
+  }
+  const eval::ClosureQuality q = eval::SummarizeClosureErrors(errors);
+  json pairs = json::array();
+  for (const eval::PairClosureQuality& p : q.pairs) pairs.push_back(PairClosureJson(p));
+  return {{"pairs", pairs}, {"overall", PairClosureJson(q.overall)}, {"closures", rows}};
+}
+
 // The relative-pose options the run used (run.json "config"; the rest at their defaults).
 slam::RelativePoseOptions RelativePoseOptionsOfRun(const json& run) {
   slam::RelativePoseOptions o;
@@ -197,7 +242,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   metrics["run"] = args.run_dir;
   metrics["correspondences_used_by_run"] = run.value("correspondences", std::string("detected"));
   for (const char* key : {"counts", "stages", "config", "mosaic_consistency", "seconds", "peak_rss_mib",
-                          "trajectory_unchanged_because"})
+                          "trajectory_unchanged_because", "closure_outcomes", "dr_calibration"})
     if (run.contains(key)) metrics[key] = run[key];
   {
     std::map<std::pair<int, int>, int> per_pair;
@@ -247,6 +292,16 @@ int RunEvaluate(const EvaluateArgs& args) {
     }
     metrics["ate"] = {{"reference", reference_label}, {"dr", AteJson(*ate_dr)}, {"slam", AteJson(*ate_slam)},
                       {"per_ping", curve}};
+    // The part loop closures can observe: after the best rotation and scale about the first ping.
+    for (const auto& [name, trajectory] : {std::pair<std::string, const std::vector<Trajectory>*>{"dr", &dr},
+                                           {"slam", &slam}}) {
+      const eval::ObservableTrajectoryError o = eval::ComputeObservableTrajectoryError(*trajectory, *reference);
+      json j = AteJson(o.ate);
+      j["removed_rotation_rad"] = Round(o.rotation_rad, 1e-6);
+      j["removed_scale"] = Round(o.scale, 1e-6);
+      metrics["observable_ate"][name] = j;
+    }
+    metrics["observable_ate"]["reference"] = reference_label;
     metrics["rpe"] = {{"reference", reference_label},
                       {"segment_length_m", args.rpe.segment_length_m},
                       {"start_spacing_m", args.rpe.start_spacing_m},
@@ -255,6 +310,15 @@ int RunEvaluate(const EvaluateArgs& args) {
   } else {
     skip("ate", no_reference);
     skip("rpe", no_reference);
+  }
+
+  // Each relative-pose problem against the true relative pose of its two pings.
+  if (reference && fs::exists(run_dir / "loop_closures.csv")) {
+    metrics["closure_quality"] = ClosureQualityJson(ReadLoopClosuresCsv(run_dir / "loop_closures.csv"), *reference,
+                                                    (run_dir / "loop_closures.csv").string());
+    metrics["closure_quality"]["reference"] = reference_label;
+  } else {
+    skip("closure_quality", reference ? "the run folder has no loop_closures.csv" : no_reference);
   }
 
   // Landmark consistency of the annotated or oracle correspondences.
@@ -340,6 +404,23 @@ int RunEvaluate(const EvaluateArgs& args) {
   if (ate_dr)
     std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", reference_label.c_str(),
                 ate_dr->error_m.rmse, ate_slam->error_m.rmse, ate_dr->error_m.max, ate_slam->error_m.max);
+  if (metrics.contains("observable_ate"))
+    std::printf("  observable ATE (after the best rotation + scale about the first ping): DR %.2f m -> SLAM %.2f m\n",
+                metrics["observable_ate"]["dr"]["rmse_m"].get<double>(),
+                metrics["observable_ate"]["slam"]["rmse_m"].get<double>());
+  if (metrics.contains("closure_quality")) {
+    const json& o = metrics["closure_quality"]["overall"];
+    std::printf("  loop closures vs truth: %d of %d accepted; across-track error median %+.3f m, RMS %.3f m; along "
+                "median %+.3f m, RMS %.3f m\n",
+                o["accepted"].get<int>(), o["problems"].get<int>(), o["across"]["median_m"].get<double>(),
+                o["across"]["rms_m"].get<double>(), o["along"]["median_m"].get<double>(),
+                o["along"]["rms_m"].get<double>());
+    std::string per_pair;
+    for (const json& p : metrics["closure_quality"]["pairs"])
+      per_pair += fmt::format(" {}-{}:{:+.2f}/{:.2f}", p["swath_a"].get<int>(), p["swath_b"].get<int>(),
+                              p["across"]["median_m"].get<double>(), p["across"]["rms_m"].get<double>());
+    std::printf("  across-track closure error per pair (median/RMS, m):%s\n", per_pair.c_str());
+  }
   if (metrics.contains("rpe"))
     std::printf("  RPE per %.0f m: DR %.2f m -> SLAM %.2f m (mean)\n", args.rpe.segment_length_m,
                 metrics["rpe"]["dr"]["translation"]["mean_m"].get<double>(),

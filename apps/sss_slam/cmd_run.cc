@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "closures_csv.h"
 #include "commands.h"
 #include "front_end_args.h"
 #include "mosaic_output.h"
@@ -88,21 +90,6 @@ std::vector<PixelMatch> OracleMatches(const Survey& survey) {
   return out;
 }
 
-void WriteLoopClosuresCsv(const fs::path& path, const std::vector<slam::LoopClosure>& closures) {
-  io::CsvWriter w({"swath_a", "ping_a", "swath_b", "ping_b", "x", "y", "z", "roll", "pitch", "yaw", "sigma_x",
-                   "sigma_y", "sigma_z", "sigma_roll", "sigma_pitch", "sigma_yaw", "matches", "disagreement_before_m",
-                   "disagreement_after_m"});
-  for (const slam::LoopClosure& c : closures) {
-    const Eigen::Vector3d rpy = RollPitchYawFromRotation(c.a_from_b.linear());
-    w.Add(c.swath_a).Add(c.ping_a).Add(c.swath_b).Add(c.ping_b);
-    for (int k = 0; k < 3; ++k) w.Add(c.a_from_b.translation()[k]);
-    for (int k = 0; k < 3; ++k) w.Add(rpy[k]);
-    for (int k = 0; k < 6; ++k) w.Add(std::sqrt(c.covariance(k, k)));
-    w.Add(c.matches).Add(c.disagreement_before_m).Add(c.disagreement_after_m).EndRow();
-  }
-  io::WriteFileAtomically(path, w.text());
-}
-
 struct MosaicResult {
   double mean_ncc = 0.0;
   int pairs = 0;
@@ -168,12 +155,15 @@ int RunRun(RunArgs args) {
 
   progress.Update("relative poses", 0.4);
   slam::ClosureReport closure_report;
+  std::vector<slam::LoopClosure> problems;  // every problem with its outcome
   const std::vector<slam::LoopClosure> closures =
-      slam::EstimateLoopClosures(matches, dr, survey.sonar, args.relative, &closure_report);
+      slam::EstimateLoopClosures(matches, dr, survey.sonar, args.relative, &closure_report, nullptr, &problems);
   stages.Done("relative poses", fmt::format("{} problems, {} loop closures accepted ({} not converged, {} without "
-                                            "covariance, {} not reducing the disagreement)",
+                                            "covariance, {} inconsistent with the DR, {} with their pair, {} not "
+                                            "reducing the disagreement)",
                                             closure_report.problems, closure_report.accepted,
                                             closure_report.not_converged, closure_report.no_covariance,
+                                            closure_report.inconsistent_with_dr, closure_report.inconsistent_with_pair,
                                             closure_report.disagreement_not_reduced));
 
   progress.Update("pose graph", 0.6);
@@ -186,13 +176,22 @@ int RunRun(RunArgs args) {
                                                       : "no relative pose passed the acceptance tests";
   } else {
     corrected = slam::OptimizePoseGraph(dr, closures, args.graph, &graph_report);
+    // The graph's rejections, marked on the problems (accepted closures keep their order there).
+    std::vector<size_t> accepted_index;
+    for (size_t k = 0; k < problems.size(); ++k)
+      if (problems[k].outcome == slam::ProblemOutcome::kAccepted) accepted_index.push_back(k);
+    for (const int k : graph_report.rejected_closures) problems[accepted_index[k]].outcome = slam::ProblemOutcome::kRejectedByGraph;
+    closure_report = slam::ClosureReport::Of(problems);
   }
   stages.Done("pose graph", why_unchanged.empty()
-                                ? fmt::format("{} poses, {} odometry and {} loop-closure factors, {} solves, cost "
-                                              "{:.4g} -> {:.4g}",
+                                ? fmt::format("{} poses, {} odometry and {} loop-closure factors ({} removed by the "
+                                              "graph's test), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale "
+                                              "error {:+.3f} % +- {:.3f} %",
                                               graph_report.poses, graph_report.odometry_factors,
-                                              graph_report.closure_factors, graph_report.solves,
-                                              graph_report.initial_cost, graph_report.final_cost)
+                                              graph_report.closure_factors, graph_report.rejected_closures.size(),
+                                              graph_report.solves, graph_report.initial_cost, graph_report.final_cost,
+                                              100.0 * graph_report.speed_scale_error,
+                                              100.0 * graph_report.speed_scale_sigma)
                                 : "skipped: " + why_unchanged);
 
   progress.Update("writing", 0.75);
@@ -201,7 +200,7 @@ int RunRun(RunArgs args) {
   io::WriteTrajectoryCsv(out / "trajectory_dr.csv", dr);
   io::WriteTrajectoryCsv(out / "trajectory_slam.csv", corrected);
   io::WriteMatchesCsv(out / "matches.csv", matches);
-  WriteLoopClosuresCsv(out / "loop_closures.csv", closures);
+  WriteLoopClosuresCsv(out / "loop_closures.csv", problems);
   MosaicResult mosaic_dr, mosaic_slam;
   if (args.mosaics) {
     progress.Update("mosaics", 0.8);
@@ -226,6 +225,8 @@ int RunRun(RunArgs args) {
   j["config"] = {{"depth_prior", args.relative.depth_prior},
                  {"group_window_m", args.relative.group_window_m},
                  {"max_matches_per_problem", args.relative.max_matches_per_problem},
+                 {"acceptance", args.relative.acceptance == slam::ClosureAcceptance::kConsistency
+                                    ? "consistency" : "disagreement_reduction"},
                  {"min_disagreement_reduction", args.relative.min_disagreement_reduction},
                  {"accept_disagreement_m", args.relative.accept_disagreement_m},
                  {"sigma_range_m", args.relative.sigma_range_m},
@@ -239,8 +240,19 @@ int RunRun(RunArgs args) {
                  {"overlapping_pairs", matched.overlapping_pairs.size()},
                  {"matches", matches.size()},
                  {"relative_pose_problems", closure_report.problems},
-                 {"loop_closures", closures.size()},
+                 {"loop_closures", closure_report.accepted},
                  {"pose_graph_solves", graph_report.solves}};
+  j["closure_outcomes"] = {{"accepted", closure_report.accepted},
+                           {"not_converged", closure_report.not_converged},
+                           {"no_covariance", closure_report.no_covariance},
+                           {"no_geometry", closure_report.no_geometry},
+                           {"inconsistent_with_dr", closure_report.inconsistent_with_dr},
+                           {"inconsistent_with_pair", closure_report.inconsistent_with_pair},
+                           {"rejected_by_graph", closure_report.rejected_by_graph},
+                           {"disagreement_not_reduced", closure_report.disagreement_not_reduced}};
+  if (args.graph.estimate_speed_scale && !closures.empty())
+    j["dr_calibration"] = {{"speed_scale_error", graph_report.speed_scale_error},
+                           {"speed_scale_sigma", graph_report.speed_scale_sigma}};
   if (!why_unchanged.empty()) j["trajectory_unchanged_because"] = why_unchanged;
   j["stages"] = stages.json();
   if (args.mosaics)
@@ -254,9 +266,13 @@ int RunRun(RunArgs args) {
   io::WriteFileAtomically(out / "run.json", j.dump(2) + "\n");
   progress.Done();
 
-  std::printf("run: %zu swaths, %d pings, %zu overlapping pairs, %zu %s, %zu loop closures\n", survey.swaths.size(),
-              survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
-              args.oracle ? "oracle correspondences" : "matches", closures.size());
+  std::printf("run: %zu swaths, %d pings, %zu overlapping pairs, %zu %s, %d of %d relative poses accepted as loop "
+              "closures\n",
+              survey.swaths.size(), survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
+              args.oracle ? "oracle correspondences" : "matches", closure_report.accepted, closure_report.problems);
+  if (j.contains("dr_calibration"))
+    std::printf("  DR speed-scale error estimated: %+.3f %% +- %.3f %%\n", 100.0 * graph_report.speed_scale_error,
+                100.0 * graph_report.speed_scale_sigma);
   std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, matches.csv, loop_closures.csv, %srun.json\n",
               args.out.c_str(), args.mosaics ? "mosaic_{dr,slam}.{png,tif}, " : "");
   if (!why_unchanged.empty()) std::printf("  trajectory unchanged (= DR): %s\n", why_unchanged.c_str());
@@ -296,8 +312,16 @@ CommandRunner RegisterRun(CLI::App& app) {
   track(app.add_option("--max-matches", r.max_matches_per_problem, "matches per relative-pose problem, at most; default 40")
             ->check(PositiveNumber()),
         [](const RunArgs& f, RunArgs& m) { m.relative.max_matches_per_problem = f.relative.max_matches_per_problem; });
+  track(app.add_option("--acceptance", r.acceptance,
+                       "how relative poses become loop closures: consistency (tests against the DR and the pair's "
+                       "other closures) or disagreement_reduction (the reference's 2x rule); default consistency")
+            ->transform(CLI::CheckedTransformer(std::map<std::string, slam::ClosureAcceptance>{
+                {"consistency", slam::ClosureAcceptance::kConsistency},
+                {"disagreement_reduction", slam::ClosureAcceptance::kDisagreementReduction}})),
+        [](const RunArgs& f, RunArgs& m) { m.relative.acceptance = f.relative.acceptance; });
   track(app.add_option("--min-reduction", r.min_disagreement_reduction,
-                       "a loop closure must shrink the landmark disagreement by more than this factor; default 2")
+                       "with --acceptance disagreement_reduction: a loop closure must shrink the landmark disagreement by more "
+                       "than this factor; default 2")
             ->check(CLI::Range(1.0, 1e9)),
         [](const RunArgs& f, RunArgs& m) { m.relative.min_disagreement_reduction = f.relative.min_disagreement_reduction; });
   track(app.add_option("--accept-disagreement", r.accept_disagreement_m,

@@ -89,8 +89,10 @@ json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) 
   const io::CsvTable table = io::CsvTable::Read(path);
   const int sa = table.RequireColumn("swath_a"), pa = table.RequireColumn("ping_a");
   const int sb = table.RequireColumn("swath_b"), pb = table.RequireColumn("ping_b");
+  const int status = table.FindColumn("status");  // rows of rejected problems are not drawn
   auto valid = [&](int s, int p) { return s >= 0 && s < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[s].size()); };
   for (const io::CsvRow& row : table.rows()) {
+    if (status >= 0 && row.cells[status] != "accepted") continue;
     const int a = table.Int(row, sa), i = table.Int(row, pa), b = table.Int(row, sb), j = table.Int(row, pb);
     if (!valid(a, i) || !valid(b, j)) continue;
     for (const Eigen::Vector3d& p : {slam[a][i].position_m, slam[b][j].position_m}) {
@@ -206,6 +208,36 @@ constexpr const char* kPageScript = R"JS(
     plots.push(empty('plot-matches', 'the run has no matches'));
   }
 
+  // Loop closures against the truth: one plot per swath pair, the error of every problem's
+  // relative pose (along and across track) along swath a, accepted and rejected.
+  const container = document.getElementById('closure-plots');
+  if (m.closure_quality && m.closure_quality.closures.swath_a.length > 0) {
+    const c = m.closure_quality.closures;
+    for (const p of m.closure_quality.pairs) {
+      const id = 'plot-closures-' + p.swath_a + '-' + p.swath_b;
+      const div = document.createElement('div');
+      div.id = id;
+      div.className = 'sss-plot';
+      container.appendChild(div);
+      const traces = [];
+      for (const [axis, color] of [['across_m', '#1f77b4'], ['along_m', '#ff7f0e']])
+        for (const accepted of [true, false]) {
+          const idx = c.swath_a.map((_, k) => k).filter(k => c.swath_a[k] === p.swath_a && c.swath_b[k] === p.swath_b &&
+                                                             (c.status[k] === 'accepted') === accepted);
+          if (idx.length === 0) continue;
+          traces.push({x: idx.map(k => c.ping_a[k]), y: idx.map(k => c[axis][k]), mode: 'markers', type: 'scatter',
+                       name: axis.replace('_m', '') + (accepted ? ' (accepted)' : ' (rejected)'),
+                       text: idx.map(k => c.status[k]),
+                       marker: {color: accepted ? color : 'rgba(127,127,127,0.6)', symbol: accepted ? 'circle' : 'x', size: 6}});
+        }
+      const title = 'Closures ' + pairName(p) + ' vs truth: across median ' + p.across.median_m.toFixed(2) +
+                    ' m, RMS ' + p.across.rms_m.toFixed(2) + ' m; ' + p.accepted + ' of ' + p.problems + ' accepted';
+      plots.push(Plotly.newPlot(id, traces, layout(title, 'anchor ping of swath ' + p.swath_a, 'error [m]'), config));
+    }
+  } else {
+    container.innerHTML = '<p class="sss-empty">Not available: ' + skippedReason('closure_quality') + '</p>';
+  }
+
   Promise.all(plots).then(() => {
     const missing = Array.from(document.querySelectorAll('.sss-plot'))
         .filter(div => !div.querySelector('.main-svg') && !div.querySelector('.sss-empty')).map(div => div.id);
@@ -266,6 +298,21 @@ std::string HeadlineTable(const json& m) {
         Number(m["ate"]["dr"]["horizontal_rmse_m"], "") + " / " + Number(m["ate"]["dr"]["vertical_rmse_m"], " m"),
         Number(m["ate"]["slam"]["horizontal_rmse_m"], "") + " / " + Number(m["ate"]["slam"]["vertical_rmse_m"], " m"));
   }
+  if (m.contains("observable_ate"))
+    row("observable ATE RMSE (after the best rotation + scale about the first ping)",
+        Number(m["observable_ate"]["dr"]["rmse_m"], " m"), Number(m["observable_ate"]["slam"]["rmse_m"], " m"));
+  if (m.contains("closure_quality")) {
+    const json& o = m["closure_quality"]["overall"];
+    rows += fmt::format("<tr><td>loop closures vs truth</td><td colspan=2>{} of {} accepted; across track median {} "
+                        "RMS {}; along track median {} RMS {}</td></tr>\n",
+                        o["accepted"].get<int>(), o["problems"].get<int>(), Number(o["across"]["median_m"], " m"),
+                        Number(o["across"]["rms_m"], " m"), Number(o["along"]["median_m"], " m"),
+                        Number(o["along"]["rms_m"], " m"));
+  }
+  if (m.contains("dr_calibration"))
+    rows += fmt::format("<tr><td>DR speed-scale error (estimated)</td><td colspan=2>{} ± {}</td></tr>\n",
+                        Number(json(100.0 * m["dr_calibration"]["speed_scale_error"].get<double>()), " %", 3),
+                        Number(json(100.0 * m["dr_calibration"]["speed_scale_sigma"].get<double>()), " %", 3));
   if (m.contains("rpe"))
     row(fmt::format("RPE per {:.0f} m (mean)", m["rpe"]["segment_length_m"].get<double>()),
         Number(m["rpe"]["dr"]["translation"]["mean_m"], " m"), Number(m["rpe"]["slam"]["translation"]["mean_m"], " m"));
@@ -358,6 +405,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
           "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n"
           "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n"
           "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n</div>\n";
+  html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
   html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
           "</div>\n";
   if (metrics.contains("stages")) html += "<h2>Stages</h2>\n" + StagesTable(metrics["stages"]);

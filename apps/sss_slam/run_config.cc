@@ -13,7 +13,11 @@
 namespace sss::app {
 namespace {
 
-using Ref = std::variant<double*, int*, bool*>;
+using Ref = std::variant<double*, int*, bool*, slam::ClosureAcceptance*>;
+
+const char* AcceptanceName(slam::ClosureAcceptance a) {
+  return a == slam::ClosureAcceptance::kConsistency ? "consistency" : "disagreement_reduction";
+}
 
 struct Field {
   std::string section, key;
@@ -49,8 +53,19 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"relative_pose", "min_depth_prior_sigma_m", &r.min_depth_prior_sigma_m, "depth prior sigma floor, m"},
       {"relative_pose", "group_window_m", &r.group_window_m, "window along swath a per problem, m (0 = one match per problem)"},
       {"relative_pose", "max_matches_per_problem", &r.max_matches_per_problem, "matches per problem, at most"},
-      {"relative_pose", "min_disagreement_reduction", &r.min_disagreement_reduction, "required disagreement reduction, factor"},
-      {"relative_pose", "accept_disagreement_m", &r.accept_disagreement_m, "or a final disagreement below this, m"},
+      {"relative_pose", "acceptance", &r.acceptance, "consistency (tests against DR and the pair) or disagreement_reduction (the reference's rule)"},
+      {"relative_pose", "min_sigma_m", &r.consistency.min_sigma_m, "consistency: floor of a closure's horizontal sigma in the tests, m"},
+      {"relative_pose", "min_sigma_yaw_rad", &r.consistency.min_sigma_yaw_rad, "consistency: floor of its yaw sigma, rad"},
+      {"relative_pose", "dr_sigma_fraction", &r.consistency.dr_sigma_fraction, "consistency: DR error sigma per m travelled between the two pings, 1"},
+      {"relative_pose", "dr_min_sigma_m", &r.consistency.dr_min_sigma_m, "consistency: DR error sigma floor, m"},
+      {"relative_pose", "dr_sigma_yaw_rad_per_sqrt_m", &r.consistency.dr_sigma_yaw_rad_per_sqrt_m, "consistency: DR yaw error sigma, rad per sqrt(m)"},
+      {"relative_pose", "dr_min_sigma_yaw_rad", &r.consistency.dr_min_sigma_yaw_rad, "consistency: DR yaw error sigma floor, rad"},
+      {"relative_pose", "dr_gate_chi2", &r.consistency.dr_gate_chi2, "consistency: chi-square gate against the DR (3 dof)"},
+      {"relative_pose", "pair_drift_fraction", &r.consistency.pair_drift_fraction, "consistency: drift sigma between two closures of a pair, per m apart, 1"},
+      {"relative_pose", "pair_drift_yaw_rad_per_sqrt_m", &r.consistency.pair_drift_yaw_rad_per_sqrt_m, "consistency: yaw drift between them, rad per sqrt(m)"},
+      {"relative_pose", "pair_gate_chi2", &r.consistency.pair_gate_chi2, "consistency: chi-square gate between closures of a pair (3 dof)"},
+      {"relative_pose", "min_disagreement_reduction", &r.min_disagreement_reduction, "disagreement_reduction: required reduction, factor"},
+      {"relative_pose", "accept_disagreement_m", &r.accept_disagreement_m, "disagreement_reduction: or a final disagreement below this, m"},
       {"relative_pose", "max_iterations", &r.max_iterations, "Levenberg-Marquardt iterations, at most"},
       {"pose_graph", "odometry_translation_fraction", &g.odometry_translation_fraction, "odometry translation sigma per step, fraction of the step"},
       {"pose_graph", "min_odometry_translation_sigma_m", &g.min_odometry_translation_sigma_m, "its floor, m"},
@@ -58,6 +73,10 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"pose_graph", "odometry_yaw_rad_per_sqrt_m", &g.odometry_yaw_rad_per_sqrt_m, "odometry yaw sigma, rad per sqrt(m)"},
       {"pose_graph", "closure_covariance_scale", &g.closure_covariance_scale, "loop-closure covariance scale, 1"},
       {"pose_graph", "closure_loss_scale", &g.closure_loss_scale, "Cauchy loss scale, sigmas (0 = none)"},
+      {"pose_graph", "estimate_speed_scale", &g.estimate_speed_scale, "DR speed-scale error as a graph variable, true/false"},
+      {"pose_graph", "speed_scale_prior_sigma", &g.speed_scale_prior_sigma, "its zero-mean prior sigma, 1 (fraction)"},
+      {"pose_graph", "closure_gate_chi2", &g.closure_gate_chi2, "closures with a larger squared whitened residual after the solve are removed (6 dof; 0 = no test)"},
+      {"pose_graph", "closure_gate_rounds", &g.closure_gate_rounds, "rounds of that test, at most"},
       {"pose_graph", "prior_sigma_m", &g.prior_sigma_m, "first-pose prior sigma, m"},
       {"pose_graph", "prior_sigma_rad", &g.prior_sigma_rad, "first-pose prior sigma, rad"},
       {"pose_graph", "incremental", &g.incremental, "solve swath by swath, true/false"},
@@ -75,12 +94,19 @@ void Assign(const Field& field, const YAML::Node& node, const std::string& sourc
   std::visit(
       [&](auto* target) {
         using T = std::remove_pointer_t<decltype(target)>;
-        const char* expected = std::is_same_v<T, double> ? "a number" : std::is_same_v<T, int> ? "an integer" : "true or false";
-        if (!node.IsScalar()) throw InputError(source, Where(node), name + ": expected " + expected);
-        try {
-          *target = node.as<T>();
-        } catch (const YAML::BadConversion&) {
-          throw InputError(source, Where(node), name + ": expected " + expected);
+        if constexpr (std::is_same_v<T, slam::ClosureAcceptance>) {
+          const std::string text = node.IsScalar() ? node.as<std::string>() : "";
+          if (text == "consistency") *target = slam::ClosureAcceptance::kConsistency;
+          else if (text == "disagreement_reduction") *target = slam::ClosureAcceptance::kDisagreementReduction;
+          else throw InputError(source, Where(node), name + ": expected consistency or disagreement_reduction");
+        } else {
+          const char* expected = std::is_same_v<T, double> ? "a number" : std::is_same_v<T, int> ? "an integer" : "true or false";
+          if (!node.IsScalar()) throw InputError(source, Where(node), name + ": expected " + expected);
+          try {
+            *target = node.as<T>();
+          } catch (const YAML::BadConversion&) {
+            throw InputError(source, Where(node), name + ": expected " + expected);
+          }
         }
       },
       field.ref);
@@ -134,6 +160,8 @@ std::string RunConfigYaml(const RunConfigTargets& targets) {
     const std::string value = std::visit(
         [](auto* v) -> std::string {
           if constexpr (std::is_same_v<std::remove_pointer_t<decltype(v)>, bool>) return *v ? "true" : "false";
+          else if constexpr (std::is_same_v<std::remove_pointer_t<decltype(v)>, slam::ClosureAcceptance>)
+            return AcceptanceName(*v);
           else return fmt::format("{}", *v);
         },
         f.ref);

@@ -10,6 +10,7 @@
 
 #include "sss/core/pose.h"
 #include "sss/core/sonar_geometry.h"
+#include "sss/eval/closure_error.h"
 #include "sss/eval/error_stats.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
@@ -316,6 +317,65 @@ TEST(LandmarkDepthErrorTest, MeasuresDepthAgainstTheSeabed) {
   EXPECT_NEAR(e.mean_signed_m, -0.5, 1e-5);
   EXPECT_NEAR(e.initial_absolute_m.mean, 1.0, 1e-5);
   EXPECT_EQ(MeasureLandmarkDepthError({}, seabed).absolute_m.count, 0);
+}
+
+// Rotating and scaling the whole estimate about its first ping (what a DR heading bias and a
+// speed-scale error do) leaves no observable error; a shift of one line stays.
+TEST(ObservableTrajectoryErrorTest, RotationAndScaleAboutTheFirstPingAreRemovedAShiftedLineIsNot) {
+  const std::vector<Trajectory> truth = {Line(200, 0.0, 0.0, 0.0), Line(200, 199.0, 40.0, std::numbers::pi)};
+  const double theta = 0.01, scale = 1.005;
+  std::vector<Trajectory> rotated = truth;
+  for (Trajectory& s : rotated)
+    for (PingNav& n : s) {
+      const Eigen::Vector2d p = n.position_m.head<2>();
+      n.position_m.head<2>() = scale * (Eigen::Rotation2Dd(theta) * p);
+    }
+  ASSERT_GT(ComputeAbsoluteTrajectoryError(rotated, truth).error_m.rmse, 1.0);
+  const ObservableTrajectoryError o = ComputeObservableTrajectoryError(rotated, truth);
+  EXPECT_LT(o.ate.error_m.rmse, 1e-9);
+  EXPECT_NEAR(o.rotation_rad, -theta, 1e-12);  // the removed rotation undoes the applied one
+  EXPECT_NEAR(o.scale, 1.0 / scale, 1e-12);
+
+  std::vector<Trajectory> shifted = truth;
+  for (PingNav& n : shifted[1]) n.position_m.y() += 1.0;  // line 1 one metre east
+  const ObservableTrajectoryError s = ComputeObservableTrajectoryError(shifted, truth);
+  // Half the pings are 1 m off; a rotation/scale can only trade part of that.
+  EXPECT_GT(s.ate.error_m.rmse, 0.3);
+  EXPECT_LT(s.ate.error_m.rmse, ComputeAbsoluteTrajectoryError(shifted, truth).error_m.rmse + 1e-12);
+}
+
+// A closure equal to the true relative pose plus a known error, in a's frame.
+TEST(ClosureErrorTest, MeasuresTheErrorInTheFirstPingsFrameAndSummarizesPerPair) {
+  const std::vector<Trajectory> truth = {Line(100, 0.0, 0.0, std::numbers::pi / 2), Line(100, 99.0, 30.0, -std::numbers::pi / 2)};
+  std::vector<ClosureError> errors;
+  for (int k = 0; k < 5; ++k) {
+    slam::LoopClosure c;
+    c.swath_a = 0, c.ping_a = 10 + 10 * k, c.swath_b = 1, c.ping_b = 80 - 10 * k;
+    const Eigen::Isometry3d a_from_b = truth[0][c.ping_a].WorldFromBody().inverse() * truth[1][c.ping_b].WorldFromBody();
+    c.a_from_b = a_from_b;
+    c.a_from_b.translation() += Eigen::Vector3d(0.1 * k, 0.5, 0.0);  // along 0.1 k, across 0.5
+    c.a_from_b.linear() = c.a_from_b.linear() * RotationFromRollPitchYaw({0.0, 0.0, 0.002});
+    c.covariance.diagonal() << 0.01, 0.25, 0.01, 1e-6, 1e-6, 1e-6;
+    c.outcome = k == 4 ? slam::ProblemOutcome::kInconsistentWithPair : slam::ProblemOutcome::kAccepted;
+    errors.push_back(MeasureClosureError(c, truth));
+    EXPECT_NEAR(errors.back().along_m, 0.1 * k, 1e-9);
+    EXPECT_NEAR(errors.back().across_m, 0.5, 1e-9);
+    EXPECT_NEAR(errors.back().yaw_rad, 0.002, 1e-9);
+    EXPECT_NEAR(errors.back().sigma_across_m, 0.5, 1e-12);
+  }
+  const ClosureQuality q = SummarizeClosureErrors(errors);
+  ASSERT_EQ(q.pairs.size(), 1u);
+  const PairClosureQuality& p = q.pairs[0];
+  EXPECT_EQ(p.problems, 5);
+  EXPECT_EQ(p.accepted, 4);
+  EXPECT_EQ(p.rejected.at("inconsistent_with_pair"), 1);
+  EXPECT_NEAR(p.along_m.median, 0.15, 1e-9);  // of 0, 0.1, 0.2, 0.3
+  EXPECT_NEAR(p.along_m.rms, std::sqrt((0.01 + 0.04 + 0.09) / 4.0), 1e-9);
+  EXPECT_NEAR(p.across_m.median, 0.5, 1e-9);
+  EXPECT_NEAR(p.across_m.median_abs_normalized, 1.0, 1e-9);
+  slam::LoopClosure outside;
+  outside.ping_b = 500;
+  EXPECT_THROW(MeasureClosureError(outside, truth), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -71,6 +72,41 @@ AbsoluteTrajectoryError ComputeAbsoluteTrajectoryError(const std::vector<Traject
     ate.end_m = errors.back();
   }
   return ate;
+}
+
+ObservableTrajectoryError ComputeObservableTrajectoryError(const std::vector<Trajectory>& estimate,
+                                                           const std::vector<Trajectory>& reference) {
+  CheckSameShape(estimate, reference);
+  ObservableTrajectoryError out;
+  // Horizontal positions as complex numbers north + i east: a rotation by yaw theta (clockwise
+  // from above) and a scale s is a multiplication by s e^{i theta}. The least-squares factor
+  // about the first ping is c = sum conj(e_k) r_k / sum |e_k|^2 (e, r: offsets from the first ping).
+  using Complex = std::complex<double>;
+  auto horizontal = [](const PingNav& p) { return Complex(p.position_m.x(), p.position_m.y()); };
+  const PingNav* first_estimate = nullptr;
+  const PingNav* first_reference = nullptr;
+  Complex numerator(0.0, 0.0);
+  double denominator = 0.0;
+  for (size_t s = 0; s < estimate.size(); ++s)
+    for (size_t p = 0; p < estimate[s].size(); ++p) {
+      if (!first_estimate) first_estimate = &estimate[s][p], first_reference = &reference[s][p];
+      const Complex e = horizontal(estimate[s][p]) - horizontal(*first_estimate);
+      const Complex r = horizontal(reference[s][p]) - horizontal(*first_reference);
+      numerator += std::conj(e) * r;
+      denominator += std::norm(e);
+    }
+  const Complex c = denominator > 0.0 ? numerator / denominator : Complex(1.0, 0.0);
+  out.rotation_rad = std::arg(c);
+  out.scale = std::abs(c);
+  std::vector<Trajectory> aligned = estimate;
+  for (size_t s = 0; s < aligned.size(); ++s)
+    for (size_t p = 0; p < aligned[s].size(); ++p) {
+      const Complex z = horizontal(*first_reference) + c * (horizontal(estimate[s][p]) - horizontal(*first_estimate));
+      aligned[s][p].position_m.x() = z.real();
+      aligned[s][p].position_m.y() = z.imag();
+    }
+  out.ate = ComputeAbsoluteTrajectoryError(aligned, reference);
+  return out;
 }
 
 std::string RelativePoseErrorOptions::Check() const {

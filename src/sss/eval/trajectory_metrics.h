@@ -63,6 +63,21 @@ RelativePoseError ComputeRelativePoseError(const std::vector<Trajectory>& estima
                                            const std::vector<Trajectory>& reference,
                                            const RelativePoseErrorOptions& options = {});
 
+// The part of the ATE that loop closures can observe at all: the ATE left after removing the best
+// horizontal rotation and scale of the estimate about its first ping (least squares over all
+// pings; vertical unchanged). A DR heading bias rotates the whole survey about its start and a
+// speed-scale error stretches it, and no relative measurement sees either; what remains is the
+// survey's internal inconsistency. `rotation_rad` and `scale` are the removed similarity: the
+// reference is close to first + scale * R(rotation) * (estimate - first).
+struct ObservableTrajectoryError {
+  AbsoluteTrajectoryError ate;  // of the aligned estimate
+  double rotation_rad = 0.0;    // positive clockwise seen from above (NED yaw)
+  double scale = 1.0;
+};
+
+ObservableTrajectoryError ComputeObservableTrajectoryError(const std::vector<Trajectory>& estimate,
+                                                           const std::vector<Trajectory>& reference);
+
 // Throws std::invalid_argument naming the first swath whose ping count differs.
 void CheckSameShape(const std::vector<Trajectory>& estimate, const std::vector<Trajectory>& reference);
 

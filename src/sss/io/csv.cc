@@ -174,6 +174,13 @@ CsvWriter& CsvWriter::Add(int value) {
   return *this;
 }
 
+CsvWriter& CsvWriter::AddText(std::string_view text) {
+  assert(text.find_first_of(",\n\r") == std::string_view::npos);
+  Separator();
+  text_ += text;
+  return *this;
+}
+
 void CsvWriter::EndRow() {
   assert(cells_in_row_ == num_columns_);
   text_ += '\n';

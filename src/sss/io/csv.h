@@ -58,6 +58,8 @@ class CsvWriter {
 
   CsvWriter& Add(double value);
   CsvWriter& Add(int value);
+  // A text cell (a name or code: no commas, no line breaks; the dialect has no quoting).
+  CsvWriter& AddText(std::string_view text);
   // Ends the current row; it must have exactly one cell per header column.
   void EndRow();
 

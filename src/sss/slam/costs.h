@@ -168,6 +168,52 @@ struct RelativePoseCost {
   Eigen::Matrix<double, 6, 6> sqrt_information_;
 };
 
+// The odometry between two consecutive pings with the DR's speed-scale error as a variable: the
+// DVL's horizontal velocity, and so the DR's horizontal motion in the body frame, is (1 + k)
+// times the truth, so the true motion is the DR's divided by (1 + k). Error as RelativePoseCost,
+// with the measured translation (x, y in a's frame) divided by (1 + scale_error[0]).
+struct ScaledOdometryCost {
+  ScaledOdometryCost(const Eigen::Isometry3d& measured_a_from_b, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+      : t_meas_(measured_a_from_b.translation()),
+        q_meas_(Eigen::Quaterniond(measured_a_from_b.linear()).normalized()),
+        sqrt_information_(sqrt_information) {}
+
+  template <class T>
+  bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, const T* scale_error, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
+    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
+    const Eigen::Quaternion<T> q_ab = q_a.conjugate() * q_b;
+    Eigen::Matrix<T, 3, 1> t_meas = t_meas_.cast<T>();
+    t_meas.template head<2>() /= T(1) + scale_error[0];
+    Eigen::Matrix<T, 6, 1> e;
+    e.template head<3>() = q_a.conjugate() * (t_b - t_a) - t_meas;
+    const Eigen::Quaternion<T> dq = q_ab * q_meas_.cast<T>().conjugate();
+    const T sign = dq.w() < T(0) ? T(-1) : T(1);
+    e.template tail<3>() = T(2) * sign * dq.vec();
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+    r = sqrt_information_.cast<T>() * e;
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d t_meas_;
+  Eigen::Quaterniond q_meas_;
+  Eigen::Matrix<double, 6, 6> sqrt_information_;
+};
+
+// A Gaussian prior on one scalar variable: (x - x0) / sigma.
+struct ScalarPriorCost {
+  ScalarPriorCost(double value, double sigma) : value_(value), sigma_(sigma) {}
+  template <class T>
+  bool operator()(const T* x, T* residual) const {
+    residual[0] = (x[0] - T(value_)) / T(sigma_);
+    return true;
+  }
+
+ private:
+  double value_, sigma_;
+};
+
 // A prior on one pose block: (t - t0, rotation vector of q q0^-1), whitened.
 struct PosePriorCost {
   PosePriorCost(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 6>& sqrt_information)

@@ -55,6 +55,9 @@ std::string PoseGraphOptions::Check() const {
   if (!(closure_loss_scale >= 0.0)) return "closure_loss_scale: expected a number >= 0 (0 = no robust loss)";
   if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
   if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
+  if (!(speed_scale_prior_sigma > 0.0)) return "speed_scale_prior_sigma: expected a number > 0";
+  if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
+  if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
   return "";
 }
 
@@ -86,10 +89,17 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   };
   auto add_relative = [&](int i, int j, const Eigen::Isometry3d& measured, const Eigen::Matrix<double, 6, 6>& sqrt_info,
                           ceres::LossFunction* loss) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 3, 4, 3, 4>(
-                                 new RelativePoseCost(measured, sqrt_info)),
-                             loss, blocks[i].t, blocks[i].q, blocks[j].t, blocks[j].q);
+    return problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 3, 4, 3, 4>(
+                                        new RelativePoseCost(measured, sqrt_info)),
+                                    loss, blocks[i].t, blocks[i].q, blocks[j].t, blocks[j].q);
   };
+  double scale_error = 0.0;  // the speed-scale variable
+  if (o.estimate_speed_scale) {
+    problem.AddParameterBlock(&scale_error, 1);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScalarPriorCost, 1, 1>(
+                                 new ScalarPriorCost(0.0, o.speed_scale_prior_sigma)),
+                             nullptr, &scale_error);
+  }
   auto add_odometry = [&](int i) {  // between block i and i + 1
     const Eigen::Isometry3d measured = dr_pose[i].inverse() * dr_pose[i + 1];
     const double step = std::max(measured.translation().norm(), 0.01);
@@ -98,16 +108,25 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / st;
     sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(step));
     sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(step));
-    add_relative(i, i + 1, measured, sqrt_info, nullptr);
+    if (o.estimate_speed_scale)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScaledOdometryCost, 6, 3, 4, 3, 4, 1>(
+                                   new ScaledOdometryCost(measured, sqrt_info)),
+                               nullptr, blocks[i].t, blocks[i].q, blocks[i + 1].t, blocks[i + 1].q, &scale_error);
+    else
+      add_relative(i, i + 1, measured, sqrt_info, nullptr);
     ++r.odometry_factors;
   };
+  // The closure factors in the problem: index into `closures`, residual block.
+  std::vector<std::pair<int, ceres::ResidualBlockId>> closure_blocks;
   auto add_closure = [&](const LoopClosure& c) {
     const int i = first[c.swath_a] + c.ping_a, j = first[c.swath_b] + c.ping_b;
     const Eigen::Matrix<double, 6, 6> information = (o.closure_covariance_scale * c.covariance).inverse();
     const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(0.5 * (information + information.transpose()));
     if (llt.info() != Eigen::Success) return;
     const Eigen::Matrix<double, 6, 6> sqrt_info = llt.matrixU();  // U^T U = information
-    add_relative(i, j, c.a_from_b, sqrt_info, o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr);
+    closure_blocks.emplace_back(static_cast<int>(&c - closures.data()),
+                                add_relative(i, j, c.a_from_b, sqrt_info,
+                                             o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr));
     ++r.closure_factors;
   };
   ceres::Solver::Options solver;
@@ -150,7 +169,9 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   for (size_t s = 0; s < dr.size(); ++s) {
     // New poses continue from the last solved one along the DR motion.
     for (int i = std::max(first[s], 1); i < first[s + 1]; ++i) {
-      blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * (dr_pose[i - 1].inverse() * dr_pose[i]));
+      Eigen::Isometry3d step = dr_pose[i - 1].inverse() * dr_pose[i];
+      step.translation().head<2>() /= 1.0 + scale_error;
+      blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * step);
       add_block(i);
       add_odometry(i - 1);
     }
@@ -162,6 +183,43 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     return dr;
   }
   solve(o.final_iterations);
+  // The graph's test: closures whose residual the solution cannot explain go, worst first.
+  for (int round = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds; ++round) {
+    std::vector<std::pair<double, size_t>> failing;
+    for (size_t k = 0; k < closure_blocks.size(); ++k) {
+      double residual[6];
+      problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
+      const double chi2 = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual).squaredNorm();
+      if (chi2 > o.closure_gate_chi2) failing.emplace_back(chi2, k);
+    }
+    if (failing.empty()) break;
+    // Remove the failing closures from the solution; those pulled by the removed ones may pass
+    // in the next round.
+    std::vector<bool> remove(closure_blocks.size(), false);
+    for (const auto& [chi2, k] : failing) {
+      problem.RemoveResidualBlock(closure_blocks[k].second);
+      r.rejected_closures.push_back(closure_blocks[k].first);
+      remove[k] = true;
+      --r.closure_factors;
+    }
+    std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
+    for (size_t k = 0; k < closure_blocks.size(); ++k)
+      if (!remove[k]) kept.push_back(closure_blocks[k]);
+    closure_blocks = std::move(kept);
+    solve(o.final_iterations);
+  }
+  std::sort(r.rejected_closures.begin(), r.rejected_closures.end());
+  r.speed_scale_error = scale_error;
+  if (o.estimate_speed_scale) {
+    ceres::Covariance::Options covariance_options;
+    covariance_options.num_threads = solver.num_threads;
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(covariance_options);
+    const std::vector<std::pair<const double*, const double*>> wanted = {{&scale_error, &scale_error}};
+    double variance = 0.0;
+    if (covariance.Compute(wanted, &problem) && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
+      r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
+  }
 
   std::vector<Trajectory> out = dr;
   for (size_t s = 0; s < dr.size(); ++s)

@@ -28,6 +28,17 @@ struct PoseGraphOptions {
   // the whitened residual (sigmas).
   double closure_covariance_scale = 1.0;
   double closure_loss_scale = 2.0;
+  // The DR's speed-scale error k (its horizontal motion is (1 + k) x the truth) as one graph
+  // variable shared by all odometry factors, with a zero-mean prior of this sigma. It is
+  // observable from closures: a U-turn moves the vehicle across track by the line spacing,
+  // which closures measure in metres, and lines flown in opposite directions shear along track.
+  bool estimate_speed_scale = true;
+  double speed_scale_prior_sigma = 0.02;  // 1 (fraction)
+  // The graph's own consistency test: after the final solve, a closure whose whitened squared
+  // residual (without the robust loss) exceeds this is removed and the graph re-solved, up to
+  // closure_gate_rounds times. 0 = no test.
+  double closure_gate_chi2 = 22.46;  // 6 degrees of freedom, 99.9 %
+  int closure_gate_rounds = 2;
   // Prior on the first pose.
   double prior_sigma_m = 0.001;
   double prior_sigma_rad = 0.0001;
@@ -44,6 +55,11 @@ struct PoseGraphReport {
   double initial_cost = 0.0, final_cost = 0.0;
   bool converged = false;
   std::vector<double> solve_s;  // wall time per solve, s
+  // The estimated DR speed-scale error (0 when not estimated) and its sigma (from the
+  // marginal covariance; 0 when not computed).
+  double speed_scale_error = 0.0, speed_scale_sigma = 0.0;
+  // Indices (into `closures`) of the closures the graph's test removed.
+  std::vector<int> rejected_closures;
 };
 
 // `dead_reckoning`: per swath, in survey order. Returns the corrected trajectories (same pings,

@@ -30,6 +30,7 @@ std::string RelativePoseOptions::Check() const {
   if (!(group_window_m >= 0.0)) return "group_window_m: expected a number >= 0";
   if (max_matches_per_problem < 1 || min_matches_per_problem < 1)
     return "max_matches_per_problem, min_matches_per_problem: expected integers >= 1";
+  if (const std::string e = consistency.Check(); !e.empty()) return "consistency." + e;
   if (!(min_disagreement_reduction >= 1.0)) return "min_disagreement_reduction: expected a number >= 1";
   if (!(accept_disagreement_m >= 0.0)) return "accept_disagreement_m: expected a number >= 0";
   if (max_iterations < 1) return "max_iterations: expected an integer >= 1";
@@ -155,16 +156,18 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
     result.outcome = ProblemOutcome::kNoCovariance;
     return result;
   }
-  const bool reduced = c.disagreement_after_m * o.min_disagreement_reduction < c.disagreement_before_m;
-  result.outcome = reduced || c.disagreement_after_m <= o.accept_disagreement_m ? ProblemOutcome::kAccepted
-                       : ProblemOutcome::kDisagreementNotReduced;
+  result.outcome = ProblemOutcome::kAccepted;
+  if (o.acceptance == ClosureAcceptance::kDisagreementReduction) {
+    const bool reduced = c.disagreement_after_m * o.min_disagreement_reduction < c.disagreement_before_m;
+    if (!reduced && c.disagreement_after_m > o.accept_disagreement_m) result.outcome = ProblemOutcome::kDisagreementNotReduced;
+  }
   return result;
 }
 
 std::vector<LoopClosure> EstimateLoopClosures(const std::vector<PixelMatch>& matches,
                                               const std::vector<Trajectory>& navigation, const SonarDescription& sonar,
                                               const RelativePoseOptions& o, ClosureReport* report,
-                                              std::vector<LandmarkEstimate>* landmarks) {
+                                              std::vector<LandmarkEstimate>* landmarks, std::vector<LoopClosure>* all) {
   std::vector<image::SwathGeoreference> geos;
   geos.reserve(navigation.size());
   for (const Trajectory& nav : navigation)
@@ -221,24 +224,39 @@ std::vector<LoopClosure> EstimateLoopClosures(const std::vector<PixelMatch>& mat
     results[j] = EstimateRelativePose(jobs[j].matches, jobs[j].anchor_a, jobs[j].anchor_b, geos, sonar, o);
   }, o.threads);
 
-  ClosureReport r;
+  std::vector<LoopClosure> outcomes;
+  for (RelativePoseResult& res : results) {
+    res.closure.outcome = res.outcome;
+    outcomes.push_back(res.closure);
+  }
+  if (o.acceptance == ClosureAcceptance::kConsistency) TestClosureConsistency(outcomes, navigation, o.consistency);
   std::vector<LoopClosure> closures;
-  for (const RelativePoseResult& res : results) {
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    if (outcomes[k].outcome != ProblemOutcome::kAccepted) continue;
+    closures.push_back(outcomes[k]);
+    if (landmarks) landmarks->insert(landmarks->end(), results[k].landmarks.begin(), results[k].landmarks.end());
+  }
+  if (report) *report = ClosureReport::Of(outcomes);
+  if (all) *all = std::move(outcomes);
+  return closures;
+}
+
+ClosureReport ClosureReport::Of(const std::vector<LoopClosure>& outcomes) {
+  ClosureReport r;
+  for (const LoopClosure& c : outcomes) {
     ++r.problems;
-    switch (res.outcome) {
-      case ProblemOutcome::kAccepted:
-        ++r.accepted;
-        closures.push_back(res.closure);
-        if (landmarks) landmarks->insert(landmarks->end(), res.landmarks.begin(), res.landmarks.end());
-        break;
+    switch (c.outcome) {
+      case ProblemOutcome::kAccepted: ++r.accepted; break;
       case ProblemOutcome::kNotConverged: ++r.not_converged; break;
       case ProblemOutcome::kNoCovariance: ++r.no_covariance; break;
       case ProblemOutcome::kDisagreementNotReduced: ++r.disagreement_not_reduced; break;
       case ProblemOutcome::kNoGeometry: ++r.no_geometry; break;
+      case ProblemOutcome::kInconsistentWithDr: ++r.inconsistent_with_dr; break;
+      case ProblemOutcome::kInconsistentWithPair: ++r.inconsistent_with_pair; break;
+      case ProblemOutcome::kRejectedByGraph: ++r.rejected_by_graph; break;
     }
   }
-  if (report) *report = r;
-  return closures;
+  return r;
 }
 
 }  // namespace sss::slam

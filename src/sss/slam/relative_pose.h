@@ -25,8 +25,16 @@
 
 #include "sss/core/survey.h"
 #include "sss/image/georeference.h"
+#include "sss/slam/closure_consistency.h"
+#include "sss/slam/loop_closure.h"
 
 namespace sss::slam {
+
+// How converged problems are accepted as loop closures.
+enum class ClosureAcceptance {
+  kConsistency,            // statistical tests against the DR and the pair's other closures (default)
+  kDisagreementReduction,  // the reference's rule: the landmark disagreement shrinks > 2x
+};
 
 struct RelativePoseOptions {
   // Keypoint measurement noise (eq. 6): slant range sigma and the across-track beam width.
@@ -49,10 +57,13 @@ struct RelativePoseOptions {
   double group_window_m = 20.0;
   int max_matches_per_problem = 40;
   int min_matches_per_problem = 1;
-  // Acceptance: converged, covariance computed, and the mean landmark disagreement (distance
-  // between the two geo-referenced seabed points of a match) shrunk by more than this factor.
-  // A disagreement already at the keypoints' own precision cannot halve: solutions ending below
-  // accept_disagreement_m are accepted too.
+  // Acceptance: converged, covariance computed, then by `acceptance`: kConsistency runs the
+  // tests of closure_consistency.h with `consistency`; kDisagreementReduction keeps problems
+  // whose mean landmark disagreement (distance between the two geo-referenced seabed points of a
+  // match) shrank by more than min_disagreement_reduction, or ended below accept_disagreement_m
+  // (a disagreement already at the keypoints' own precision cannot halve).
+  ClosureAcceptance acceptance = ClosureAcceptance::kConsistency;
+  ClosureConsistencyOptions consistency;
   double min_disagreement_reduction = 2.0;
   double accept_disagreement_m = 0.25;
   int max_iterations = 50;
@@ -60,19 +71,6 @@ struct RelativePoseOptions {
 
   std::string Check() const;
 };
-
-// A loop closure between two pings: the measured relative body pose and its covariance.
-struct LoopClosure {
-  int swath_a = 0, ping_a = 0, swath_b = 0, ping_b = 0;
-  Eigen::Isometry3d a_from_b = Eigen::Isometry3d::Identity();
-  // Covariance of (translation in a's frame, m; rotation vector, rad), left perturbation.
-  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
-  int matches = 0;
-  double disagreement_before_m = 0.0;  // mean, along DR
-  double disagreement_after_m = 0.0;   // mean, with the estimated relative pose
-};
-
-enum class ProblemOutcome { kAccepted, kNotConverged, kNoCovariance, kDisagreementNotReduced, kNoGeometry };
 
 struct LandmarkEstimate {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // solved, in the world frame of a's DR
@@ -96,14 +94,20 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
 struct ClosureReport {
   int problems = 0, accepted = 0;
   int not_converged = 0, no_covariance = 0, disagreement_not_reduced = 0, no_geometry = 0;
+  int inconsistent_with_dr = 0, inconsistent_with_pair = 0, rejected_by_graph = 0;
+
+  // Counts `outcomes` into the fields above (problems = their number).
+  static ClosureReport Of(const std::vector<LoopClosure>& outcomes);
 };
 
-// All problems of all matches (grouped as the options say), solved in parallel; the accepted
-// closures, in a deterministic order. `landmarks` (optional) receives the solved landmarks of
-// accepted problems.
+// All problems of all matches (grouped as the options say), solved in parallel, then accepted as
+// the options say; the accepted closures, in a deterministic order. `all` (optional) receives
+// every problem's closure with its outcome, in the same order; `landmarks` (optional) the solved
+// landmarks of accepted problems.
 std::vector<LoopClosure> EstimateLoopClosures(const std::vector<PixelMatch>& matches,
                                               const std::vector<Trajectory>& navigation, const SonarDescription& sonar,
                                               const RelativePoseOptions& options, ClosureReport* report = nullptr,
-                                              std::vector<LandmarkEstimate>* landmarks = nullptr);
+                                              std::vector<LandmarkEstimate>* landmarks = nullptr,
+                                              std::vector<LoopClosure>* all = nullptr);
 
 }  // namespace sss::slam

@@ -1,0 +1,168 @@
+// Acceptance of loop closures by consistency (against the DR and within a swath pair), the
+// graph's own chi-square test, and the DR speed-scale variable of the pose graph, on hand-built
+// lawnmower trajectories with known errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sss/core/pose.h"
+#include "sss/slam/closure_consistency.h"
+#include "sss/slam/pose_graph.h"
+#include "sss/slam/trajectory_error.h"
+
+namespace sss::slam {
+namespace {
+
+// `lines` lines of `length_m`, `spacing_m` apart, joined by semicircular turns, one ping per
+// metre, each line and the first half of the following turn one swath.
+std::vector<Trajectory> Lawnmower(int lines, double length_m, double spacing_m) {
+  std::vector<Trajectory> out(lines);
+  const double radius = 0.5 * spacing_m;
+  double t = 0.0;
+  auto add = [&](int swath, double north, double east, double yaw) {
+    PingNav p;
+    p.time_s = t++;
+    p.position_m = {north, east, 10.0};
+    p.rpy_rad = {0.0, 0.0, WrapAngle(yaw)};
+    p.altitude_m = 15.0;
+    p.speed_mps = 1.0;
+    out[swath].push_back(p);
+  };
+  for (int l = 0; l < lines; ++l) {
+    const bool north = l % 2 == 0;
+    const double east = l * spacing_m;
+    for (int k = 0; k < static_cast<int>(length_m); ++k)
+      add(l, north ? k : length_m - k, east, north ? 0.0 : std::numbers::pi);
+    if (l + 1 == lines) break;
+    const int steps = static_cast<int>(std::numbers::pi * radius);
+    for (int k = 0; k < steps; ++k) {
+      const double a = std::numbers::pi * k / steps;  // turning right at the north end, left at the south end
+      const double n = north ? length_m + radius * std::sin(a) : -radius * std::sin(a);
+      const double e = east + radius - radius * std::cos(a);
+      add(k < steps / 2 ? l : l + 1, n, e, north ? a : std::numbers::pi - a);
+    }
+  }
+  return out;
+}
+
+// The DR of `truth` with a body-frame speed-scale error: every step's horizontal motion x (1 + k).
+std::vector<Trajectory> WithSpeedScale(const std::vector<Trajectory>& truth, double k) {
+  std::vector<Trajectory> dr = truth;
+  const PingNav* previous_truth = nullptr;
+  PingNav* previous_dr = nullptr;
+  for (size_t s = 0; s < truth.size(); ++s)
+    for (size_t p = 0; p < truth[s].size(); ++p) {
+      if (previous_truth) {
+        Eigen::Isometry3d step = previous_truth->WorldFromBody().inverse() * truth[s][p].WorldFromBody();
+        step.translation().head<2>() *= 1.0 + k;
+        const Eigen::Isometry3d pose = previous_dr->WorldFromBody() * step;
+        dr[s][p].position_m = pose.translation();
+        dr[s][p].rpy_rad = RollPitchYawFromRotation(pose.linear());
+      }
+      previous_truth = &truth[s][p];
+      previous_dr = &dr[s][p];
+    }
+  return dr;
+}
+
+// A closure with the true relative pose of two pings and sigma_m, sigma_rad.
+LoopClosure TrueClosure(const std::vector<Trajectory>& truth, int sa, int pa, int sb, int pb, double sigma_m = 0.05,
+                        double sigma_rad = 0.001) {
+  LoopClosure c;
+  c.swath_a = sa, c.ping_a = pa, c.swath_b = sb, c.ping_b = pb;
+  c.a_from_b = truth[sa][pa].WorldFromBody().inverse() * truth[sb][pb].WorldFromBody();
+  c.covariance.setZero();
+  c.covariance.diagonal() << sigma_m * sigma_m, sigma_m * sigma_m, sigma_m * sigma_m, sigma_rad * sigma_rad,
+      sigma_rad * sigma_rad, sigma_rad * sigma_rad;
+  return c;
+}
+
+// The ping of the straight part of a swath nearest to `north_m`.
+int PingAtNorth(const Trajectory& swath, double north_m) {
+  int best = 0;
+  for (int p = 0; p < static_cast<int>(swath.size()); ++p) {
+    const bool straight = std::abs(std::sin(swath[p].rpy_rad.z())) < 1e-9;
+    if (straight && std::abs(swath[p].position_m.x() - north_m) < std::abs(swath[best].position_m.x() - north_m)) best = p;
+  }
+  return best;
+}
+
+// Closures between neighbouring lines every 20 m, pinging the same north on both.
+std::vector<LoopClosure> NeighbourClosures(const std::vector<Trajectory>& truth, double length_m) {
+  std::vector<LoopClosure> out;
+  for (size_t l = 0; l + 1 < truth.size(); ++l)
+    for (int n = 20; n < static_cast<int>(length_m) - 10; n += 20)
+      out.push_back(TrueClosure(truth, static_cast<int>(l), PingAtNorth(truth[l], n), static_cast<int>(l) + 1,
+                                PingAtNorth(truth[l + 1], n)));
+  return out;
+}
+
+TEST(ClosureConsistencyTest, KeepsClosuresThatAgreeWithTheDrAndRejectsTheOddOnes) {
+  const std::vector<Trajectory> truth = Lawnmower(2, 200.0, 30.0);
+  const std::vector<Trajectory> dr = WithSpeedScale(truth, 0.003);  // 0.6 m along-track error at the line's end
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
+  ASSERT_EQ(closures.size(), 9u);
+  LoopClosure shifted = closures[4];                     // 2 m across track off: a biased closure
+  shifted.a_from_b.translation().y() += 2.0;
+  LoopClosure far = closures[5];                         // 40 m off: a wrong match
+  far.a_from_b.translation().x() += 40.0;
+  closures.push_back(shifted);
+  closures.push_back(far);
+  TestClosureConsistency(closures, dr, {});
+  for (size_t k = 0; k < 9; ++k) EXPECT_EQ(closures[k].outcome, ProblemOutcome::kAccepted) << "closure " << k;
+  EXPECT_EQ(closures[9].outcome, ProblemOutcome::kInconsistentWithPair);
+  EXPECT_EQ(closures[10].outcome, ProblemOutcome::kInconsistentWithDr);
+  // Outcomes set before the test are left alone.
+  std::vector<LoopClosure> failed = {closures[0]};
+  failed[0].outcome = ProblemOutcome::kNotConverged;
+  TestClosureConsistency(failed, dr, {});
+  EXPECT_EQ(failed[0].outcome, ProblemOutcome::kNotConverged);
+}
+
+// Closures that confirm the DR exactly are accepted (the reference's 2x rule would drop them all).
+TEST(ClosureConsistencyTest, ClosuresConfirmingTheDrAreAccepted) {
+  const std::vector<Trajectory> truth = Lawnmower(3, 200.0, 30.0);
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
+  TestClosureConsistency(closures, truth, {});
+  for (const LoopClosure& c : closures) EXPECT_EQ(c.outcome, ProblemOutcome::kAccepted);
+}
+
+// A 0.5 % speed-scale error: the graph's variable finds it from neighbour-line closures, and the
+// corrected trajectory is far better than without the variable.
+TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
+  const std::vector<Trajectory> truth = Lawnmower(4, 300.0, 30.0);
+  const double k = 0.005;
+  const std::vector<Trajectory> dr = WithSpeedScale(truth, k);
+  const std::vector<LoopClosure> closures = NeighbourClosures(truth, 300.0);
+  PoseGraphReport report;
+  const std::vector<Trajectory> with = OptimizePoseGraph(dr, closures, {}, &report);
+  PoseGraphOptions no_scale;
+  no_scale.estimate_speed_scale = false;
+  const std::vector<Trajectory> without = OptimizePoseGraph(dr, closures, no_scale);
+  const double ate_dr = AbsoluteTrajectoryError(dr, truth).rmse_m;
+  const double ate_with = AbsoluteTrajectoryError(with, truth).rmse_m;
+  const double ate_without = AbsoluteTrajectoryError(without, truth).rmse_m;
+  EXPECT_NEAR(report.speed_scale_error, k, 0.0005) << "sigma " << report.speed_scale_sigma;
+  EXPECT_GT(report.speed_scale_sigma, 0.0);
+  EXPECT_LT(report.speed_scale_sigma, 0.01);  // the marginal under the loose per-step odometry model
+  EXPECT_LT(ate_with, 0.25 * ate_dr) << "DR " << ate_dr << " m, without the variable " << ate_without << " m";
+  EXPECT_LT(ate_with, 0.7 * ate_without);
+  EXPECT_TRUE(report.rejected_closures.empty());
+}
+
+// A closure 3 m off with 5 cm sigmas among true ones fails the graph's chi-square test and goes.
+TEST(PoseGraphGateTest, RemovesTheClosureTheSolutionCannotExplain) {
+  const std::vector<Trajectory> truth = Lawnmower(3, 200.0, 30.0);
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
+  const size_t wrong = 3;
+  closures[wrong].a_from_b.translation().y() += 3.0;
+  PoseGraphReport report;
+  const std::vector<Trajectory> out = OptimizePoseGraph(truth, closures, {}, &report);
+  ASSERT_EQ(report.rejected_closures.size(), 1u);
+  EXPECT_EQ(report.rejected_closures[0], static_cast<int>(wrong));
+  EXPECT_LT(AbsoluteTrajectoryError(out, truth).rmse_m, 0.02);
+}
+
+}  // namespace
+}  // namespace sss::slam
