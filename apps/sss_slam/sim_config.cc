@@ -110,6 +110,8 @@ std::vector<Field> Fields(SimulatorOptions& o) {
       {"dead_reckoning", "world_error_share", &d.world_error_share, "0..1, variance share of the world-frame velocity error"},
       {"dead_reckoning", "world_error_correlation_s", &d.world_error_correlation_s, "s"},
       {"dead_reckoning", "heading_random_walk_rad_per_sqrt_s", &d.heading_random_walk_rad_per_sqrt_s, "rad/sqrt(s)"},
+      {"dead_reckoning", "heading_bias_rad", &d.heading_bias_rad, "rad, constant INS heading error (+ = clockwise), added to the random one"},
+      {"dead_reckoning", "speed_scale_error", &d.speed_scale_error, "fraction, constant DVL speed scale error (0.005 = 0.5 %), added to the random one"},
       {"dead_reckoning", "heading_noise_rad", &d.heading_noise_rad, "rad, white noise on logged heading"},
       {"dead_reckoning", "roll_pitch_noise_rad", &d.roll_pitch_noise_rad, "rad"},
       {"dead_reckoning", "velocity_noise_mps", &d.velocity_noise_mps, "m/s per axis, DVL noise"},

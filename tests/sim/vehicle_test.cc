@@ -1,9 +1,11 @@
 #include "sss/sim/vehicle.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "sss/core/pose.h"
 #include "sss/sim/seabed.h"
 #include "sss/sim/simulator.h"
 
@@ -96,6 +98,94 @@ TEST(DeadReckoningTest, StartsAtTruthAndGrowsWithDistance) {
   // Altitude holding: the true altitude stays near the commanded one.
   for (const Trajectory& swath : tracks.truth)
     for (const PingNav& ping : swath) EXPECT_NEAR(ping.altitude_m, o.vehicle.altitude_m, 0.5);
+}
+
+// DR error at every ping of a straight line flown with `dr`, in the line's frame (along, across
+// to starboard), m, with the true displacement from the first ping in the same frame.
+struct LineError {
+  double distance_m, offset_m;  // true displacement along and across (guidance error), m
+  double along_m, across_m;     // DR - truth, m
+  double yaw_error_rad;         // logged - true yaw, rad
+};
+std::vector<LineError> StraightLineErrors(const DeadReckoningOptions& dr) {
+  SurveyPlanOptions plan;
+  plan.lines = 1;
+  plan.line_length_m = 1000.0;
+  plan.line_heading_rad = 0.7;  // not along an axis, so north and east mix
+  plan.run_in_m = 0.0;
+  VehicleOptions vehicle;
+  vehicle.altitude_mode = AltitudeMode::kConstantDepth;
+  const Seabed flat = FlatSeabed({-10, 10, -10, 10}, 1.0, 50.0);
+  const VehicleTracks tracks = SimulateVehicle(SurveyPath(plan), vehicle, dr, 2.0, flat.bathymetry, 3);
+  const Eigen::Vector2d along(std::cos(plan.line_heading_rad), std::sin(plan.line_heading_rad));
+  const Eigen::Vector2d across(-along.y(), along.x());
+  const Trajectory& truth = tracks.truth.at(0);
+  const Trajectory& logged = tracks.dead_reckoning.at(0);
+  std::vector<LineError> errors;
+  for (size_t p = 0; p < truth.size(); ++p) {
+    const Eigen::Vector2d error = (logged[p].position_m - truth[p].position_m).head<2>();
+    const Eigen::Vector2d moved = (truth[p].position_m - truth[0].position_m).head<2>();
+    errors.push_back({moved.dot(along), moved.dot(across), error.dot(along), error.dot(across),
+                      WrapAngle(logged[p].rpy_rad.z() - truth[p].rpy_rad.z())});
+  }
+  return errors;
+}
+
+// Only the configured calibration errors: no random drift, no noise.
+DeadReckoningOptions OnlyConfiguredErrors() {
+  DeadReckoningOptions dr;
+  dr.drift_percent = 0.0;
+  dr.heading_noise_rad = 0.0;
+  dr.velocity_noise_mps = 0.0;
+  return dr;
+}
+
+// A heading bias b (clockwise) rotates the DR displacement by b: the DR ends sin(b) x distance to
+// starboard of a straight track and (1 - cos b) x distance behind; the logged yaw carries b.
+TEST(DeadReckoningTest, HeadingBiasDriftsToStarboardBySinBiasTimesDistance) {
+  DeadReckoningOptions dr = OnlyConfiguredErrors();
+  dr.heading_bias_rad = 0.002;  // 0.11 deg: 2 m after 1 km
+  const std::vector<LineError> errors = StraightLineErrors(dr);
+  ASSERT_GT(errors.back().distance_m, 990.0);
+  const double c = std::cos(dr.heading_bias_rad), s = std::sin(dr.heading_bias_rad);
+  for (const LineError& e : errors) {
+    // (R(b) - I) x displacement; the offset is the guidance error across the line (~0.3 m).
+    EXPECT_NEAR(e.across_m, s * e.distance_m + (c - 1.0) * e.offset_m, 1e-6);
+    EXPECT_NEAR(e.along_m, (c - 1.0) * e.distance_m - s * e.offset_m, 1e-6);
+    EXPECT_NEAR(e.yaw_error_rad, dr.heading_bias_rad, 1e-12);
+  }
+  EXPECT_NEAR(errors.back().across_m, 2.0, 0.02);
+}
+
+// A speed scale error s puts the DR s x distance ahead along the track, nothing across.
+TEST(DeadReckoningTest, SpeedScaleErrorRunsAheadByScaleTimesDistance) {
+  DeadReckoningOptions dr = OnlyConfiguredErrors();
+  dr.speed_scale_error = 0.005;  // 5 m after 1 km
+  const std::vector<LineError> errors = StraightLineErrors(dr);
+  for (const LineError& e : errors) {
+    EXPECT_NEAR(e.along_m, dr.speed_scale_error * e.distance_m, 1e-6);
+    EXPECT_NEAR(e.across_m, dr.speed_scale_error * e.offset_m, 1e-6);
+    EXPECT_NEAR(e.yaw_error_rad, 0.0, 1e-12);
+  }
+  EXPECT_NEAR(errors.back().along_m, 5.0, 0.05);
+  // Negative values are taken as given: the DR falls behind.
+  dr.speed_scale_error = -0.005;
+  EXPECT_NEAR(StraightLineErrors(dr).back().along_m, -5.0, 0.05);
+}
+
+// The configured errors add to the random-sign ones without changing the random streams: the
+// difference between the DR with and without them is the calibration error alone.
+TEST(DeadReckoningTest, ConfiguredErrorsAddToTheRandomParts) {
+  DeadReckoningOptions dr;  // default random drift and noise
+  const std::vector<LineError> base = StraightLineErrors(dr);
+  dr.speed_scale_error = 0.005;
+  const std::vector<LineError> scaled = StraightLineErrors(dr);
+  ASSERT_EQ(base.size(), scaled.size());
+  const LineError& a = base.back();
+  const LineError& b = scaled.back();
+  // (1 + s0 + s) vs (1 + s0): the extra along error is s x distance (x cos of the small bias).
+  EXPECT_NEAR(b.along_m - a.along_m, 0.005 * a.distance_m, 0.01);
+  EXPECT_NEAR(b.yaw_error_rad, a.yaw_error_rad, 1e-12);
 }
 
 TEST(VehicleTest, CurrentMakesCrabAngleAndSpeedChange) {

@@ -91,6 +91,10 @@ std::string DeadReckoningOptions::Check() const {
       NonNegative("drift_percent", drift_percent), Fraction("world_error_share", world_error_share),
       Positive("world_error_correlation_s", world_error_correlation_s),
       NonNegative("heading_random_walk_rad_per_sqrt_s", heading_random_walk_rad_per_sqrt_s),
+      std::isfinite(heading_bias_rad) && std::abs(heading_bias_rad) <= 0.1
+          ? "" : "heading_bias_rad: expected a number in [-0.1, 0.1] (rad)",
+      std::isfinite(speed_scale_error) && std::abs(speed_scale_error) <= 0.1
+          ? "" : "speed_scale_error: expected a fraction in [-0.1, 0.1]",
       NonNegative("heading_noise_rad", heading_noise_rad),
       NonNegative("roll_pitch_noise_rad", roll_pitch_noise_rad),
       NonNegative("velocity_noise_mps", velocity_noise_mps), NonNegative("depth_noise_m", depth_noise_m),

@@ -92,6 +92,15 @@ struct DeadReckoningOptions {
   double world_error_share = 0.7;         // 0..1
   double world_error_correlation_s = 3600.0;  // time for the error direction to turn ~1 rad, s
   double heading_random_walk_rad_per_sqrt_s = 0.0;  // extra heading random walk, rad/sqrt(s)
+  // INS/DVL calibration errors of known sign, added on top of the random-sign parts above (a
+  // config can state the errors of a real system). Both default to 0 (no change).
+  // Constant INS heading error, rad: the DVL velocity is rotated with the biased heading and the
+  // logged yaw carries it; positive = clockwise seen from above (north towards east), so the DR
+  // drifts to starboard of the true track by sin(bias) x distance.
+  double heading_bias_rad = 0.0;
+  // Constant DVL speed scale error, fraction (0.005 = DR speed 0.5 % too high), body frame: the
+  // DR runs ahead of the truth by speed_scale_error x distance.
+  double speed_scale_error = 0.0;
   double heading_noise_rad = 0.0005;      // white noise on logged heading, rad
   double roll_pitch_noise_rad = 0.0003;   // white noise on logged roll and pitch, rad
   double velocity_noise_mps = 0.01;       // white noise on the DVL velocity, m/s per axis

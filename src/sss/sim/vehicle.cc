@@ -175,8 +175,9 @@ std::vector<Trajectory> IntegrateDeadReckoning(const std::vector<Trajectory>& tr
   const double k = dr.drift_percent / 100.0;
   auto random_sign = [&rng]() { return rng.Uniform() < 0.5 ? -1.0 : 1.0; };
   const double bias_magnitude = k * std::sqrt((1.0 - dr.world_error_share) / 2.0);
-  const double heading_bias = bias_magnitude * random_sign();
-  const double speed_scale = bias_magnitude * random_sign();
+  // The configured errors are added after the draws, so the random streams do not change.
+  const double heading_bias = bias_magnitude * random_sign() + dr.heading_bias_rad;
+  const double speed_scale = bias_magnitude * random_sign() + dr.speed_scale_error;
   // World-frame velocity error: |error| = k * speed * sqrt(world share), direction turning as a
   // random walk of ~1 rad per correlation time.
   const double world_rate = k * std::sqrt(dr.world_error_share);
