@@ -50,6 +50,10 @@ std::string SeabedOptions::Check() const {
       Finite("trawl_direction_rad", trawl_direction_rad),
       NonNegative("trawl_direction_spread_rad", trawl_direction_spread_rad),
       NonNegative("boulders_per_hectare", boulders_per_hectare),
+      Fraction("boulder_field_fraction", boulder_field_fraction),
+      std::isfinite(boulder_field_factor) && boulder_field_factor >= 1.0
+          ? "" : "boulder_field_factor: expected a number >= 1",
+      Positive("boulder_field_size_m", boulder_field_size_m),
       Positive("boulder_radius_min_m", boulder_radius_min_m),
       boulder_radius_max_m >= boulder_radius_min_m ? ""
                                                    : "boulder_radius_max_m: expected >= boulder_radius_min_m",

@@ -34,7 +34,12 @@ struct SeabedOptions {
   double trawl_darkening = 0.45;     // reflectivity factor in the groove centre, 0..1
   double trawl_direction_rad = 0.6;  // mean direction of the marks from north, rad
   double trawl_direction_spread_rad = 0.5;  // spread of directions around the mean, rad
-  double boulders_per_hectare = 3.0;  // boulder density, 1/ha
+  double boulders_per_hectare = 3.0;  // boulder density outside boulder fields, 1/ha
+  // Boulder fields: patches (of size ~boulder_field_size_m) covering boulder_field_fraction of
+  // the area, where the boulder density is boulders_per_hectare x boulder_field_factor.
+  double boulder_field_fraction = 0.0;  // share of the area in boulder fields, 0..1 (0 = none)
+  double boulder_field_factor = 4.0;    // density multiplier inside the fields, >= 1
+  double boulder_field_size_m = 60.0;   // size of the field patches, m
   double boulder_radius_min_m = 0.4;  // boulder radius range, m
   double boulder_radius_max_m = 1.4;
   double boulder_reflectivity = 2.5;  // reflectivity factor of boulder surfaces

@@ -14,7 +14,7 @@ namespace {
 // Stream ids for HashSeed: one per independent random field.
 enum Stream : int64_t {
   kHills = 1, kRoughMask, kRough, kRippleMask, kRippleDirection, kRipplePhase, kSediment,
-  kTexture, kTrawl, kBoulders, kDebris,
+  kTexture, kTrawl, kBoulders, kDebris, kBoulderFieldMask, kBoulderFields,
 };
 
 double SmoothStep(double edge0, double edge1, double x) {
@@ -94,25 +94,49 @@ void ForEachCellNear(const BathymetryGrid& g, double north, double east, double 
       f(r, c, g.origin_north_m + r * g.cell_size_m - north, g.origin_east_m + c * g.cell_size_m - east);
 }
 
+// One ellipsoidal boulder at (north, east) with random size, shape and orientation.
+void PlaceBoulder(const SeabedOptions& o, const BathymetryGrid& g, double north, double east,
+                  Rng& rng, Layers& l) {
+  const double radius = rng.Uniform(o.boulder_radius_min_m, o.boulder_radius_max_m);
+  const double height = radius * rng.Uniform(0.5, 0.9);
+  const double elongation = rng.Uniform(0.7, 1.0), angle = rng.Uniform(0.0, std::numbers::pi);
+  ForEachCellNear(g, north, east, radius, [&](int r, int c, double dn, double de) {
+    const double u = (dn * std::cos(angle) + de * std::sin(angle)) / radius;
+    const double v = (-dn * std::sin(angle) + de * std::cos(angle)) / (radius * elongation);
+    const double q = 1.0 - u * u - v * v;
+    if (q <= 0.0) return;
+    l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height * std::sqrt(q)));
+    l.brightness(r, c) = static_cast<float>(o.boulder_reflectivity);
+  });
+}
+
+// Boulders at `boulders_per_hectare` everywhere, then the fields' extra density
+// (factor - 1) x boulders_per_hectare inside a patch mask, from separate streams so that a seabed
+// without fields is the same as before fields existed.
 int PlaceBoulders(const SeabedOptions& o, const BathymetryGrid& g, uint64_t seed, Layers& l) {
   Rng rng(HashSeed(seed, {kBoulders}));
   const int count = ObjectCount(g, o.boulders_per_hectare);
   for (int b = 0; b < count; ++b) {
     const double north = g.origin_north_m + rng.Uniform() * g.Rows() * g.cell_size_m;
     const double east = g.origin_east_m + rng.Uniform() * g.Cols() * g.cell_size_m;
-    const double radius = rng.Uniform(o.boulder_radius_min_m, o.boulder_radius_max_m);
-    const double height = radius * rng.Uniform(0.5, 0.9);
-    const double elongation = rng.Uniform(0.7, 1.0), angle = rng.Uniform(0.0, std::numbers::pi);
-    ForEachCellNear(g, north, east, radius, [&](int r, int c, double dn, double de) {
-      const double u = (dn * std::cos(angle) + de * std::sin(angle)) / radius;
-      const double v = (-dn * std::sin(angle) + de * std::cos(angle)) / (radius * elongation);
-      const double q = 1.0 - u * u - v * v;
-      if (q <= 0.0) return;
-      l.raise(r, c) = std::max(l.raise(r, c), static_cast<float>(height * std::sqrt(q)));
-      l.brightness(r, c) = static_cast<float>(o.boulder_reflectivity);
-    });
+    PlaceBoulder(o, g, north, east, rng, l);
   }
-  return count;
+  if (o.boulder_field_fraction <= 0.0 || o.boulder_field_factor <= 1.0) return count;
+  // Candidates at the extra density over the whole area, kept where the mask is inside a field.
+  Rng field_rng(HashSeed(seed, {kBoulderFields}));
+  const uint64_t mask_seed = HashSeed(seed, {kBoulderFieldMask});
+  const FbmOptions mask{o.boulder_field_size_m, 2, 0.5};
+  const double threshold = MaskThreshold(o.boulder_field_fraction);
+  const int candidates = ObjectCount(g, (o.boulder_field_factor - 1.0) * o.boulders_per_hectare);
+  int placed = 0;
+  for (int b = 0; b < candidates; ++b) {
+    const double north = g.origin_north_m + field_rng.Uniform() * g.Rows() * g.cell_size_m;
+    const double east = g.origin_east_m + field_rng.Uniform() * g.Cols() * g.cell_size_m;
+    if (Fbm(mask_seed, north, east, mask) <= threshold) continue;
+    PlaceBoulder(o, g, north, east, field_rng, l);
+    ++placed;
+  }
+  return count + placed;
 }
 
 int PlaceDebris(const SeabedOptions& o, const BathymetryGrid& g, uint64_t seed, Layers& l) {
