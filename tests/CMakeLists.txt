@@ -34,7 +34,7 @@ sss_add_test(jsf_test
   DEPS sss::jsf sss::xtf sss_jsf_test_writer)
 
 sss_add_test(sim_test
-  SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc
+  SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc sim/presets_test.cc
   DEPS sss::sim)
 
 sss_add_test(io_test

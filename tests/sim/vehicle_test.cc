@@ -116,7 +116,8 @@ std::vector<LineError> StraightLineErrors(const DeadReckoningOptions& dr) {
   VehicleOptions vehicle;
   vehicle.altitude_mode = AltitudeMode::kConstantDepth;
   const Seabed flat = FlatSeabed({-10, 10, -10, 10}, 1.0, 50.0);
-  const VehicleTracks tracks = SimulateVehicle(SurveyPath(plan), vehicle, dr, 2.0, flat.bathymetry, 3);
+  const VehicleTracks tracks =
+      SimulateVehicle(SurveyPath(plan), vehicle, dr, 2.0, flat.bathymetry, 3);
   const Eigen::Vector2d along(std::cos(plan.line_heading_rad), std::sin(plan.line_heading_rad));
   const Eigen::Vector2d across(-along.y(), along.x());
   const Trajectory& truth = tracks.truth.at(0);

@@ -124,15 +124,70 @@ SimulatorOptions MicroAuv() {
   return o;
 }
 
+// The conditions of independent test surveys on which our SLAM failed: INS/DVL dead reckoning
+// with a constant heading bias and DVL speed-scale error (body-frame errors that flip sign between
+// opposite lines, so neighbouring lines are displaced against each other), dense boulder fields
+// on a hilly, sloping seabed with trawl marks, and a plan whose overlaps are all seen from
+// opposite sides at different ranges. What differs from `paper`, and why:
+// - 5 lines of 550 m, 57 m apart, 95 m range, 14 m altitude: lines two apart (same direction)
+//   share the seabed midway at ~57 m ground range, looked at from opposite sides; adjacent lines
+//   share it at ~28 m, also from opposite sides; lines three apart meet in a strip at 77-93 m.
+// - 900 bins per side (0.106 m) at 5 pings/s: boulder shadows of a few metres are resolved, and
+//   the survey stays smaller than `paper` in pings x bins.
+// - DR: heading bias 0.1 deg and speed scale +0.5 % (given signs, the same for every seed), a
+//   slow heading random walk, DVL noise, and 0.15 % of random-sign/world-frame drift as before.
+// - Seabed: 0.2 m cells (the smallest boulders are 0.5 m across), 12 boulders/ha everywhere and
+//   4.5 x that in fields over ~30 % of the area (mean ~22/ha on seed 1), radius 0.25-1.5 m;
+//   hills of 1.75 m, a regional slope of ~1.3 %, 14 trawl marks, more debris.
+SimulatorOptions Rocky() {
+  SimulatorOptions o = Paper();
+  o.name = "rocky";
+  o.sonar.model = "simulated 410 kHz, 95 m range";
+  o.sonar.max_range_m = 95.0;
+  o.sonar.bins_per_side = 900;
+  o.sonar.ping_rate_hz = 5.0;
+  o.plan.lines = 5;
+  o.plan.line_length_m = 550.0;
+  o.plan.line_spacing_m = 57.0;
+  o.plan.run_in_m = 40.0;
+  o.vehicle.altitude_m = 14.0;
+  o.seabed.cell_size_m = 0.2;
+  o.seabed.base_depth_m = 55.0;
+  o.seabed.slope_north = 0.006;
+  o.seabed.slope_east = 0.012;
+  o.seabed.hill_amplitude_m = 1.75;
+  o.seabed.hill_wavelength_m = 180.0;
+  o.seabed.rough_fraction = 0.2;
+  o.seabed.rough_amplitude_m = 0.12;
+  o.seabed.trawl_marks = 14;
+  o.seabed.boulders_per_hectare = 12.0;
+  o.seabed.boulder_field_fraction = 0.3;
+  o.seabed.boulder_field_factor = 4.5;
+  o.seabed.boulder_field_size_m = 70.0;
+  o.seabed.boulder_radius_min_m = 0.25;
+  o.seabed.boulder_radius_max_m = 1.5;
+  o.seabed.debris_per_hectare = 0.4;
+  o.dead_reckoning.drift_percent = 0.15;
+  o.dead_reckoning.heading_bias_rad = 0.1 * kDeg;
+  o.dead_reckoning.speed_scale_error = 0.005;
+  o.dead_reckoning.heading_random_walk_rad_per_sqrt_s = 2e-5;
+  o.dead_reckoning.velocity_noise_mps = 0.01;
+  o.imaging.reference_range_m = 35.0;
+  o.oracle.points_per_hectare = 60.0;
+  return o;
+}
+
 }  // namespace
 
-std::vector<std::string> PresetNames() { return {"small", "paper", "micro-auv"}; }
+std::vector<std::string> PresetNames() { return {"small", "paper", "micro-auv", "rocky"}; }
 
 SimulatorOptions PresetOptions(const std::string& name) {
   if (name == "paper") return Paper();
   if (name == "small") return Small();
   if (name == "micro-auv") return MicroAuv();
-  throw std::invalid_argument("unknown preset '" + name + "' (expected small, paper or micro-auv)");
+  if (name == "rocky") return Rocky();
+  throw std::invalid_argument("unknown preset '" + name +
+                              "' (expected small, paper, micro-auv or rocky)");
 }
 
 }  // namespace sss::sim

@@ -41,7 +41,8 @@ using ProgressCallback = std::function<void(const std::string& stage, double fra
 // Runs the whole simulation. Preconditions: options.Check() is empty.
 SimulationResult Simulate(const SimulatorOptions& options, const ProgressCallback& progress = {});
 
-// The names of the built-in presets, and a preset's options ("small", "paper", "micro-auv").
+// The names of the built-in presets ("small", "paper", "micro-auv", "rocky"; see
+// docs/simulator.md), and a preset's options.
 std::vector<std::string> PresetNames();
 // Throws std::invalid_argument for an unknown name.
 SimulatorOptions PresetOptions(const std::string& name);
