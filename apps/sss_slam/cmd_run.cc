@@ -252,7 +252,10 @@ int RunRun(RunArgs args) {
                            {"disagreement_not_reduced", closure_report.disagreement_not_reduced}};
   if (args.graph.estimate_speed_scale && !closures.empty())
     j["dr_calibration"] = {{"speed_scale_error", graph_report.speed_scale_error},
-                           {"speed_scale_sigma", graph_report.speed_scale_sigma}};
+                           {"speed_scale_sigma", graph_report.speed_scale_sigma},
+                           {"speed_scale_used", graph_report.speed_scale_used},
+                           {"world_velocity_error_mps",
+                            {graph_report.world_velocity_error_mps.x(), graph_report.world_velocity_error_mps.y()}}};
   if (!why_unchanged.empty()) j["trajectory_unchanged_because"] = why_unchanged;
   j["stages"] = stages.json();
   if (args.mosaics)
@@ -271,8 +274,9 @@ int RunRun(RunArgs args) {
               survey.swaths.size(), survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
               args.oracle ? "oracle correspondences" : "matches", closure_report.accepted, closure_report.problems);
   if (j.contains("dr_calibration"))
-    std::printf("  DR speed-scale error estimated: %+.3f %% +- %.3f %%\n", 100.0 * graph_report.speed_scale_error,
-                100.0 * graph_report.speed_scale_sigma);
+    std::printf("  DR speed-scale error estimated: %+.3f %% +- %.3f %%%s\n", 100.0 * graph_report.speed_scale_error,
+                100.0 * graph_report.speed_scale_sigma,
+                graph_report.speed_scale_used ? "" : " (not significant: the trajectory keeps the DR's scale)");
   std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, matches.csv, loop_closures.csv, %srun.json\n",
               args.out.c_str(), args.mosaics ? "mosaic_{dr,slam}.{png,tif}, " : "");
   if (!why_unchanged.empty()) std::printf("  trajectory unchanged (= DR): %s\n", why_unchanged.c_str());

@@ -168,23 +168,30 @@ struct RelativePoseCost {
   Eigen::Matrix<double, 6, 6> sqrt_information_;
 };
 
-// The odometry between two consecutive pings with the DR's speed-scale error as a variable: the
-// DVL's horizontal velocity, and so the DR's horizontal motion in the body frame, is (1 + k)
-// times the truth, so the true motion is the DR's divided by (1 + k). Error as RelativePoseCost,
-// with the measured translation (x, y in a's frame) divided by (1 + scale_error[0]).
-struct ScaledOdometryCost {
-  ScaledOdometryCost(const Eigen::Isometry3d& measured_a_from_b, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+// The odometry between two consecutive pings with the DR's calibration errors as variables: the
+// DR's horizontal motion is the truth's x (1 + k) (a body-frame speed-scale error, the DVL's)
+// plus a world-frame velocity error v_w (north, east, m/s) x the time step dt (a slowly varying
+// drift; without it the scale would have to explain the drift's line-spacing errors too). The
+// true step in a's frame is therefore (t_dr - R_a^T v_w dt) / (1 + k) horizontally. Error as
+// RelativePoseCost, with that in place of the measured translation.
+struct CalibratedOdometryCost {
+  CalibratedOdometryCost(const Eigen::Isometry3d& measured_a_from_b, double dt_s,
+                         const Eigen::Matrix<double, 6, 6>& sqrt_information)
       : t_meas_(measured_a_from_b.translation()),
         q_meas_(Eigen::Quaterniond(measured_a_from_b.linear()).normalized()),
+        dt_s_(dt_s),
         sqrt_information_(sqrt_information) {}
 
   template <class T>
-  bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, const T* scale_error, T* residual) const {
+  bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, const T* scale_error, const T* world_velocity,
+                  T* residual) const {
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
     const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
     const Eigen::Quaternion<T> q_ab = q_a.conjugate() * q_b;
+    const Eigen::Matrix<T, 3, 1> drift_world(world_velocity[0] * T(dt_s_), world_velocity[1] * T(dt_s_), T(0));
     Eigen::Matrix<T, 3, 1> t_meas = t_meas_.cast<T>();
-    t_meas.template head<2>() /= T(1) + scale_error[0];
+    const Eigen::Matrix<T, 3, 1> drift_a = q_a.conjugate() * drift_world;
+    t_meas.template head<2>() = (t_meas.template head<2>() - drift_a.template head<2>()) / (T(1) + scale_error[0]);
     Eigen::Matrix<T, 6, 1> e;
     e.template head<3>() = q_a.conjugate() * (t_b - t_a) - t_meas;
     const Eigen::Quaternion<T> dq = q_ab * q_meas_.cast<T>().conjugate();
@@ -198,7 +205,22 @@ struct ScaledOdometryCost {
  private:
   Eigen::Vector3d t_meas_;
   Eigen::Quaterniond q_meas_;
+  double dt_s_;
   Eigen::Matrix<double, 6, 6> sqrt_information_;
+};
+
+// A zero-mean Gaussian prior on an N-vector variable with one sigma per axis: x / sigma.
+template <int N>
+struct ZeroMeanPriorCost {
+  explicit ZeroMeanPriorCost(double sigma) : sigma_(sigma) {}
+  template <class T>
+  bool operator()(const T* x, T* residual) const {
+    for (int k = 0; k < N; ++k) residual[k] = x[k] / T(sigma_);
+    return true;
+  }
+
+ private:
+  double sigma_;
 };
 
 // A Gaussian prior on one scalar variable: (x - x0) / sigma.

@@ -56,6 +56,8 @@ std::string PoseGraphOptions::Check() const {
   if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
   if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
   if (!(speed_scale_prior_sigma > 0.0)) return "speed_scale_prior_sigma: expected a number > 0";
+  if (!(world_velocity_prior_sigma_mps > 0.0)) return "world_velocity_prior_sigma_mps: expected a number > 0";
+  if (!(speed_scale_min_significance >= 0.0)) return "speed_scale_min_significance: expected a number >= 0";
   if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
   if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
   return "";
@@ -69,8 +71,12 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   for (size_t s = 0; s < dr.size(); ++s) first[s + 1] = first[s] + static_cast<int>(dr[s].size());
   const int n = first.back();
   std::vector<Eigen::Isometry3d> dr_pose(n);
+  std::vector<double> time_s(n);
   for (size_t s = 0; s < dr.size(); ++s)
-    for (size_t p = 0; p < dr[s].size(); ++p) dr_pose[first[s] + p] = BodyPose(dr[s][p]);
+    for (size_t p = 0; p < dr[s].size(); ++p) {
+      dr_pose[first[s] + p] = BodyPose(dr[s][p]);
+      time_s[first[s] + p] = dr[s][p].time_s;
+    }
   std::vector<PoseBlock> blocks(n);
   r.poses = n;
   if (n == 0) {
@@ -93,12 +99,18 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                                         new RelativePoseCost(measured, sqrt_info)),
                                     loss, blocks[i].t, blocks[i].q, blocks[j].t, blocks[j].q);
   };
-  double scale_error = 0.0;  // the speed-scale variable
+  double scale_error = 0.0;                 // the speed-scale variable
+  double world_velocity[2] = {0.0, 0.0};    // the world-frame velocity error, m/s
   if (o.estimate_speed_scale) {
     problem.AddParameterBlock(&scale_error, 1);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScalarPriorCost, 1, 1>(
                                  new ScalarPriorCost(0.0, o.speed_scale_prior_sigma)),
                              nullptr, &scale_error);
+    problem.AddParameterBlock(world_velocity, 2);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<2>, 2, 2>(
+                                 new ZeroMeanPriorCost<2>(o.world_velocity_prior_sigma_mps)),
+                             nullptr, world_velocity);
+    if (!o.estimate_world_velocity_error) problem.SetParameterBlockConstant(world_velocity);
   }
   auto add_odometry = [&](int i) {  // between block i and i + 1
     const Eigen::Isometry3d measured = dr_pose[i].inverse() * dr_pose[i + 1];
@@ -109,9 +121,10 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(step));
     sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(step));
     if (o.estimate_speed_scale)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScaledOdometryCost, 6, 3, 4, 3, 4, 1>(
-                                   new ScaledOdometryCost(measured, sqrt_info)),
-                               nullptr, blocks[i].t, blocks[i].q, blocks[i + 1].t, blocks[i + 1].q, &scale_error);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibratedOdometryCost, 6, 3, 4, 3, 4, 1, 2>(
+                                   new CalibratedOdometryCost(measured, time_s[i + 1] - time_s[i], sqrt_info)),
+                               nullptr, blocks[i].t, blocks[i].q, blocks[i + 1].t, blocks[i + 1].q, &scale_error,
+                               world_velocity);
     else
       add_relative(i, i + 1, measured, sqrt_info, nullptr);
     ++r.odometry_factors;
@@ -170,7 +183,10 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     // New poses continue from the last solved one along the DR motion.
     for (int i = std::max(first[s], 1); i < first[s + 1]; ++i) {
       Eigen::Isometry3d step = dr_pose[i - 1].inverse() * dr_pose[i];
-      step.translation().head<2>() /= 1.0 + scale_error;
+      const Eigen::Vector3d drift(world_velocity[0] * (time_s[i] - time_s[i - 1]),
+                                  world_velocity[1] * (time_s[i] - time_s[i - 1]), 0.0);
+      const Eigen::Vector3d drift_in_body = ToIsometry(blocks[i - 1]).linear().transpose() * drift;
+      step.translation().head<2>() = (step.translation().head<2>() - drift_in_body.head<2>()) / (1.0 + scale_error);
       blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * step);
       add_block(i);
       add_odometry(i - 1);
@@ -210,6 +226,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   }
   std::sort(r.rejected_closures.begin(), r.rejected_closures.end());
   r.speed_scale_error = scale_error;
+  r.world_velocity_error_mps = Eigen::Vector2d(world_velocity[0], world_velocity[1]);
   if (o.estimate_speed_scale) {
     ceres::Covariance::Options covariance_options;
     covariance_options.num_threads = solver.num_threads;
@@ -219,6 +236,13 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     double variance = 0.0;
     if (covariance.Compute(wanted, &problem) && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
       r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
+    r.speed_scale_used = true;
+    if (std::abs(scale_error) < o.speed_scale_min_significance * r.speed_scale_sigma) {
+      scale_error = 0.0;
+      problem.SetParameterBlockConstant(&scale_error);
+      solve(o.final_iterations);
+      r.speed_scale_used = false;
+    }
   }
 
   std::vector<Trajectory> out = dr;

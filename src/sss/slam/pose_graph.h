@@ -32,8 +32,18 @@ struct PoseGraphOptions {
   // variable shared by all odometry factors, with a zero-mean prior of this sigma. It is
   // observable from closures: a U-turn moves the vehicle across track by the line spacing,
   // which closures measure in metres, and lines flown in opposite directions shear along track.
+  // Weakly observed (line spacing small against the closures' across-track errors), a free
+  // scale turns decimetres of closure bias into metres along track: an estimate smaller than
+  // speed_scale_min_significance x its sigma is dropped (set to 0, the graph re-solved).
   bool estimate_speed_scale = true;
-  double speed_scale_prior_sigma = 0.02;  // 1 (fraction)
+  double speed_scale_prior_sigma = 0.02;      // 1 (fraction)
+  double speed_scale_min_significance = 2.0;  // sigmas; 0 = always keep the estimate
+  // A constant world-frame DR velocity error (north, east) as a graph variable with a zero-mean
+  // prior of this sigma per axis (only with estimate_speed_scale). It keeps the scale from
+  // explaining drift: drift offsets between lines grow with the time between them, scale
+  // offsets with the distance.
+  bool estimate_world_velocity_error = true;
+  double world_velocity_prior_sigma_mps = 0.02;  // m/s
   // The graph's own consistency test: after the final solve, a closure whose whitened squared
   // residual (without the robust loss) exceeds this is removed and the graph re-solved, up to
   // closure_gate_rounds times. 0 = no test.
@@ -58,6 +68,9 @@ struct PoseGraphReport {
   // The estimated DR speed-scale error (0 when not estimated) and its sigma (from the
   // marginal covariance; 0 when not computed).
   double speed_scale_error = 0.0, speed_scale_sigma = 0.0;
+  // False when the estimate was not significant and the graph was re-solved with it at 0.
+  bool speed_scale_used = false;
+  Eigen::Vector2d world_velocity_error_mps = Eigen::Vector2d::Zero();  // north, east, m/s
   // Indices (into `closures`) of the closures the graph's test removed.
   std::vector<int> rejected_closures;
 };
