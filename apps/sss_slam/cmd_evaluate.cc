@@ -159,7 +159,9 @@ json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
     pairs.push_back({{"swath_a", q.swath_a}, {"swath_b", q.swath_b}, {"matches", q.matches}, {"correct", q.correct},
                      {"precision", Round(q.precision)}, {"epe_u_median_pings", Round(q.epe_u_median)},
                      {"epe_v_median_bins", Round(q.epe_v_median)}, {"epe_u_mean_pings", Round(q.epe_u_mean)},
-                     {"epe_v_mean_bins", Round(q.epe_v_mean)}});
+                     {"epe_v_mean_bins", Round(q.epe_v_mean)},
+                     {"displacement_along_median_m", Round(q.displacement_along_median_m)},
+                     {"displacement_across_median_m", Round(q.displacement_across_median_m)}});
     matches += q.matches;
     correct += q.correct;
   }

@@ -159,11 +159,11 @@ int RunRun(RunArgs args) {
   const std::vector<slam::LoopClosure> closures =
       slam::EstimateLoopClosures(matches, dr, survey.sonar, args.relative, &closure_report, nullptr, &problems);
   stages.Done("relative poses", fmt::format("{} problems, {} loop closures accepted ({} not converged, {} without "
-                                            "covariance, {} inconsistent with the DR, {} with their pair, {} not "
-                                            "reducing the disagreement)",
+                                            "covariance, {} too uncertain, {} inconsistent with the DR, {} with their "
+                                            "pair, {} not reducing the disagreement)",
                                             closure_report.problems, closure_report.accepted,
                                             closure_report.not_converged, closure_report.no_covariance,
-                                            closure_report.inconsistent_with_dr, closure_report.inconsistent_with_pair,
+                                            closure_report.too_uncertain, closure_report.inconsistent_with_dr, closure_report.inconsistent_with_pair,
                                             closure_report.disagreement_not_reduced));
 
   progress.Update("pose graph", 0.6);
@@ -249,6 +249,7 @@ int RunRun(RunArgs args) {
                            {"inconsistent_with_dr", closure_report.inconsistent_with_dr},
                            {"inconsistent_with_pair", closure_report.inconsistent_with_pair},
                            {"rejected_by_graph", closure_report.rejected_by_graph},
+                           {"too_uncertain", closure_report.too_uncertain},
                            {"disagreement_not_reduced", closure_report.disagreement_not_reduced}};
   if (args.graph.estimate_speed_scale && !closures.empty())
     j["dr_calibration"] = {{"speed_scale_error", graph_report.speed_scale_error},

@@ -22,7 +22,7 @@ std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches
 
   struct Accumulator {
     int matches = 0, correct = 0;
-    std::vector<double> u, v;
+    std::vector<double> u, v, along, across;
   };
   std::map<std::pair<int, int>, Accumulator> acc;
   for (const auto& p : pairs) acc[p];
@@ -31,7 +31,13 @@ std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches
     ++a.matches;
     const std::optional<Eigen::Vector3d> pa = truth[m.swath_a].WorldOfRawPixel(m.ping_a, m.bin_a);
     const std::optional<Eigen::Vector3d> pb = truth[m.swath_b].WorldOfRawPixel(m.ping_b, m.bin_b);
-    if (pa && pb && (*pa - *pb).norm() < o.correct_distance_m) ++a.correct;
+    if (pa && pb && (*pa - *pb).norm() < o.correct_distance_m) {
+      ++a.correct;
+      const Eigen::Isometry3d world_from_a = WorldFromBodyAtPing(survey.truth->trajectory[m.swath_a], m.ping_a);
+      const Eigen::Vector3d d = world_from_a.linear().transpose() * (*pb - *pa);
+      a.along.push_back(d.x());
+      a.across.push_back(d.y());
+    }
     if (!pa) continue;
     // End-point error: where the first pixel's seabed point really appears in swath b.
     const std::vector<PixelObservation> seen = truth[m.swath_b].RawPixelsOfWorld(*pa);
@@ -54,6 +60,8 @@ std::vector<MatchQuality> EvaluateMatches(const std::vector<PixelMatch>& matches
     q.epe_v_median = Median(a.v);
     q.epe_u_mean = Mean(a.u);
     q.epe_v_mean = Mean(a.v);
+    q.displacement_along_median_m = Median(a.along);
+    q.displacement_across_median_m = Median(a.across);
     out.push_back(q);
   }
   return out;

@@ -24,6 +24,12 @@ struct MatchQuality {
   double epe_v_median = 0.0;  // |bin_b - true bin_b|, bins
   double epe_u_mean = 0.0;
   double epe_v_mean = 0.0;
+  // Signed displacement of b's seabed point from a's (both cast with the true poses onto the
+  // true seabed), in the true body frame of a's ping: along track (x) and across track (y),
+  // median over the correct matches, m. Zero for unbiased matches; view-dependent appearance
+  // (highlights and shadows seen from opposite sides) shows here as a consistent across offset.
+  double displacement_along_median_m = 0.0;
+  double displacement_across_median_m = 0.0;
 };
 
 // Preconditions: survey.truth and survey.bathymetry are present. `pairs` lists the swath pairs to

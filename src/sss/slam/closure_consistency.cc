@@ -56,6 +56,7 @@ double ChiSquare(const Vector3& d, const Matrix3& covariance) {
 }  // namespace
 
 std::string ClosureConsistencyOptions::Check() const {
+  if (!(max_sigma_m >= 0.0)) return "max_sigma_m: expected a number >= 0 (0 = no limit)";
   if (!(min_sigma_m > 0.0) || !(min_sigma_yaw_rad > 0.0)) return "min_sigma_m, min_sigma_yaw_rad: expected numbers > 0";
   if (!(dr_sigma_fraction >= 0.0) || !(dr_min_sigma_m > 0.0)) return "dr_sigma_fraction >= 0, dr_min_sigma_m > 0 expected";
   if (!(dr_sigma_yaw_rad_per_sqrt_m >= 0.0) || !(dr_min_sigma_yaw_rad > 0.0))
@@ -84,6 +85,10 @@ void TestClosureConsistency(std::vector<LoopClosure>& closures, const std::vecto
   for (size_t k = 0; k < closures.size(); ++k) {
     LoopClosure& c = closures[k];
     if (c.outcome != ProblemOutcome::kAccepted) continue;
+    if (o.max_sigma_m > 0.0 && std::max(c.covariance(0, 0), c.covariance(1, 1)) > o.max_sigma_m * o.max_sigma_m) {
+      c.outcome = ProblemOutcome::kTooUncertain;
+      continue;
+    }
     corrections[k] = CorrectionOf(c, nav, travelled, o);
     // 1. Against the DR.
     const double distance = std::abs(corrections[k].travelled_b_m - corrections[k].travelled_a_m);

@@ -28,6 +28,11 @@
 namespace sss::slam {
 
 struct ClosureConsistencyOptions {
+  // 0. Precision: a closure whose horizontal sigma (the larger of x, y in a's frame) exceeds
+  // this carries little information and, measured on far pairs seen from opposite sides over
+  // relief, most of the bias (errors of 0.5-0.9 m at sigmas of 0.3 m on micro-auv): excluded.
+  // 0 = no limit.
+  double max_sigma_m = 0.25;
   // Floors on each closure's sigmas in the tests (not in the graph).
   double min_sigma_m = 0.15;         // horizontal, m
   double min_sigma_yaw_rad = 0.003;  // rad (0.17 deg)
@@ -47,8 +52,8 @@ struct ClosureConsistencyOptions {
   std::string Check() const;
 };
 
-// Sets the outcome of every closure whose outcome is kAccepted to kInconsistentWithDr or
-// kInconsistentWithPair when it fails a test; others are left as they are. `navigation`: the DR
+// Sets the outcome of every closure whose outcome is kAccepted to kTooUncertain,
+// kInconsistentWithDr or kInconsistentWithPair when it fails a test; others are left as they are. `navigation`: the DR
 // per swath in survey order (the closures' pings index it).
 void TestClosureConsistency(std::vector<LoopClosure>& closures, const std::vector<Trajectory>& navigation,
                             const ClosureConsistencyOptions& options);

@@ -20,6 +20,7 @@ enum class ProblemOutcome {
   kInconsistentWithDr,       // farther from the DR than the DR's own uncertainty allows
   kInconsistentWithPair,     // disagrees with the other closures of its swath pair
   kRejectedByGraph,          // its residual after the pose-graph solve fails the chi-square test
+  kTooUncertain,             // its horizontal sigma exceeds the acceptance limit
 };
 
 // "accepted", "not_converged", ...: the names used in loop_closures.csv and run.json.

@@ -17,6 +17,24 @@ std::optional<Eigen::Vector3d> SeabedPoint(const image::SwathGeoreference& geo, 
   return geo.WorldOfRawPixel(std::clamp(ping, 0.0, geo.NumPings() - 1.0), bin);
 }
 
+struct DepthPrior {
+  double depth_m, sigma_m;
+};
+
+// The seabed depth expected at a landmark seen by pings a and b (see RelativePoseOptions).
+DepthPrior SeabedDepthPrior(const PingNav& a, const PingNav& b, const Eigen::Vector3d& landmark,
+                            const RelativePoseOptions& o) {
+  const Eigen::Vector2d nadir_a = a.position_m.head<2>(), nadir_b = b.position_m.head<2>();
+  const double seabed_a = a.position_m.z() + a.altitude_m, seabed_b = b.position_m.z() + b.altitude_m;
+  const double da = (nadir_a - landmark.head<2>()).norm(), db = (nadir_b - landmark.head<2>()).norm();
+  const Eigen::Vector2d ab = nadir_b - nadir_a;
+  const double f = ab.squaredNorm() > 1e-6 ? (landmark.head<2>() - nadir_a).dot(ab) / ab.squaredNorm() : -1.0;
+  if (o.depth_prior_interpolate && f > 0.0 && f < 1.0)
+    return {(1.0 - f) * seabed_a + f * seabed_b,
+            std::max(o.min_depth_prior_sigma_m, o.depth_prior_between_sigma_per_m * std::min(da, db))};
+  return {da <= db ? seabed_a : seabed_b, std::max(o.min_depth_prior_sigma_m, o.depth_prior_sigma_per_m * std::min(da, db))};
+}
+
 }  // namespace
 
 std::string RelativePoseOptions::Check() const {
@@ -25,8 +43,8 @@ std::string RelativePoseOptions::Check() const {
   if (!(sigma_x_per_dx >= 0.0) || !(sigma_y_per_dy >= 0.0)) return "sigma_x_per_dx, sigma_y_per_dy: expected numbers >= 0";
   if (!(min_sigma_xy_m > 0.0) || !(sigma_z_m > 0.0)) return "min_sigma_xy_m, sigma_z_m: expected numbers > 0";
   if (!(sigma_roll_pitch_rad > 0.0) || !(sigma_yaw_rad > 0.0)) return "sigma_roll_pitch_rad, sigma_yaw_rad: expected numbers > 0";
-  if (!(depth_prior_sigma_per_m > 0.0) || !(min_depth_prior_sigma_m > 0.0))
-    return "depth_prior_sigma_per_m, min_depth_prior_sigma_m: expected numbers > 0";
+  if (!(depth_prior_sigma_per_m > 0.0) || !(min_depth_prior_sigma_m > 0.0) || !(depth_prior_between_sigma_per_m > 0.0))
+    return "depth_prior_sigma_per_m, depth_prior_between_sigma_per_m, min_depth_prior_sigma_m: expected numbers > 0";
   if (!(group_window_m >= 0.0)) return "group_window_m: expected a number >= 0";
   if (max_matches_per_problem < 1 || min_matches_per_problem < 1)
     return "max_matches_per_problem, min_matches_per_problem: expected integers >= 1";
@@ -85,15 +103,12 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
             world_from_a, q_dr, b_from_sensor, sonar.SlantRangeOfColumn(m.bin_b), o.sigma_range_m, o.beam_width_rad)),
         nullptr, t, omega, x);
     if (o.depth_prior) {
-      // The seabed under the nearer of the two pings.
-      const PingNav& na = nav_a[static_cast<size_t>(std::clamp(std::lround(m.ping_a), 0L, static_cast<long>(nav_a.size()) - 1))];
-      const PingNav& nb = nav_b[static_cast<size_t>(std::clamp(std::lround(m.ping_b), 0L, static_cast<long>(nav_b.size()) - 1))];
-      const double da = (na.position_m - landmark[k]).head<2>().norm();
-      const double db = (nb.position_m - landmark[k]).head<2>().norm();
-      const PingNav& nearer = da <= db ? na : nb;
-      const double sigma = std::max(o.min_depth_prior_sigma_m, o.depth_prior_sigma_per_m * std::min(da, db));
+      const DepthPrior prior = SeabedDepthPrior(
+          nav_a[static_cast<size_t>(std::clamp(std::lround(m.ping_a), 0L, static_cast<long>(nav_a.size()) - 1))],
+          nav_b[static_cast<size_t>(std::clamp(std::lround(m.ping_b), 0L, static_cast<long>(nav_b.size()) - 1))],
+          landmark[k], o);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LandmarkDepthPriorCost, 1, 3>(
-                                   new LandmarkDepthPriorCost(nearer.position_m.z() + nearer.altitude_m, sigma)),
+                                   new LandmarkDepthPriorCost(prior.depth_m, prior.sigma_m)),
                                nullptr, x);
     }
   }
@@ -254,6 +269,7 @@ ClosureReport ClosureReport::Of(const std::vector<LoopClosure>& outcomes) {
       case ProblemOutcome::kInconsistentWithDr: ++r.inconsistent_with_dr; break;
       case ProblemOutcome::kInconsistentWithPair: ++r.inconsistent_with_pair; break;
       case ProblemOutcome::kRejectedByGraph: ++r.rejected_by_graph; break;
+      case ProblemOutcome::kTooUncertain: ++r.too_uncertain; break;
     }
   }
   return r;

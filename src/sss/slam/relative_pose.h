@@ -49,9 +49,17 @@ struct RelativePoseOptions {
   double sigma_roll_pitch_rad = 0.1 * std::numbers::pi / 180;
   double sigma_yaw_rad = 0.5 * std::numbers::pi / 180;
   // Depth prior: the landmark's depth near the seabed under the nearer ping (vehicle depth +
-  // altitude), sigma = this x horizontal distance from that ping, floored.
+  // altitude), sigma = this x horizontal distance from that ping, floored. When the landmark
+  // lies between the two pings' nadirs (seen from opposite sides), the seabed depth is instead
+  // interpolated linearly between the two nadirs, sigma = depth_prior_between_sigma_per_m x the
+  // distance to the nearer nadir: seen from opposite sides, a depth error d moves the landmark
+  // towards both sonars by d x altitude / ground range, i.e. straight into the closure's
+  // across-track separation, and a regional slope alone makes the nearer-ping depth decimetres
+  // wrong at 50 m (measured: 0.4 m of across-track closure bias on micro-auv's far pairs).
   bool depth_prior = true;
   double depth_prior_sigma_per_m = 0.05;
+  double depth_prior_between_sigma_per_m = 0.02;
+  bool depth_prior_interpolate = true;
   double min_depth_prior_sigma_m = 0.1;
   // Grouping of matches into problems (see above).
   double group_window_m = 20.0;
@@ -94,7 +102,7 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
 struct ClosureReport {
   int problems = 0, accepted = 0;
   int not_converged = 0, no_covariance = 0, disagreement_not_reduced = 0, no_geometry = 0;
-  int inconsistent_with_dr = 0, inconsistent_with_pair = 0, rejected_by_graph = 0;
+  int inconsistent_with_dr = 0, inconsistent_with_pair = 0, rejected_by_graph = 0, too_uncertain = 0;
 
   // Counts `outcomes` into the fields above (problems = their number).
   static ClosureReport Of(const std::vector<LoopClosure>& outcomes);
