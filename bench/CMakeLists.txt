@@ -22,3 +22,7 @@ sss_target_settings(bench_slam)
 add_executable(bench_xtf_read bench_xtf_read.cc)
 target_link_libraries(bench_xtf_read PRIVATE sss::xtf sss::sim)
 sss_target_settings(bench_xtf_read)
+
+add_executable(bench_closures bench_closures.cc)
+target_link_libraries(bench_closures PRIVATE nlohmann_json::nlohmann_json)
+sss_target_settings(bench_closures)
