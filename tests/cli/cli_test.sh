@@ -222,6 +222,9 @@ cmp -s "$work/run_one/trajectory_dr.csv" "$work/run_one/trajectory_slam.csv" || 
 expect 0 "" -- "$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/run_real"
 grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on the one-line Iver2 file does not say why"
 expect 2 "" -- "$bin" run "$work/a" --window -1 --out "$work/r"
+expect 2 "" -- "$bin" run "$work/a" --acceptance sometimes --out "$work/r"
+printf 'relative_pose:\n  acceptance: maybe\n' > "$work/run_acceptance.yaml"
+expect 2 "run_acceptance.yaml: line 2: relative_pose.acceptance: expected consistency or disagreement_reduction" -- "$bin" run "$work/a" --config "$work/run_acceptance.yaml" --out "$work/r"
 printf 'pose_graph:\n  closure_los: 3\n' > "$work/run_typo.yaml"
 expect 2 "run_typo.yaml: line 2: unknown key 'pose_graph.closure_los'" -- "$bin" run "$work/a" --config "$work/run_typo.yaml" --out "$work/r"
 expect 0 "" -- "$bin" run "$work/a" --print-config
@@ -242,6 +245,11 @@ done
 grep -qE "ATE \(truth\): DR [0-9.]+ m -> SLAM [0-9.]+ m" "$work/out" || fail "evaluate does not print the ATE: $(cat "$work/out")"
 grep -q "landmark consistency (" "$work/out" || fail "evaluate does not print the landmark consistency: $(cat "$work/out")"
 grep -q "landmark depth error (mean |depth - seabed|): with the depth prior" "$work/out" || fail "evaluate does not print the landmark depth error: $(cat "$work/out")"
+grep -qE "observable ATE \(after the best rotation \+ scale about the first ping\): DR [0-9.]+ m -> SLAM [0-9.]+ m" "$work/out" || fail "evaluate does not print the observable ATE: $(cat "$work/out")"
+grep -qE "loop closures vs truth: [0-9]+ of [0-9]+ accepted; across-track error median" "$work/out" || fail "evaluate does not print the closure errors: $(cat "$work/out")"
+grep -q '"closure_quality"' "$work/run1/metrics.json" || fail "metrics.json has no closure_quality"
+head -1 "$work/run1/loop_closures.csv" | grep -q ',status$' || fail "loop_closures.csv has no status column"
+grep -q '"closure_outcomes"' "$work/run1/run.json" || fail "run.json has no closure_outcomes"
 # The ATE agrees with run's.
 ate_run=$(printf '%.2f' "$(grep -A4 '"ate_m"' "$work/run1/run.json" | grep '"slam":' | grep -oE '[0-9.e+-]+' | head -1)")
 grep -q "SLAM $ate_run m RMSE" "$work/out" || fail "evaluate's ATE differs from run.json's ($ate_run): $(cat "$work/out")"

@@ -136,7 +136,10 @@ TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   const std::vector<Trajectory> dr = WithSpeedScale(truth, k);
   const std::vector<LoopClosure> closures = NeighbourClosures(truth, 300.0);
   PoseGraphReport report;
-  const std::vector<Trajectory> with = OptimizePoseGraph(dr, closures, {}, &report);
+  PoseGraphOptions calibrated;
+  calibrated.estimate_speed_scale = true;
+  const std::vector<Trajectory> with = OptimizePoseGraph(dr, closures, calibrated, &report);
+  EXPECT_TRUE(report.speed_scale_used);
   PoseGraphOptions no_scale;
   no_scale.estimate_speed_scale = false;
   const std::vector<Trajectory> without = OptimizePoseGraph(dr, closures, no_scale);

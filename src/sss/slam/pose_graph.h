@@ -35,7 +35,10 @@ struct PoseGraphOptions {
   // Weakly observed (line spacing small against the closures' across-track errors), a free
   // scale turns decimetres of closure bias into metres along track: an estimate smaller than
   // speed_scale_min_significance x its sigma is dropped (set to 0, the graph re-solved).
-  bool estimate_speed_scale = true;
+  // Off by default: measured, it removes most of a true 0.5 % error (rocky: ATE 1.9 -> 0.5 m)
+  // but finds 0.3 % where there is 0.04 % (paper seed 2: 0.5 -> 2.0 m) and +-2-3 % on three
+  // 70 m lines (small), and the significance test does not tell these apart (docs/slam.md).
+  bool estimate_speed_scale = false;
   double speed_scale_prior_sigma = 0.02;      // 1 (fraction)
   double speed_scale_min_significance = 2.0;  // sigmas; 0 = always keep the estimate
   // A constant world-frame DR velocity error (north, east) as a graph variable with a zero-mean
