@@ -138,6 +138,7 @@ TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   PoseGraphReport report;
   PoseGraphOptions calibrated;
   calibrated.estimate_speed_scale = true;
+  calibrated.speed_scale_min_significance = 0.0;  // the marginal sigma here is 0.4 %: keep the estimate
   const std::vector<Trajectory> with = OptimizePoseGraph(dr, closures, calibrated, &report);
   EXPECT_TRUE(report.speed_scale_used);
   PoseGraphOptions no_scale;
@@ -146,7 +147,7 @@ TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   const double ate_dr = AbsoluteTrajectoryError(dr, truth).rmse_m;
   const double ate_with = AbsoluteTrajectoryError(with, truth).rmse_m;
   const double ate_without = AbsoluteTrajectoryError(without, truth).rmse_m;
-  EXPECT_NEAR(report.speed_scale_error, k, 0.0005) << "sigma " << report.speed_scale_sigma;
+  EXPECT_NEAR(report.speed_scale_error, k, 0.0005) << "sigma " << report.speed_scale_sigma << " converged " << report.converged << " solves " << report.solves << " wv " << report.world_velocity_error_mps.transpose();
   EXPECT_GT(report.speed_scale_sigma, 0.0);
   EXPECT_LT(report.speed_scale_sigma, 0.01);  // the marginal under the loose per-step odometry model
   EXPECT_LT(ate_with, 0.25 * ate_dr) << "DR " << ate_dr << " m, without the variable " << ate_without << " m";
