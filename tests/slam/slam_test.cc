@@ -91,6 +91,29 @@ TEST(SlamCostTest, RelativeKeypointAndPoseJacobiansMatchNumericalDifferentiation
   }
 }
 
+TEST(SlamCostTest, CalibratedOdometryJacobiansMatchNumericalDifferentiation) {
+  using Cost = CalibratedOdometryCost;
+  Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Identity() * 20.0;
+  sqrt_info(1, 5) = 0.4;
+  const Eigen::Isometry3d measured = Pose({0.5, 0.02, 0.01}, {0.0, 0.001, 0.002});
+  ceres::AutoDiffCostFunction<Cost, 6, 3, 4, 3, 4, 1, 2> analytic(new Cost(measured, 0.25, sqrt_info));
+  ceres::NumericDiffCostFunction<Cost, ceres::CENTRAL, 6, 3, 4, 3, 4, 1, 2> numeric(new Cost(measured, 0.25, sqrt_info));
+  const Eigen::Quaterniond qa(RotationFromRollPitchYaw({0.01, 0.02, 0.4})), qb(RotationFromRollPitchYaw({0.01, 0.021, 0.402}));
+  ExpectJacobiansMatchNumeric(analytic, numeric,
+                              {{1.0, 2.0, 3.0}, {qa.x(), qa.y(), qa.z(), qa.w()}, {1.46, 2.19, 3.01},
+                               {qb.x(), qb.y(), qb.z(), qb.w()}, {0.004}, {0.01, -0.02}},
+                              1e-5);
+  // With no calibration error the cost is RelativePoseCost's.
+  RelativePoseCost plain(measured, sqrt_info);
+  const Cost calibrated(measured, 0.25, sqrt_info);
+  const double ta[3] = {1.0, 2.0, 3.0}, tb[3] = {1.46, 2.19, 3.01}, k[1] = {0.0}, v[2] = {0.0, 0.0};
+  const double q_a[4] = {qa.x(), qa.y(), qa.z(), qa.w()}, q_b[4] = {qb.x(), qb.y(), qb.z(), qb.w()};
+  double r1[6], r2[6];
+  plain(ta, q_a, tb, q_b, r1);
+  calibrated(ta, q_a, tb, q_b, k, v, r2);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r1[i], r2[i], 1e-12);
+}
+
 // Two straight lines 60 m apart, flown in opposite directions at 18 m altitude over a flat seabed
 // at 80 m; the DR of line b is off by (2.0, -1.5) m and 0.3 deg of yaw.
 struct TwoLines {

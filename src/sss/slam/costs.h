@@ -223,19 +223,6 @@ struct ZeroMeanPriorCost {
   double sigma_;
 };
 
-// A Gaussian prior on one scalar variable: (x - x0) / sigma.
-struct ScalarPriorCost {
-  ScalarPriorCost(double value, double sigma) : value_(value), sigma_(sigma) {}
-  template <class T>
-  bool operator()(const T* x, T* residual) const {
-    residual[0] = (x[0] - T(value_)) / T(sigma_);
-    return true;
-  }
-
- private:
-  double value_, sigma_;
-};
-
 // A prior on one pose block: (t - t0, rotation vector of q q0^-1), whitened.
 struct PosePriorCost {
   PosePriorCost(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 6>& sqrt_information)

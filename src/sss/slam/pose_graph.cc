@@ -103,8 +103,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   double world_velocity[2] = {0.0, 0.0};    // the world-frame velocity error, m/s
   if (o.estimate_speed_scale) {
     problem.AddParameterBlock(&scale_error, 1);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScalarPriorCost, 1, 1>(
-                                 new ScalarPriorCost(0.0, o.speed_scale_prior_sigma)),
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<1>, 1, 1>(
+                                 new ZeroMeanPriorCost<1>(o.speed_scale_prior_sigma)),
                              nullptr, &scale_error);
     problem.AddParameterBlock(world_velocity, 2);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<2>, 2, 2>(
