@@ -223,6 +223,8 @@ slam::RelativePoseOptions RelativePoseOptionsOfRun(const json& run) {
   o.accept_disagreement_m = config.value("accept_disagreement_m", o.accept_disagreement_m);
   o.sigma_range_m = config.value("sigma_range_m", o.sigma_range_m);
   o.beam_width_rad = config.value("beam_width_rad", o.beam_width_rad);
+  if (config.value("acceptance", std::string("consistency")) == "disagreement_reduction")
+    o.acceptance = slam::ClosureAcceptance::kDisagreementReduction;
   if (const std::string e = o.Check(); !e.empty()) throw InputError("run.json", "config", e);
   return o;
 }

@@ -199,7 +199,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     return dr;
   }
   solve(o.final_iterations);
-  // The graph's test: closures whose residual the solution cannot explain go, worst first.
+  // The graph's test: the closures whose residual the solution cannot explain are removed
+  // together, and the graph is re-solved.
   for (int round = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds; ++round) {
     std::vector<std::pair<double, size_t>> failing;
     for (size_t k = 0; k < closure_blocks.size(); ++k) {
@@ -236,7 +237,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     double variance = 0.0;
     if (covariance.Compute(wanted, &problem) && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
       r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
-    r.speed_scale_used = true;
+    r.speed_scale_used = true;  // kept also when its sigma could not be computed (sigma 0)
     if (std::abs(scale_error) < o.speed_scale_min_significance * r.speed_scale_sigma) {
       scale_error = 0.0;
       problem.SetParameterBlockConstant(&scale_error);
