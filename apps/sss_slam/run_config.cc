@@ -83,6 +83,8 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"pose_graph", "speed_scale_min_significance", &g.speed_scale_min_significance, "an estimate below this many sigmas is dropped (0 = always kept)"},
       {"pose_graph", "closure_gate_chi2", &g.closure_gate_chi2, "closures with a larger squared whitened residual after the solve are removed (6 dof; 0 = no test)"},
       {"pose_graph", "closure_gate_rounds", &g.closure_gate_rounds, "rounds of that test, at most"},
+      {"pose_graph", "closure_gate_min_sigma_m", &g.closure_gate_min_sigma_m, "floor added to each closure's translation sigmas in that test, m"},
+      {"pose_graph", "closure_gate_min_sigma_rad", &g.closure_gate_min_sigma_rad, "floor added to its rotation sigmas, rad"},
       {"pose_graph", "prior_sigma_m", &g.prior_sigma_m, "first-pose prior sigma, m"},
       {"pose_graph", "prior_sigma_rad", &g.prior_sigma_rad, "first-pose prior sigma, rad"},
       {"pose_graph", "incremental", &g.incremental, "solve swath by swath, true/false"},

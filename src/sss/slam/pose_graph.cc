@@ -60,6 +60,8 @@ std::string PoseGraphOptions::Check() const {
   if (!(speed_scale_min_significance >= 0.0)) return "speed_scale_min_significance: expected a number >= 0";
   if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
   if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
+  if (!(closure_gate_min_sigma_m >= 0.0) || !(closure_gate_min_sigma_rad >= 0.0))
+    return "closure_gate_min_sigma_m, closure_gate_min_sigma_rad: expected numbers >= 0";
   return "";
 }
 
@@ -131,6 +133,14 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   };
   // The closure factors in the problem: index into `closures`, residual block.
   std::vector<std::pair<int, ceres::ResidualBlockId>> closure_blocks;
+  // Per closure factor: the residual's whitening U (r = U e) and the test's information, the
+  // inverse of the covariance plus the floors.
+  std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> closure_tests;
+  Eigen::Matrix<double, 6, 6> gate_floor = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < 3; ++k) {
+    gate_floor(k, k) = o.closure_gate_min_sigma_m * o.closure_gate_min_sigma_m;
+    gate_floor(3 + k, 3 + k) = o.closure_gate_min_sigma_rad * o.closure_gate_min_sigma_rad;
+  }
   auto add_closure = [&](const LoopClosure& c) {
     const int i = first[c.swath_a] + c.ping_a, j = first[c.swath_b] + c.ping_b;
     const Eigen::Matrix<double, 6, 6> information = (o.closure_covariance_scale * c.covariance).inverse();
@@ -140,6 +150,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     closure_blocks.emplace_back(static_cast<int>(&c - closures.data()),
                                 add_relative(i, j, c.a_from_b, sqrt_info,
                                              o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr));
+    closure_tests.emplace_back(sqrt_info, (o.closure_covariance_scale * c.covariance + gate_floor).inverse());
     ++r.closure_factors;
   };
   ceres::Solver::Options solver;
@@ -206,7 +217,10 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (size_t k = 0; k < closure_blocks.size(); ++k) {
       double residual[6];
       problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
-      const double chi2 = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual).squaredNorm();
+      const auto& [sqrt_info, information] = closure_tests[k];
+      const Eigen::Matrix<double, 6, 1> error =
+          sqrt_info.triangularView<Eigen::Upper>().solve(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
+      const double chi2 = error.dot(information * error);
       if (chi2 > o.closure_gate_chi2) failing.emplace_back(chi2, k);
     }
     if (failing.empty()) break;
@@ -220,9 +234,11 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       --r.closure_factors;
     }
     std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
+    std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
     for (size_t k = 0; k < closure_blocks.size(); ++k)
-      if (!remove[k]) kept.push_back(closure_blocks[k]);
+      if (!remove[k]) kept.push_back(closure_blocks[k]), kept_tests.push_back(closure_tests[k]);
     closure_blocks = std::move(kept);
+    closure_tests = std::move(kept_tests);
     solve(o.final_iterations);
   }
   std::sort(r.rejected_closures.begin(), r.rejected_closures.end());

@@ -47,11 +47,16 @@ struct PoseGraphOptions {
   // offsets with the distance.
   bool estimate_world_velocity_error = true;
   double world_velocity_prior_sigma_mps = 0.02;  // m/s
-  // The graph's own consistency test: after the final solve, a closure whose whitened squared
-  // residual (without the robust loss) exceeds this is removed and the graph re-solved, up to
-  // closure_gate_rounds times. 0 = no test.
+  // The graph's own consistency test: after the final solve, a closure whose squared residual
+  // (without the robust loss), whitened by its covariance plus the floors below, exceeds this is
+  // removed and the graph re-solved, up to closure_gate_rounds times. 0 = no test. The floors
+  // (as in the acceptance tests) stand for what the closures' optimistic covariances leave out;
+  // measured without them, the test removed 46 of 128 accurate closures on micro-auv seed 3,
+  // where the white-noise odometry cannot follow the DR's correlated errors.
   double closure_gate_chi2 = 22.46;  // 6 degrees of freedom, 99.9 %
   int closure_gate_rounds = 2;
+  double closure_gate_min_sigma_m = 0.15;      // m, added in quadrature per translation axis
+  double closure_gate_min_sigma_rad = 0.003;   // rad, per rotation axis
   // Prior on the first pose.
   double prior_sigma_m = 0.001;
   double prior_sigma_rad = 0.0001;
