@@ -230,8 +230,10 @@ constexpr const char* kPageScript = R"JS(
                        text: idx.map(k => c.status[k]),
                        marker: {color: accepted ? color : 'rgba(127,127,127,0.6)', symbol: accepted ? 'circle' : 'x', size: 6}});
         }
-      const title = 'Closures ' + pairName(p) + ' vs truth: across median ' + p.across.median_m.toFixed(2) +
-                    ' m, RMS ' + p.across.rms_m.toFixed(2) + ' m; ' + p.accepted + ' of ' + p.problems + ' accepted';
+      const title = 'Closures ' + pairName(p) + ' vs truth: ' +
+                    (p.accepted === 0 ? 'none of ' + p.problems + ' accepted'
+                                      : 'across median ' + p.across.median_m.toFixed(2) + ' m, RMS ' +
+                                        p.across.rms_m.toFixed(2) + ' m; ' + p.accepted + ' of ' + p.problems + ' accepted');
       plots.push(Plotly.newPlot(id, traces, layout(title, 'anchor ping of swath ' + p.swath_a, 'error [m]'), config));
     }
   } else {
