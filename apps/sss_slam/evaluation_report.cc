@@ -1,5 +1,7 @@
 #include "evaluation_report.h"
 
+#include "closures_csv.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -10,7 +12,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sss/io/atomic_file.h"
-#include "sss/io/csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
 #define SSS_PLOTLY_JS_DEFAULT ""
@@ -86,16 +87,11 @@ json TopDown(const std::vector<Trajectory>& trajectories) {
 json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) {
   json x = json::array(), y = json::array();
   if (!fs::exists(path)) return {{"x", x}, {"y", y}};
-  const io::CsvTable table = io::CsvTable::Read(path);
-  const int sa = table.RequireColumn("swath_a"), pa = table.RequireColumn("ping_a");
-  const int sb = table.RequireColumn("swath_b"), pb = table.RequireColumn("ping_b");
-  const int status = table.FindColumn("status");  // rows of rejected problems are not drawn
   auto valid = [&](int s, int p) { return s >= 0 && s < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[s].size()); };
-  for (const io::CsvRow& row : table.rows()) {
-    if (status >= 0 && row.cells[status] != "accepted") continue;
-    const int a = table.Int(row, sa), i = table.Int(row, pa), b = table.Int(row, sb), j = table.Int(row, pb);
-    if (!valid(a, i) || !valid(b, j)) continue;
-    for (const Eigen::Vector3d& p : {slam[a][i].position_m, slam[b][j].position_m}) {
+  for (const slam::LoopClosure& c : ReadLoopClosuresCsv(path)) {
+    if (c.outcome != slam::ProblemOutcome::kAccepted) continue;  // rejected problems are not drawn
+    if (!valid(c.swath_a, c.ping_a) || !valid(c.swath_b, c.ping_b)) continue;
+    for (const Eigen::Vector3d& p : {slam[c.swath_a][c.ping_a].position_m, slam[c.swath_b][c.ping_b].position_m}) {
       x.push_back(std::round(p.y() * 100) / 100);
       y.push_back(std::round(p.x() * 100) / 100);
     }

@@ -137,8 +137,26 @@ struct RelativePosePriorCost {
 };
 
 // The 6-D error between an estimated relative pose a_from_b (from two pose blocks) and a
-// measured one: (translation difference in a's frame, rotation vector of q_est q_meas^-1),
-// whitened by `sqrt_information` (6x6, upper triangular or any L with L^T L = information).
+// measured one (t_meas, q_meas): (translation difference in a's frame, rotation vector of
+// q_est q_meas^-1), whitened by `sqrt_information`.
+template <class T>
+void WhitenedRelativePoseError(const T* ta, const T* qa, const T* tb, const T* qb,
+                               const Eigen::Matrix<T, 3, 1>& t_meas, const Eigen::Quaterniond& q_meas,
+                               const Eigen::Matrix<double, 6, 6>& sqrt_information, T* residual) {
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
+  const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
+  Eigen::Matrix<T, 6, 1> e;
+  e.template head<3>() = q_a.conjugate() * (t_b - t_a) - t_meas;
+  const Eigen::Quaternion<T> dq = (q_a.conjugate() * q_b) * q_meas.cast<T>().conjugate();
+  // Rotation vector of dq, taking the short way round; 2 vec(dq) near identity.
+  const T sign = dq.w() < T(0) ? T(-1) : T(1);
+  e.template tail<3>() = T(2) * sign * dq.vec();
+  Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+  r = sqrt_information.cast<T>() * e;
+}
+
+// WhitenedRelativePoseError as a cost (`sqrt_information`: 6x6, upper triangular or any L with
+// L^T L = information).
 struct RelativePoseCost {
   RelativePoseCost(const Eigen::Isometry3d& measured_a_from_b, const Eigen::Matrix<double, 6, 6>& sqrt_information)
       : t_meas_(measured_a_from_b.translation()),
@@ -147,18 +165,8 @@ struct RelativePoseCost {
 
   template <class T>
   bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, T* residual) const {
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
-    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
-    const Eigen::Quaternion<T> q_ab = q_a.conjugate() * q_b;
-    const Eigen::Matrix<T, 3, 1> t_ab = q_a.conjugate() * (t_b - t_a);
-    Eigen::Matrix<T, 6, 1> e;
-    e.template head<3>() = t_ab - t_meas_.cast<T>();
-    const Eigen::Quaternion<T> dq = q_ab * q_meas_.cast<T>().conjugate();
-    // Rotation vector of dq, taking the short way round; 2 vec(dq) near identity.
-    const T sign = dq.w() < T(0) ? T(-1) : T(1);
-    e.template tail<3>() = T(2) * sign * dq.vec();
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
-    r = sqrt_information_.cast<T>() * e;
+    WhitenedRelativePoseError(ta, qa, tb, qb, Eigen::Matrix<T, 3, 1>(t_meas_.cast<T>()), q_meas_, sqrt_information_,
+                              residual);
     return true;
   }
 
@@ -185,20 +193,12 @@ struct CalibratedOdometryCost {
   template <class T>
   bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, const T* scale_error, const T* world_velocity,
                   T* residual) const {
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
-    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
-    const Eigen::Quaternion<T> q_ab = q_a.conjugate() * q_b;
+    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa);
     const Eigen::Matrix<T, 3, 1> drift_world(world_velocity[0] * T(dt_s_), world_velocity[1] * T(dt_s_), T(0));
-    Eigen::Matrix<T, 3, 1> t_meas = t_meas_.cast<T>();
     const Eigen::Matrix<T, 3, 1> drift_a = q_a.conjugate() * drift_world;
-    t_meas.template head<2>() = (t_meas.template head<2>() - drift_a.template head<2>()) / (T(1) + scale_error[0]);
-    Eigen::Matrix<T, 6, 1> e;
-    e.template head<3>() = q_a.conjugate() * (t_b - t_a) - t_meas;
-    const Eigen::Quaternion<T> dq = q_ab * q_meas_.cast<T>().conjugate();
-    const T sign = dq.w() < T(0) ? T(-1) : T(1);
-    e.template tail<3>() = T(2) * sign * dq.vec();
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
-    r = sqrt_information_.cast<T>() * e;
+    Eigen::Matrix<T, 3, 1> t_true = t_meas_.cast<T>();
+    t_true.template head<2>() = (t_true.template head<2>() - drift_a.template head<2>()) / (T(1) + scale_error[0]);
+    WhitenedRelativePoseError(ta, qa, tb, qb, t_true, q_meas_, sqrt_information_, residual);
     return true;
   }
 

@@ -213,7 +213,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   // The graph's test: the closures whose residual the solution cannot explain are removed
   // together, and the graph is re-solved.
   for (int round = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds; ++round) {
-    std::vector<std::pair<double, size_t>> failing;
+    std::vector<size_t> failing;
     for (size_t k = 0; k < closure_blocks.size(); ++k) {
       double residual[6];
       problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
@@ -221,13 +221,13 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       const Eigen::Matrix<double, 6, 1> error =
           sqrt_info.triangularView<Eigen::Upper>().solve(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
       const double chi2 = error.dot(information * error);
-      if (chi2 > o.closure_gate_chi2) failing.emplace_back(chi2, k);
+      if (chi2 > o.closure_gate_chi2) failing.push_back(k);
     }
     if (failing.empty()) break;
     // Remove the failing closures from the solution; those pulled by the removed ones may pass
     // in the next round.
     std::vector<bool> remove(closure_blocks.size(), false);
-    for (const auto& [chi2, k] : failing) {
+    for (const size_t k : failing) {
       problem.RemoveResidualBlock(closure_blocks[k].second);
       r.rejected_closures.push_back(closure_blocks[k].first);
       remove[k] = true;
