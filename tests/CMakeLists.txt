@@ -79,8 +79,12 @@ sss_add_test(slam_test
   DEPS sss::slam sss::match sss::sim)
 
 sss_add_test(closure_test
-  SOURCES slam/closure_test.cc
+  SOURCES slam/closure_test.cc slam/synthetic_lawnmower.cc
   DEPS sss::slam)
+
+sss_add_test(fixes_graph_test
+  SOURCES slam/fixes_test.cc slam/synthetic_lawnmower.cc
+  DEPS sss::slam sss::sim)
 
 # A short libFuzzer run of the XTF and JSF readers (needs clang; scripts/setup installs it).
 find_program(SSS_CLANGXX clang++)

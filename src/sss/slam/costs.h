@@ -239,6 +239,74 @@ struct PosePriorCost {
   RelativePoseCost relative_;
 };
 
+// An absolute horizontal position fix at a time between two consecutive pings a and b: the
+// body position interpolated linearly, (1 - alpha) t_a + alpha t_b, against the fix (world
+// north, east), whitened by the fix's sigma per axis.
+struct PositionFixCost {
+  PositionFixCost(const Eigen::Vector2d& fix_north_east_m, double alpha, double sigma_m)
+      : fix_(fix_north_east_m), alpha_(alpha), sigma_m_(sigma_m) {}
+  template <class T>
+  bool operator()(const T* ta, const T* tb, T* residual) const {
+    for (int k = 0; k < 2; ++k)
+      residual[k] = ((T(1.0 - alpha_)) * ta[k] + T(alpha_) * tb[k] - T(fix_[k])) / T(sigma_m_);
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d fix_;
+  double alpha_, sigma_m_;
+};
+
+// The yaw (ZYX, from north towards east) of a world_from_body quaternion.
+template <class T>
+T YawOf(const Eigen::Quaternion<T>& q) {
+  using std::atan2;
+  return atan2(T(2) * (q.w() * q.z() + q.x() * q.y()), T(1) - T(2) * (q.y() * q.y() + q.z() * q.z()));
+}
+
+// The INS heading as an absolute measurement with a constant bias b: logged yaw = true yaw + b
+// + error. Residual: the wrapped difference yaw(q) + b - logged yaw, over sigma.
+struct HeadingCost {
+  HeadingCost(double logged_yaw_rad, double sigma_rad) : logged_yaw_(logged_yaw_rad), sigma_rad_(sigma_rad) {}
+  template <class T>
+  bool operator()(const T* q, const T* bias, T* residual) const {
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    const Eigen::Map<const Eigen::Quaternion<T>> quaternion(q);
+    const T e = YawOf(Eigen::Quaternion<T>(quaternion)) + bias[0] - T(logged_yaw_);
+    residual[0] = atan2(sin(e), cos(e)) / T(sigma_rad_);
+    return true;
+  }
+
+ private:
+  double logged_yaw_, sigma_rad_;
+};
+
+// A prior on the depth, roll and pitch of one pose block (what a pressure sensor and gravity
+// measure absolutely): (z - z0, world x and y components of the rotation vector of q q0^-1),
+// each over its sigma. North, east and yaw stay free (fixes and the heading decide them).
+struct DepthAttitudePriorCost {
+  DepthAttitudePriorCost(const Eigen::Isometry3d& pose, double sigma_m, double sigma_rad)
+      : z_(pose.translation().z()), q0_(Eigen::Quaterniond(pose.linear()).normalized()), sigma_m_(sigma_m),
+        sigma_rad_(sigma_rad) {}
+  template <class T>
+  bool operator()(const T* t, const T* q, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> quaternion(q);
+    const Eigen::Quaternion<T> dq = Eigen::Quaternion<T>(quaternion) * q0_.cast<T>().conjugate();
+    const T sign = dq.w() < T(0) ? T(-1) : T(1);
+    residual[0] = (t[2] - T(z_)) / T(sigma_m_);
+    residual[1] = T(2) * sign * dq.x() / T(sigma_rad_);
+    residual[2] = T(2) * sign * dq.y() / T(sigma_rad_);
+    return true;
+  }
+
+ private:
+  double z_;
+  Eigen::Quaterniond q0_;
+  double sigma_m_, sigma_rad_;
+};
+
 // A Gaussian prior on one landmark coordinate (the depth prior of paper Sec. 4.4).
 struct LandmarkDepthPriorCost {
   LandmarkDepthPriorCost(double depth_m, double sigma_m) : depth_m_(depth_m), sigma_m_(sigma_m) {}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <ceres/ceres.h>
 
@@ -56,17 +57,30 @@ std::string PoseGraphOptions::Check() const {
   if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
   if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
   if (!(speed_scale_prior_sigma > 0.0)) return "speed_scale_prior_sigma: expected a number > 0";
-  if (!(world_velocity_prior_sigma_mps > 0.0)) return "world_velocity_prior_sigma_mps: expected a number > 0";
+  if (!(world_velocity_prior_sigma_mps > 0.0) || !(fixes_world_velocity_prior_sigma_mps > 0.0))
+    return "world_velocity_prior_sigma_mps, fixes_world_velocity_prior_sigma_mps: expected numbers > 0";
   if (!(speed_scale_min_significance >= 0.0)) return "speed_scale_min_significance: expected a number >= 0";
   if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
   if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
   if (!(closure_gate_min_sigma_m >= 0.0) || !(closure_gate_min_sigma_rad >= 0.0))
     return "closure_gate_min_sigma_m, closure_gate_min_sigma_rad: expected numbers >= 0";
+  if (!(max_fix_gap_s > 0.0)) return "max_fix_gap_s: expected a number > 0";
+  if (!(fix_loss_scale >= 0.0)) return "fix_loss_scale: expected a number >= 0 (0 = no robust loss)";
+  if (!(fix_gate_chi2 >= 0.0)) return "fix_gate_chi2: expected a number >= 0 (0 = no test)";
+  if (fix_gate_rounds < 0) return "fix_gate_rounds: expected an integer >= 0";
+  if (!(heading_sigma_rad > 0.0) || !(heading_correlation_m > 0.0) || !(heading_bias_prior_sigma_rad > 0.0))
+    return "heading_sigma_rad, heading_correlation_m, heading_bias_prior_sigma_rad: expected numbers > 0";
   return "";
 }
 
 std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, const std::vector<LoopClosure>& closures,
                                           const PoseGraphOptions& o, PoseGraphReport* report) {
+  return OptimizePoseGraph(dr, closures, {}, o, report);
+}
+
+std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, const std::vector<LoopClosure>& closures,
+                                          const std::vector<PositionFix>& fixes, const PoseGraphOptions& o,
+                                          PoseGraphReport* report) {
   PoseGraphReport r;
   // One block per ping, in survey order; index of a swath's first ping.
   std::vector<int> first(dr.size() + 1, 0);
@@ -81,10 +95,41 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     }
   std::vector<PoseBlock> blocks(n);
   r.poses = n;
+  const Eigen::Vector2d not_placed = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  r.fix_residual_m.assign(fixes.size(), not_placed);
+  r.fix_residual_dr_m.assign(fixes.size(), not_placed);
+  r.fix_outcomes.assign(fixes.size(), FixOutcome::kOutsideSpan);
   if (n == 0) {
     if (report) *report = r;
     return dr;
   }
+
+  // The fixes in the graph, and the DR aligned to them as the starting point.
+  std::vector<const PingNav*> pings;
+  for (const Trajectory& t : dr)
+    for (const PingNav& p : t) pings.push_back(&p);
+  const std::vector<FixPlacement> placement = PlaceFixes(dr, fixes, o.max_fix_gap_s);
+  std::vector<int> placed;  // indices into `fixes`
+  for (size_t k = 0; k < fixes.size(); ++k) {
+    r.fix_outcomes[k] = placement[k].outcome;
+    if (placement[k].outcome != FixOutcome::kUsed) continue;
+    placed.push_back(static_cast<int>(k));
+    r.fix_residual_dr_m[k] = PositionAt(pings, placement[k]) - fixes[k].position_m;
+  }
+  const bool with_fixes = !placed.empty();
+  const bool calibrate = o.estimate_speed_scale || (with_fixes && o.calibrate_speed_scale_with_fixes);
+  const bool estimate_heading = with_fixes && o.estimate_heading_bias;
+  Eigen::Isometry3d aligned_from_dr = Eigen::Isometry3d::Identity();
+  if (with_fixes) {
+    std::vector<Eigen::Vector2d> from;
+    std::vector<PositionFix> used;
+    for (const int k : placed) from.push_back(PositionAt(pings, placement[k])), used.push_back(fixes[k]);
+    r.initial_alignment = AlignToFixes(from, used);
+    const RigidMotion2& m = r.initial_alignment;
+    aligned_from_dr.linear() = Eigen::AngleAxisd(m.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    aligned_from_dr.translation().head<2>() = m.Apply(Eigen::Vector2d::Zero());
+  }
+  double heading_bias = -r.initial_alignment.yaw_rad;  // logged yaw - true yaw
 
   // The manifold outlives the problem that refers to it.
   ceres::EigenQuaternionManifold quaternion_manifold;
@@ -103,14 +148,15 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   };
   double scale_error = 0.0;                 // the speed-scale variable
   double world_velocity[2] = {0.0, 0.0};    // the world-frame velocity error, m/s
-  if (o.estimate_speed_scale) {
+  if (calibrate) {
     problem.AddParameterBlock(&scale_error, 1);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<1>, 1, 1>(
                                  new ZeroMeanPriorCost<1>(o.speed_scale_prior_sigma)),
                              nullptr, &scale_error);
     problem.AddParameterBlock(world_velocity, 2);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<2>, 2, 2>(
-                                 new ZeroMeanPriorCost<2>(o.world_velocity_prior_sigma_mps)),
+                                 new ZeroMeanPriorCost<2>(with_fixes ? o.fixes_world_velocity_prior_sigma_mps
+                                                                     : o.world_velocity_prior_sigma_mps)),
                              nullptr, world_velocity);
     if (!o.estimate_world_velocity_error) problem.SetParameterBlockConstant(world_velocity);
   }
@@ -122,7 +168,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / st;
     sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(step));
     sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(step));
-    if (o.estimate_speed_scale)
+    if (calibrate)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibratedOdometryCost, 6, 3, 4, 3, 4, 1, 2>(
                                    new CalibratedOdometryCost(measured, time_s[i + 1] - time_s[i], sqrt_info)),
                                nullptr, blocks[i].t, blocks[i].q, blocks[i + 1].t, blocks[i + 1].q, &scale_error,
@@ -182,14 +228,53 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     closures_of[std::max(c.swath_a, c.swath_b)].push_back(&c);
   }
 
-  blocks[0] = FromIsometry(dr_pose[0]);
+  // The heading factors: the INS heading with its bias, weighted by the distance each ping stands for.
+  if (estimate_heading) {
+    problem.AddParameterBlock(&heading_bias, 1);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<1>, 1, 1>(
+                                 new ZeroMeanPriorCost<1>(o.heading_bias_prior_sigma_rad)),
+                             nullptr, &heading_bias);
+  }
+  auto add_heading = [&](int i) {
+    if (!estimate_heading) return;
+    const int other = i > 0 ? i - 1 : std::min(1, n - 1);
+    const double step = std::max((dr_pose[i].translation() - dr_pose[other].translation()).head<2>().norm(), 0.01);
+    const double sigma = o.heading_sigma_rad * std::sqrt(o.heading_correlation_m / step);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HeadingCost, 1, 4, 1>(
+                                 new HeadingCost(pings[i]->rpy_rad.z(), sigma)),
+                             nullptr, blocks[i].q, &heading_bias);
+  };
+  // The fix factors, added with the later of their two pings; (fix index, residual block).
+  std::vector<std::vector<int>> fixes_of(dr.size());
+  for (const int k : placed) {
+    const int last = placement[k].ping + (placement[k].alpha > 0.0 ? 1 : 0);
+    const int swath = static_cast<int>(std::upper_bound(first.begin(), first.end(), last) - first.begin()) - 1;
+    fixes_of[swath].push_back(k);
+  }
+  std::vector<std::pair<int, ceres::ResidualBlockId>> fix_blocks;
+  auto add_fix = [&](int k) {
+    const FixPlacement& p = placement[k];
+    const int j = std::min(p.ping + 1, n - 1);
+    fix_blocks.emplace_back(k, problem.AddResidualBlock(
+                                   new ceres::AutoDiffCostFunction<PositionFixCost, 2, 3, 3>(
+                                       new PositionFixCost(fixes[k].position_m, p.alpha, fixes[k].sigma_m)),
+                                   o.fix_loss_scale > 0.0 ? new ceres::CauchyLoss(o.fix_loss_scale) : nullptr,
+                                   blocks[p.ping].t, blocks[j].t));
+  };
+
+  blocks[0] = FromIsometry(aligned_from_dr * dr_pose[0]);
   add_block(0);
-  {
+  if (with_fixes) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DepthAttitudePriorCost, 3, 3, 4>(
+                                 new DepthAttitudePriorCost(dr_pose[0], o.prior_sigma_m, o.prior_sigma_rad)),
+                             nullptr, blocks[0].t, blocks[0].q);
+  } else {
     Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
     for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / o.prior_sigma_m, sqrt_info(3 + k, 3 + k) = 1.0 / o.prior_sigma_rad;
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, 3, 4>(new PosePriorCost(dr_pose[0], sqrt_info)),
                              nullptr, blocks[0].t, blocks[0].q);
   }
+  add_heading(0);
   for (size_t s = 0; s < dr.size(); ++s) {
     // New poses continue from the last solved one along the DR motion.
     for (int i = std::max(first[s], 1); i < first[s + 1]; ++i) {
@@ -201,20 +286,31 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * step);
       add_block(i);
       add_odometry(i - 1);
+      add_heading(i);
     }
     for (const LoopClosure* c : closures_of[s]) add_closure(*c);
-    if (o.incremental && !closures_of[s].empty() && s + 1 < dr.size()) solve(o.incremental_iterations);
+    for (const int k : fixes_of[s]) add_fix(k);
+    if (o.incremental && (!closures_of[s].empty() || !fixes_of[s].empty()) && s + 1 < dr.size())
+      solve(o.incremental_iterations);
   }
-  if (r.closure_factors == 0) {  // nothing to correct: DR exactly as it came
+  if (r.closure_factors == 0 && fix_blocks.empty()) {  // nothing to correct: DR exactly as it came
     if (report) *report = r;
     return dr;
   }
   solve(o.final_iterations);
-  // The graph's test: the closures whose residual the solution cannot explain are removed
-  // together, and the graph is re-solved.
-  for (int round = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds; ++round) {
+  // The graph's tests: the closures and the fixes whose residual the solution cannot explain are
+  // removed together, and the graph is re-solved.
+  const int rounds = std::max(o.closure_gate_chi2 > 0.0 ? o.closure_gate_rounds : 0,
+                              o.fix_gate_chi2 > 0.0 && with_fixes ? o.fix_gate_rounds : 0);
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<size_t> failing_fixes;
+    for (size_t k = 0; o.fix_gate_chi2 > 0.0 && round < o.fix_gate_rounds && k < fix_blocks.size(); ++k) {
+      double residual[2];
+      problem.EvaluateResidualBlock(fix_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
+      if (residual[0] * residual[0] + residual[1] * residual[1] > o.fix_gate_chi2) failing_fixes.push_back(k);
+    }
     std::vector<size_t> failing;
-    for (size_t k = 0; k < closure_blocks.size(); ++k) {
+    for (size_t k = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds && k < closure_blocks.size(); ++k) {
       double residual[6];
       problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
       const auto& [sqrt_info, information] = closure_tests[k];
@@ -223,9 +319,19 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       const double chi2 = error.dot(information * error);
       if (chi2 > o.closure_gate_chi2) failing.push_back(k);
     }
-    if (failing.empty()) break;
-    // Remove the failing closures from the solution; those pulled by the removed ones may pass
-    // in the next round.
+    if (failing.empty() && failing_fixes.empty()) break;
+    // Remove the failing closures and fixes from the solution; those pulled by the removed ones
+    // may pass in the next round.
+    std::vector<bool> remove_fix(fix_blocks.size(), false);
+    for (const size_t k : failing_fixes) {
+      problem.RemoveResidualBlock(fix_blocks[k].second);
+      r.fix_outcomes[fix_blocks[k].first] = FixOutcome::kRejected;
+      remove_fix[k] = true;
+    }
+    std::vector<std::pair<int, ceres::ResidualBlockId>> kept_fixes;
+    for (size_t k = 0; k < fix_blocks.size(); ++k)
+      if (!remove_fix[k]) kept_fixes.push_back(fix_blocks[k]);
+    fix_blocks = std::move(kept_fixes);
     std::vector<bool> remove(closure_blocks.size(), false);
     for (const size_t k : failing) {
       problem.RemoveResidualBlock(closure_blocks[k].second);
@@ -244,15 +350,23 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   std::sort(r.rejected_closures.begin(), r.rejected_closures.end());
   r.speed_scale_error = scale_error;
   r.world_velocity_error_mps = Eigen::Vector2d(world_velocity[0], world_velocity[1]);
-  if (o.estimate_speed_scale) {
+  if (calibrate || estimate_heading) {
     ceres::Covariance::Options covariance_options;
     covariance_options.num_threads = solver.num_threads;
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
-    const std::vector<std::pair<const double*, const double*>> wanted = {{&scale_error, &scale_error}};
-    double variance = 0.0;
-    if (covariance.Compute(wanted, &problem) && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
-      r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
+    std::vector<std::pair<const double*, const double*>> wanted;
+    if (calibrate) wanted.emplace_back(&scale_error, &scale_error);
+    if (estimate_heading) wanted.emplace_back(&heading_bias, &heading_bias);
+    if (covariance.Compute(wanted, &problem)) {
+      double variance = 0.0;
+      if (calibrate && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
+        r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
+      if (estimate_heading && covariance.GetCovarianceBlock(&heading_bias, &heading_bias, &variance))
+        r.heading_bias_sigma_rad = std::sqrt(std::max(variance, 0.0));
+    }
+  }
+  if (calibrate) {
     r.speed_scale_used = true;  // kept also when its sigma could not be computed (sigma 0)
     if (std::abs(scale_error) < o.speed_scale_min_significance * r.speed_scale_sigma) {
       scale_error = 0.0;
@@ -260,6 +374,17 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       solve(o.final_iterations);
       r.speed_scale_used = false;
     }
+  }
+
+  r.heading_bias_estimated = estimate_heading;
+  r.heading_bias_rad = estimate_heading ? heading_bias : 0.0;
+  for (const int k : placed) {
+    const FixPlacement& p = placement[k];
+    const int j = std::min(p.ping + 1, n - 1);
+    const Eigen::Vector2d a(blocks[p.ping].t[0], blocks[p.ping].t[1]), b(blocks[j].t[0], blocks[j].t[1]);
+    r.fix_residual_m[k] = (1.0 - p.alpha) * a + p.alpha * b - fixes[k].position_m;
+    if (r.fix_outcomes[k] == FixOutcome::kUsed) ++r.fixes_used;
+    else ++r.fixes_rejected;
   }
 
   std::vector<Trajectory> out = dr;

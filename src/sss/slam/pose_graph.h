@@ -8,11 +8,21 @@
 // Incremental, as the paper solves it with iSAM2: swath k's poses are added (initialised by
 // chaining the DR motion from the last solved pose) with its closures to swaths 0..k-1, and the
 // graph is re-solved warm-started from the previous solution; then a final solve.
+//
+// With absolute position fixes (GNSS, USBL), each fix is a horizontal position prior on the body
+// position interpolated between the two pings around its time, under a Cauchy loss; the first-pose
+// anchor keeps only depth, roll and pitch (the fixes decide north, east and heading); the DR is
+// first aligned to the fixes by a robust rigid fit; the INS heading becomes an absolute
+// measurement with a constant bias variable (observable through the fixes); and the DR's
+// speed-scale and world-velocity errors are estimated (see estimate_speed_scale). After the solve,
+// fixes whose residual fails a chi-square test are removed as outliers and the graph re-solved.
 
 #include <string>
 #include <vector>
 
+#include "sss/core/position_fix.h"
 #include "sss/core/survey.h"
+#include "sss/slam/position_fixes.h"
 #include "sss/slam/relative_pose.h"
 
 namespace sss::slam {
@@ -57,7 +67,35 @@ struct PoseGraphOptions {
   int closure_gate_rounds = 2;
   double closure_gate_min_sigma_m = 0.15;      // m, added in quadrature per translation axis
   double closure_gate_min_sigma_rad = 0.003;   // rad, per rotation axis
-  // Prior on the first pose.
+  // Absolute position fixes (only used when OptimizePoseGraph is given fixes).
+  // A fix between two pings further apart than this is not used (a turn cut out of the survey,
+  // where the straight line between the two pings is not the path).
+  double max_fix_gap_s = 5.0;          // s
+  double fix_loss_scale = 2.0;         // Cauchy scale on the whitened fix residual, sigmas (0 = none)
+  // After the solve, a fix whose squared whitened residual (no loss) exceeds this is an outlier:
+  // removed and the graph re-solved, up to fix_gate_rounds times (with the closures' test). 0 = no test.
+  double fix_gate_chi2 = 13.82;        // 2 degrees of freedom, 99.9 %
+  int fix_gate_rounds = 3;
+  // The INS heading as an absolute measurement: logged yaw = true yaw + bias + error, the bias one
+  // graph variable (zero-mean prior of heading_bias_prior_sigma_rad). The error is weighted by
+  // distance: over every heading_correlation_m of track the heading factors together carry the
+  // information of one measurement of sigma heading_sigma_rad (per ping: sigma x
+  // sqrt(correlation / step)), so the ping rate does not change the answer. A navigation-grade
+  // INS holds its heading to ~0.02 deg; the default is looser. An INS whose heading wanders (a
+  // random walk of degrees, as a magnetic compass) needs a larger heading_sigma_rad.
+  bool estimate_heading_bias = true;
+  double heading_sigma_rad = 0.002;            // rad per heading_correlation_m
+  double heading_correlation_m = 100.0;        // m
+  double heading_bias_prior_sigma_rad = 0.035;  // rad (2 deg)
+  // With fixes, the speed-scale and world-velocity variables above are estimated whatever
+  // estimate_speed_scale says: the fixes observe them directly.
+  // The world-velocity prior is then this one: with few fixes (surface GNSS at the start and the
+  // end only) the calibration variables are not all observable, and the prior decides which of
+  // them explains the misfit. A DR that drifts 0.1 % of 2 m/s has a world-velocity error of
+  // ~0.002 m/s; a heading bias of 0.3 deg at 2 m/s moves it 0.01 m/s sideways.
+  bool calibrate_speed_scale_with_fixes = true;
+  double fixes_world_velocity_prior_sigma_mps = 0.003;  // m/s
+  // Prior on the first pose (with fixes: on its depth, roll and pitch only).
   double prior_sigma_m = 0.001;
   double prior_sigma_rad = 0.0001;
   bool incremental = true;
@@ -81,10 +119,29 @@ struct PoseGraphReport {
   Eigen::Vector2d world_velocity_error_mps = Eigen::Vector2d::Zero();  // north, east, m/s
   // Indices (into `closures`) of the closures the graph's test removed.
   std::vector<int> rejected_closures;
+  // Per input fix: its outcome and, for fixes placed in the graph (used or rejected), the
+  // residual estimate - fix (north, east, m) after the final solve and before it (the DR's, as
+  // given); NaN for the others.
+  std::vector<FixOutcome> fix_outcomes;
+  std::vector<Eigen::Vector2d> fix_residual_m, fix_residual_dr_m;
+  int fixes_used = 0, fixes_rejected = 0;
+  // The rigid alignment of the DR to the fixes the graph started from.
+  RigidMotion2 initial_alignment;
+  // The estimated INS heading bias (logged yaw - true yaw, rad) and its sigma (0 when not
+  // estimated or not computed).
+  bool heading_bias_estimated = false;
+  double heading_bias_rad = 0.0, heading_bias_sigma_rad = 0.0;
 };
 
 // `dead_reckoning`: per swath, in survey order. Returns the corrected trajectories (same pings,
 // times, altitude and speed; positions and attitudes from the graph).
+// `fixes`: absolute position fixes in the world frame (any order; those outside the pings'
+// time span or in gaps are reported and ignored).
+std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dead_reckoning,
+                                          const std::vector<LoopClosure>& closures,
+                                          const std::vector<PositionFix>& fixes, const PoseGraphOptions& options,
+                                          PoseGraphReport* report = nullptr);
+// Without fixes.
 std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dead_reckoning,
                                           const std::vector<LoopClosure>& closures, const PoseGraphOptions& options,
                                           PoseGraphReport* report = nullptr);
