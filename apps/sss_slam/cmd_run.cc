@@ -4,11 +4,16 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -25,8 +30,12 @@
 #include "survey_input.h"
 #include "sss/core/error.h"
 #include "sss/core/pose.h"
+#include "sss/geo/local_frame.h"
+#include "sss/geo/projected_crs.h"
+#include "sss/image/canonical.h"
 #include "sss/io/atomic_file.h"
 #include "sss/io/csv.h"
+#include "sss/io/fixes_csv.h"
 #include "sss/io/matches_csv.h"
 #include "sss/io/trajectory_csv.h"
 #include "sss/match/evaluate.h"
@@ -52,6 +61,9 @@ struct RunArgs {
   bool no_depth_prior = false;
   bool batch = false;
   bool mosaics = true;
+  std::vector<std::string> fixes;  // fixes files; none = the survey folder's fixes.csv if any
+  bool no_fixes = false;
+  bool no_loop_closures = false;
   std::string config;
   bool print_config = false;
   // Flags that override the config file when given: the option and how to copy its value.
@@ -94,6 +106,59 @@ struct MosaicResult {
   double mean_ncc = 0.0;
   int pairs = 0;
 };
+
+struct LoadedFixes {
+  std::vector<std::string> files;
+  std::vector<PositionFix> fixes;
+};
+
+// The fixes of --fixes, or the survey folder's fixes.csv when there is no --fixes, in the
+// survey's world frame (time order).
+LoadedFixes LoadFixes(const RunArgs& args, const Survey& survey) {
+  LoadedFixes out;
+  if (args.no_fixes) return out;
+  out.files = args.fixes;
+  if (out.files.empty() && fs::is_directory(args.input.input) && fs::exists(fs::path(args.input.input) / "fixes.csv"))
+    out.files.push_back((fs::path(args.input.input) / "fixes.csv").string());
+  if (out.files.empty()) return out;
+  std::optional<geo::LocalFrame> frame;
+  if (survey.origin) frame.emplace(*survey.origin);
+  std::unique_ptr<geo::ProjectedToGeodetic> projected;
+  if (!args.input.xtf.crs.empty()) {
+    try {
+      projected = std::make_unique<geo::ProjectedToGeodetic>(args.input.xtf.crs);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "--crs", e.what());
+    }
+  }
+  for (const std::string& file : out.files) {
+    std::vector<PositionFix> f = io::ReadFixesCsv(file, frame ? &*frame : nullptr, projected.get());
+    out.fixes.insert(out.fixes.end(), f.begin(), f.end());
+  }
+  std::stable_sort(out.fixes.begin(), out.fixes.end(),
+                   [](const PositionFix& a, const PositionFix& b) { return a.time_s < b.time_s; });
+  return out;
+}
+
+// fix_residuals.csv: every fix with its outcome and its residual (trajectory - fix) along DR
+// and along SLAM (empty cells for fixes not in the graph).
+void WriteFixResidualsCsv(const fs::path& path, const std::vector<PositionFix>& fixes,
+                          const slam::PoseGraphReport& report) {
+  io::CsvWriter w({"time", "north", "east", "sigma_m", "source", "status", "dr_residual_north_m",
+                   "dr_residual_east_m", "slam_residual_north_m", "slam_residual_east_m"});
+  for (size_t k = 0; k < fixes.size(); ++k) {
+    const PositionFix& f = fixes[k];
+    w.Add(f.time_s).Add(f.position_m.x()).Add(f.position_m.y()).Add(f.sigma_m).AddText(f.source);
+    w.AddText(slam::FixOutcomeName(report.fix_outcomes[k]));
+    const Eigen::Vector2d dr = report.fix_residual_dr_m[k], slam = report.fix_residual_m[k];
+    for (const double v : {dr.x(), dr.y(), slam.x(), slam.y()}) {
+      if (std::isfinite(v)) w.Add(v);
+      else w.AddText("");
+    }
+    w.EndRow();
+  }
+  io::WriteFileAtomically(path, w.text());
+}
 
 // The canonical images are the match stage's (along DR): their ground-range pixels are relative
 // to the sensor, so only the geo-referencing follows the trajectory.
@@ -145,11 +210,25 @@ int RunRun(RunArgs args) {
   args.matching.canonical = ResolveCanonicalOptions(args.front_end, survey);
   if (const std::string e = args.matching.Check(); !e.empty()) throw InputError("", "", e);
   if (args.oracle && !survey.truth) throw InputError(args.input.input, "--oracle", "the survey has no truth/correspondences.csv");
-  stages.Done("read", fmt::format("{} swaths, {} pings", survey.swaths.size(), survey.NumPings()));
+  const LoadedFixes fixes = LoadFixes(args, survey);
+  stages.Done("read", fmt::format("{} swaths, {} pings{}", survey.swaths.size(), survey.NumPings(),
+                                  fixes.files.empty() ? "" : fmt::format(", {} position fixes", fixes.fixes.size())));
 
   progress.Update("canonical images, keypoints, matching", 0.1);
-  const match::SurveyMatches matched = match::MatchSurvey(survey, dr, args.matching);
-  std::vector<PixelMatch> matches = args.oracle ? OracleMatches(survey) : matched.pixel_matches;
+  match::SurveyMatches matched;
+  if (!args.no_loop_closures) {
+    matched = match::MatchSurvey(survey, dr, args.matching);
+  } else if (args.mosaics) {  // the canonical images only, for the mosaics
+    const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+    for (size_t s = 0; s < survey.swaths.size(); ++s)
+      matched.canonical.push_back(image::MakeCanonical(
+          survey.swaths[s], survey.sonar,
+          image::MakeCanonicalGeoreference(dr[s], survey.sonar, args.matching.canonical, bathymetry),
+          args.matching.canonical));
+  }
+  std::vector<PixelMatch> matches = args.no_loop_closures ? std::vector<PixelMatch>{}
+                                    : args.oracle         ? OracleMatches(survey)
+                                                          : matched.pixel_matches;
   stages.Done("match", fmt::format("{} overlapping pairs, {} {}", matched.overlapping_pairs.size(), matches.size(),
                                    args.oracle ? "oracle correspondences" : "matches"));
 
@@ -170,12 +249,21 @@ int RunRun(RunArgs args) {
   slam::PoseGraphReport graph_report;
   std::string why_unchanged;
   std::vector<Trajectory> corrected = dr;
-  if (closures.empty()) {
-    why_unchanged = matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
-                    : matches.empty()                 ? "no matches between the overlapping swaths"
-                                                      : "no relative pose passed the acceptance tests";
+  const std::vector<slam::FixPlacement> placement = slam::PlaceFixes(dr, fixes.fixes, args.graph.max_fix_gap_s);
+  const bool fixes_in_graph = std::any_of(placement.begin(), placement.end(), [](const slam::FixPlacement& p) {
+    return p.outcome == slam::FixOutcome::kUsed;
+  });
+  graph_report.fix_outcomes.resize(fixes.fixes.size(), slam::FixOutcome::kOutsideSpan);
+  for (size_t k = 0; k < placement.size(); ++k) graph_report.fix_outcomes[k] = placement[k].outcome;
+  graph_report.fix_residual_m.assign(fixes.fixes.size(), Eigen::Vector2d::Constant(std::nan("")));
+  graph_report.fix_residual_dr_m = graph_report.fix_residual_m;
+  if (closures.empty() && !fixes_in_graph) {
+    why_unchanged = args.no_loop_closures               ? "--no-loop-closures and no usable position fixes"
+                    : matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
+                    : matches.empty()                   ? "no matches between the overlapping swaths"
+                                                        : "no relative pose passed the acceptance tests";
   } else {
-    corrected = slam::OptimizePoseGraph(dr, closures, args.graph, &graph_report);
+    corrected = slam::OptimizePoseGraph(dr, closures, fixes.fixes, args.graph, &graph_report);
     // The graph's rejections, marked on the problems (accepted closures keep their order there).
     std::vector<size_t> accepted_index;
     for (size_t k = 0; k < problems.size(); ++k)
@@ -185,14 +273,30 @@ int RunRun(RunArgs args) {
   }
   stages.Done("pose graph", why_unchanged.empty()
                                 ? fmt::format("{} poses, {} odometry and {} loop-closure factors ({} removed by the "
-                                              "graph's test), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale "
-                                              "error {:+.3f} % +- {:.3f} %",
+                                              "graph's test), {} position fixes ({} rejected), {} solves, cost {:.4g} "
+                                              "-> {:.4g}, DR speed-scale error {:+.3f} % +- {:.3f} %",
                                               graph_report.poses, graph_report.odometry_factors,
                                               graph_report.closure_factors, graph_report.rejected_closures.size(),
+                                              graph_report.fixes_used, graph_report.fixes_rejected,
                                               graph_report.solves, graph_report.initial_cost, graph_report.final_cost,
                                               100.0 * graph_report.speed_scale_error,
                                               100.0 * graph_report.speed_scale_sigma)
                                 : "skipped: " + why_unchanged);
+  // Fixes the graph could not use.
+  {
+    std::map<slam::FixOutcome, int> count;
+    for (const slam::FixOutcome o : graph_report.fix_outcomes) ++count[o];
+    if (count[slam::FixOutcome::kOutsideSpan] > 0)
+      notes.push_back(fmt::format("{} of {} position fixes are outside the survey's time span ({} .. {} s) and were "
+                                  "ignored",
+                                  count[slam::FixOutcome::kOutsideSpan], fixes.fixes.size(),
+                                  io::FormatCsvNumber(survey.swaths.front().nav.front().time_s),
+                                  io::FormatCsvNumber(survey.swaths.back().nav.back().time_s)));
+    if (count[slam::FixOutcome::kInGap] > 0)
+      notes.push_back(fmt::format("{} position fixes fall between pings more than {} s apart (turns cut out of the "
+                                  "survey) and were ignored",
+                                  count[slam::FixOutcome::kInGap], io::FormatCsvNumber(args.graph.max_fix_gap_s)));
+  }
 
   progress.Update("writing", 0.75);
   fs::create_directories(args.out);
@@ -201,6 +305,7 @@ int RunRun(RunArgs args) {
   io::WriteTrajectoryCsv(out / "trajectory_slam.csv", corrected);
   io::WriteMatchesCsv(out / "matches.csv", matches);
   WriteLoopClosuresCsv(out / "loop_closures.csv", problems);
+  if (!fixes.files.empty()) WriteFixResidualsCsv(out / "fix_residuals.csv", fixes.fixes, graph_report);
   MosaicResult mosaic_dr, mosaic_slam;
   if (args.mosaics) {
     progress.Update("mosaics", 0.8);
@@ -251,7 +356,35 @@ int RunRun(RunArgs args) {
                            {"rejected_by_graph", closure_report.rejected_by_graph},
                            {"too_uncertain", closure_report.too_uncertain},
                            {"disagreement_not_reduced", closure_report.disagreement_not_reduced}};
-  if (args.graph.estimate_speed_scale && !closures.empty())
+  if (!fixes.files.empty()) {
+    nlohmann::json f;
+    f["files"] = fixes.files;
+    std::map<std::string, int> count;
+    for (const slam::FixOutcome o : graph_report.fix_outcomes) ++count[slam::FixOutcomeName(o)];
+    f["total"] = fixes.fixes.size();
+    for (const slam::FixOutcome o : {slam::FixOutcome::kUsed, slam::FixOutcome::kRejected,
+                                     slam::FixOutcome::kOutsideSpan, slam::FixOutcome::kInGap})
+      f[slam::FixOutcomeName(o)] = count[slam::FixOutcomeName(o)];
+    nlohmann::json rejected = nlohmann::json::array();
+    for (size_t k = 0; k < fixes.fixes.size(); ++k)
+      if (graph_report.fix_outcomes[k] == slam::FixOutcome::kRejected)
+        rejected.push_back({{"file", fixes.fixes[k].file},
+                            {"line", fixes.fixes[k].line},
+                            {"time", fixes.fixes[k].time_s},
+                            {"source", fixes.fixes[k].source},
+                            {"residual_m", graph_report.fix_residual_m[k].norm()}});
+    f["rejected_fixes"] = rejected;
+    if (graph_report.heading_bias_estimated)
+      f["heading_bias"] = {{"deg", graph_report.heading_bias_rad * 180.0 / std::numbers::pi},
+                           {"sigma_deg", graph_report.heading_bias_sigma_rad * 180.0 / std::numbers::pi}};
+    f["initial_alignment"] = {{"yaw_deg", graph_report.initial_alignment.yaw_rad * 180.0 / std::numbers::pi},
+                              {"translation_m",
+                               {graph_report.initial_alignment.translation_m.x(),
+                                graph_report.initial_alignment.translation_m.y()}}};
+    j["fixes"] = f;
+  }
+  if ((args.graph.estimate_speed_scale && !closures.empty()) ||
+      (fixes_in_graph && args.graph.calibrate_speed_scale_with_fixes))
     j["dr_calibration"] = {{"speed_scale_error", graph_report.speed_scale_error},
                            {"speed_scale_sigma", graph_report.speed_scale_sigma},
                            {"speed_scale_used", graph_report.speed_scale_used},
@@ -274,12 +407,23 @@ int RunRun(RunArgs args) {
               "closures\n",
               survey.swaths.size(), survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
               args.oracle ? "oracle correspondences" : "matches", closure_report.accepted, closure_report.problems);
+  if (j.contains("fixes"))
+    std::printf("  position fixes: %d used, %d rejected as outliers, %d outside the time span, %d in gaps%s\n",
+                j["fixes"]["used"].get<int>(), j["fixes"]["rejected"].get<int>(), j["fixes"]["outside_span"].get<int>(),
+                j["fixes"]["in_gap"].get<int>(),
+                graph_report.heading_bias_estimated
+                    ? fmt::format("; INS heading bias {:+.3f} deg +- {:.3f} deg",
+                                  graph_report.heading_bias_rad * 180.0 / std::numbers::pi,
+                                  graph_report.heading_bias_sigma_rad * 180.0 / std::numbers::pi)
+                          .c_str()
+                    : "");
   if (j.contains("dr_calibration"))
     std::printf("  DR speed-scale error estimated: %+.3f %% +- %.3f %%%s\n", 100.0 * graph_report.speed_scale_error,
                 100.0 * graph_report.speed_scale_sigma,
                 graph_report.speed_scale_used ? "" : " (not significant: the trajectory keeps the DR's scale)");
-  std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, matches.csv, loop_closures.csv, %srun.json\n",
-              args.out.c_str(), args.mosaics ? "mosaic_{dr,slam}.{png,tif}, " : "");
+  std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, matches.csv, loop_closures.csv, %s%srun.json\n",
+              args.out.c_str(), fixes.files.empty() ? "" : "fix_residuals.csv, ",
+              args.mosaics ? "mosaic_{dr,slam}.{png,tif}, " : "");
   if (!why_unchanged.empty()) std::printf("  trajectory unchanged (= DR): %s\n", why_unchanged.c_str());
   if (ate_dr)
     std::printf("  ATE against truth: DR %.2f m -> SLAM %.2f m (%+.0f %%)\n", ate_dr->rmse_m, ate_slam->rmse_m,
@@ -343,6 +487,13 @@ CommandRunner RegisterRun(CLI::App& app) {
                        "Cauchy loss scale on loop closures, sigmas (0 = no robust loss); default 2")
             ->check(NonNegativeNumber()),
         [](const RunArgs& f, RunArgs& m) { m.graph.closure_loss_scale = f.graph.closure_loss_scale; });
+  app.add_option("--fixes", args->fixes,
+                 "absolute position fixes (CSV time,latitude,longitude,sigma_m or time,easting,northing,sigma_m with "
+                 "--crs; docs/formats.md), repeatable; default: the survey folder's fixes.csv if there is one")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--no-fixes", args->no_fixes, "ignore the survey folder's fixes.csv");
+  app.add_flag("--no-loop-closures", args->no_loop_closures,
+               "no matching and no loop closures: the graph holds the odometry and the fixes only");
   app.add_flag("--batch", args->batch, "solve the pose graph once with everything, not swath by swath");
   app.add_option("--resolution", args->mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
   app.add_flag("!--no-mosaics", args->mosaics, "do not write the DR and SLAM mosaics");
