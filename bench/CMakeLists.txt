@@ -26,3 +26,7 @@ sss_target_settings(bench_xtf_read)
 add_executable(bench_closures bench_closures.cc)
 target_link_libraries(bench_closures PRIVATE nlohmann_json::nlohmann_json)
 sss_target_settings(bench_closures)
+
+add_executable(bench_fixes bench_fixes.cc)
+target_link_libraries(bench_fixes PRIVATE sss::io nlohmann_json::nlohmann_json)
+sss_target_settings(bench_fixes)

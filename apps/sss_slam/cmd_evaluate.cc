@@ -246,7 +246,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   metrics["run"] = args.run_dir;
   metrics["correspondences_used_by_run"] = run.value("correspondences", std::string("detected"));
   for (const char* key : {"counts", "stages", "config", "mosaic_consistency", "seconds", "peak_rss_mib",
-                          "trajectory_unchanged_because", "closure_outcomes", "dr_calibration"})
+                          "trajectory_unchanged_because", "closure_outcomes", "dr_calibration", "fixes"})
     if (run.contains(key)) metrics[key] = run[key];
   {
     std::map<std::pair<int, int>, int> per_pair;

@@ -3,6 +3,7 @@
 #include "closures_csv.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sss/io/atomic_file.h"
+#include "sss/io/csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
 #define SSS_PLOTLY_JS_DEFAULT ""
@@ -101,6 +103,38 @@ json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) 
   return {{"x", x}, {"y", y}};
 }
 
+// The fixes of fix_residuals.csv (when the run had fixes): position, status, time and the
+// horizontal residual along DR and SLAM (null where the fix was not in the graph).
+json Fixes(const fs::path& path) {
+  json out = json::object();
+  if (!fs::exists(path)) return out;
+  const io::CsvTable table = io::CsvTable::Read(path);
+  const int time = table.RequireColumn("time"), north = table.RequireColumn("north"),
+            east = table.RequireColumn("east"), status = table.RequireColumn("status"),
+            source = table.RequireColumn("source");
+  const int residual[4] = {table.RequireColumn("dr_residual_north_m"), table.RequireColumn("dr_residual_east_m"),
+                           table.RequireColumn("slam_residual_north_m"), table.RequireColumn("slam_residual_east_m")};
+  json t = json::array(), x = json::array(), y = json::array(), st = json::array(), src = json::array(),
+       dr = json::array(), slam = json::array();
+  for (const io::CsvRow& row : table.rows()) {
+    t.push_back(table.FiniteDouble(row, time));
+    x.push_back(std::round(table.FiniteDouble(row, east) * 100) / 100);
+    y.push_back(std::round(table.FiniteDouble(row, north) * 100) / 100);
+    st.push_back(row.cells[status]);
+    src.push_back(row.cells[source]);
+    for (int k = 0; k < 2; ++k) {
+      json& target = k == 0 ? dr : slam;
+      if (row.cells[residual[2 * k]].empty()) {
+        target.push_back(nullptr);
+      } else {
+        const double n = table.FiniteDouble(row, residual[2 * k]), e = table.FiniteDouble(row, residual[2 * k + 1]);
+        target.push_back(std::round(std::hypot(n, e) * 1000) / 1000);
+      }
+    }
+  }
+  return {{"time", t}, {"x", x}, {"y", y}, {"status", st}, {"source", src}, {"dr_m", dr}, {"slam_m", slam}};
+}
+
 // JSON that is safe inside <script>: no "</" sequence.
 std::string ScriptSafe(const std::string& text) {
   std::string out;
@@ -154,11 +188,41 @@ constexpr const char* kPageScript = R"JS(
   if (data.closures.x.length > 0)
     traj.push({x: data.closures.x, y: data.closures.y, name: 'loop closures', mode: 'lines',
                line: {color: 'rgba(44,160,44,0.5)', width: 1}});
+  const fx = data.fixes;
+  const fixIndex = (pred) => fx && fx.time ? fx.time.map((_, k) => k).filter(k => pred(fx.status[k])) : [];
+  const fixStyles = [['used', '#2ca02c', 'circle'], ['rejected', '#e377c2', 'x'], ['outside_span', '#7f7f7f', 'circle-open'],
+                     ['in_gap', '#7f7f7f', 'diamond-open']];
+  for (const [status, color, symbol] of fixStyles) {
+    const idx = fixIndex(s => s === status);
+    if (idx.length === 0) continue;
+    traj.push({x: idx.map(k => fx.x[k]), y: idx.map(k => fx.y[k]), name: 'fixes: ' + status.replace('_', ' ') +
+               ' (' + idx.length + ')', mode: 'markers', text: idx.map(k => fx.source[k] + ' t=' + fx.time[k] + ' s'),
+               marker: {color: color, symbol: symbol, size: status === 'used' ? 5 : 8}});
+  }
   plots.push(Plotly.newPlot('plot-trajectory', traj,
       layout('Trajectories, top down', 'east [m]', 'north [m]',
              {xaxis: {title: {text: 'east [m]'}, constrain: 'domain'},
               yaxis: {title: {text: 'north [m]'}, scaleanchor: 'x', scaleratio: 1, constrain: 'domain'}}),
       config));
+
+  // Fix residuals along DR and SLAM (only when the run had fixes).
+  if (document.getElementById('plot-fixes')) {
+    const traces = [];
+    for (const [key, name, color] of [['dr_m', 'DR', '#d62728'], ['slam_m', 'SLAM', '#1f77b4']])
+      for (const used of [true, false]) {
+        const idx = fixIndex(s => used ? s === 'used' : s === 'rejected');
+        if (idx.length === 0) continue;
+        traces.push({x: idx.map(k => fx.time[k]), y: idx.map(k => fx[key][k]), mode: 'markers', type: 'scatter',
+                     name: name + (used ? '' : ' (rejected fixes)'),
+                     marker: {color: color, symbol: used ? 'circle' : 'x', size: used ? 5 : 8}});
+      }
+    const f = m.fixes || {};
+    const title = 'Fix residuals (' + (f.used || 0) + ' used, ' + (f.rejected || 0) + ' rejected)' +
+                  (f.heading_bias ? ', heading bias ' + f.heading_bias.deg.toFixed(3) + ' ± ' +
+                                    f.heading_bias.sigma_deg.toFixed(3) + ' deg' : '');
+    plots.push(Plotly.newPlot('plot-fixes', traces, layout(title, 'time [s]', '|trajectory - fix| [m]',
+                                                          {yaxis: {title: {text: '|trajectory - fix| [m]'}, type: 'log'}}), config));
+  }
 
   // ATE per ping.
   if (m.ate) {
@@ -311,6 +375,17 @@ std::string HeadlineTable(const json& m) {
     rows += fmt::format("<tr><td>DR speed-scale error (estimated)</td><td colspan=2>{} ± {}</td></tr>\n",
                         Number(json(100.0 * m["dr_calibration"]["speed_scale_error"].get<double>()), " %", 3),
                         Number(json(100.0 * m["dr_calibration"]["speed_scale_sigma"].get<double>()), " %", 3));
+  if (m.contains("fixes")) {
+    const json& f = m["fixes"];
+    std::string bias;
+    if (f.contains("heading_bias"))
+      bias = fmt::format("; INS heading bias {} ± {}", Number(f["heading_bias"]["deg"], " deg", 3),
+                         Number(f["heading_bias"]["sigma_deg"], " deg", 3));
+    rows += fmt::format("<tr><td>position fixes</td><td colspan=2>{} used, {} rejected as outliers, {} outside the "
+                        "time span, {} in gaps{}</td></tr>\n",
+                        f.value("used", 0), f.value("rejected", 0), f.value("outside_span", 0), f.value("in_gap", 0),
+                        Escape(bias));
+  }
   if (m.contains("rpe"))
     row(fmt::format("RPE per {:.0f} m (mean)", m["rpe"]["segment_length_m"].get<double>()),
         Number(m["rpe"]["dr"]["translation"]["mean_m"], " m"), Number(m["rpe"]["slam"]["translation"]["mean_m"], " m"));
@@ -378,6 +453,8 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
     data["reference_label"] = metrics.contains("ate") ? metrics["ate"]["reference"] : json("reference");
   }
   data["closures"] = ClosureSegments(run_dir / "loop_closures.csv", slam);
+  data["fixes"] = Fixes(run_dir / "fix_residuals.csv");
+  const bool with_fixes = !data["fixes"].empty();
 
   const std::string dr_mosaic = MosaicDataUri(run_dir / "mosaic_dr.png");
   const std::string slam_mosaic = MosaicDataUri(run_dir / "mosaic_slam.png");
@@ -402,7 +479,9 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   html += "<div class=\"grid\">\n<div id=\"plot-trajectory\" class=\"sss-plot\"></div>\n"
           "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n"
           "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n"
-          "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n</div>\n";
+          "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n";
+  if (with_fixes) html += "<div id=\"plot-fixes\" class=\"sss-plot\"></div>\n";
+  html += "</div>\n";
   html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
   html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
           "</div>\n";
