@@ -234,6 +234,42 @@ expect 0 "" -- "$bin" run "$work/a" --config "$work/run_config.yaml" --no-mosaic
 cmp -s "$work/run1/trajectory_slam.csv" "$work/run_cfg/trajectory_slam.csv" || fail "run with its own printed config differs"
 expect 2 "" -- "$bin" run "$work/missing" --out "$work/r"
 
+# Position fixes: --fixes and the survey folder's fixes.csv; bad files get one-line errors.
+# Fixes every 50th ping of the truth (latitude/longitude near the origin, metres per degree at 58.25 N).
+awk -F, 'NR > 1 && (NR % 50) == 2 { printf "%s,%.9f,%.9f,1.0,usbl\n", $3, 58.25 + $4 / 111413.0, 11.45 + $5 / 58700.0 }' \
+  "$work/a/truth/trajectory.csv" > "$work/fix_rows"
+{ echo "time,latitude,longitude,sigma_m,source"; cat "$work/fix_rows"; echo "999999,58.25,11.45,1,late"; } > "$work/fixes.csv"
+expect 0 "" -- "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-loop-closures --no-mosaics --out "$work/run_fix"
+grep -qE "position fixes: [0-9]+ used, 0 rejected" "$work/out" || fail "run --fixes does not report the fixes: $(cat "$work/out")"
+grep -q "1 of [0-9]* position fixes are outside the survey's time span" "$work/out" || fail "run --fixes does not note the late fix"
+[ -s "$work/run_fix/fix_residuals.csv" ] || fail "run --fixes wrote no fix_residuals.csv"
+grep -q ',late,outside_span,' "$work/run_fix/fix_residuals.csv" || fail "fix_residuals.csv does not mark the late fix"
+grep -q '"heading_bias"' "$work/run_fix/run.json" || fail "run.json has no heading bias"
+cmp -s "$work/run_fix/trajectory_dr.csv" "$work/run_fix/trajectory_slam.csv" && fail "fixes did not change the trajectory"
+cp -r "$work/a" "$work/af" && cp "$work/fixes.csv" "$work/af/fixes.csv"
+expect 0 "" -- "$bin" run "$work/af" --no-loop-closures --no-mosaics --out "$work/run_folder_fix"
+cmp -s "$work/run_fix/trajectory_slam.csv" "$work/run_folder_fix/trajectory_slam.csv" || fail "the folder's fixes.csv is not used as --fixes"
+expect 0 "" -- "$bin" run "$work/af" --no-fixes --no-mosaics --out "$work/run_no_fix"
+grep -q '"fixes"' "$work/run_no_fix/run.json" && fail "run --no-fixes used fixes"
+cmp -s "$work/run1/trajectory_slam.csv" "$work/run_no_fix/trajectory_slam.csv" || fail "run --no-fixes differs from the run without fixes"
+printf 'time,latitude,longitude,sigma_m\n' > "$work/fix_empty.csv"
+expect 2 "fix_empty.csv: no fixes" -- "$bin" run "$work/a" --fixes "$work/fix_empty.csv" --out "$work/r"
+printf 'time,lat,lon,sigma_m\n1,58,11,1\n' > "$work/fix_header.csv"
+expect 2 "fix_header.csv: header: expected the columns time,latitude,longitude,sigma_m" -- "$bin" run "$work/a" --fixes "$work/fix_header.csv" --out "$work/r"
+printf 'time,latitude,longitude,sigma_m\n1,58.25,11.45,1\n2,north,11.45,1\n' > "$work/fix_text.csv"
+expect 2 "fix_text.csv: line 3: column 'latitude': expected a number, got 'north'" -- "$bin" run "$work/a" --fixes "$work/fix_text.csv" --out "$work/r"
+printf 'time,latitude,longitude,sigma_m\n1,58.25,11.45,0\n' > "$work/fix_sigma.csv"
+expect 2 "fix_sigma.csv: line 2: column 'sigma_m': expected a number > 0" -- "$bin" run "$work/a" --fixes "$work/fix_sigma.csv" --out "$work/r"
+printf 'time,latitude,longitude,sigma_m\n1,98.25,11.45,1\n' > "$work/fix_range.csv"
+expect 2 "fix_range.csv: line 2: expected latitude in \[-90, 90\]" -- "$bin" run "$work/a" --fixes "$work/fix_range.csv" --out "$work/r"
+printf 'time,latitude,longitude,sigma_m\n1,nan,11.45,1\n' > "$work/fix_nan.csv"
+expect 2 "fix_nan.csv: line 2: column 'latitude': expected a finite number" -- "$bin" run "$work/a" --fixes "$work/fix_nan.csv" --out "$work/r"
+printf 'time,easting,northing,sigma_m\n1,500000,6400000,1\n' > "$work/fix_grid.csv"
+expect 2 "fix_grid.csv: header: easting/northing fixes need their CRS" -- "$bin" run "$work/a" --fixes "$work/fix_grid.csv" --out "$work/r"
+expect 0 "" -- "$bin" run "$work/a" --fixes "$work/fix_grid.csv" --crs EPSG:32632 --no-loop-closures --no-mosaics --out "$work/run_grid"
+expect 2 "" -- "$bin" run "$work/a" --fixes "$work/missing.csv" --out "$work/r"
+[ -e "$work/r" ] && fail "a failed run left $work/r behind"
+
 # evaluate: metrics.json with DR and SLAM side by side on the simulated run (its survey found
 # through run.json); on the real one-line file only what needs no truth, the rest skipped with
 # the reason; bad input exits 2 with one line.
