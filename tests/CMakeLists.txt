@@ -35,6 +35,7 @@ sss_add_test(jsf_test
 
 sss_add_test(sim_test
   SOURCES sim/imaging_test.cc sim/vehicle_test.cc sim/simulator_test.cc sim/presets_test.cc
+          sim/fixes_test.cc
   DEPS sss::sim)
 
 sss_add_test(io_test

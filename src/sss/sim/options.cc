@@ -106,6 +106,18 @@ std::string DeadReckoningOptions::Check() const {
   });
 }
 
+std::string FixOptions::Check() const {
+  // Sigmas must be > 0: fixes.csv carries them and a zero sigma is not a measurement.
+  return First({
+      Positive("gnss_sigma_m", gnss_sigma_m), NonNegative("usbl_interval_s", usbl_interval_s),
+      Positive("usbl_sigma_m", usbl_sigma_m),
+      Fraction("usbl_outlier_fraction", usbl_outlier_fraction),
+      NonNegative("usbl_outlier_min_m", usbl_outlier_min_m),
+      std::isfinite(usbl_outlier_max_m) && usbl_outlier_max_m >= usbl_outlier_min_m
+          ? "" : "usbl_outlier_max_m: expected a number >= usbl_outlier_min_m",
+  });
+}
+
 std::string ImagingOptions::Check() const {
   return First({
       along_track_rays >= 1 && along_track_rays <= 15 ? "" : "along_track_rays: expected an integer in [1, 15]",
@@ -140,6 +152,7 @@ std::string SimulatorOptions::Check() const {
   return First({Prefixed("sonar", sonar.Check()), Prefixed("seabed", seabed.Check()),
                 Prefixed("plan", plan.Check()), Prefixed("vehicle", vehicle.Check()),
                 Prefixed("dead_reckoning", dead_reckoning.Check()),
+                Prefixed("fixes", fixes.Check()),
                 Prefixed("imaging", imaging.Check()), Prefixed("oracle", oracle.Check())});
 }
 

@@ -115,6 +115,34 @@ struct DeadReckoningOptions {
   std::string Check() const;
 };
 
+// Absolute position fixes of the vehicle (fixes.csv, docs/formats.md), as a mission would log
+// them: GNSS at the surface before the dive and after it, and USBL tracking from the ship. The
+// errors are horizontal, independent between fixes and between the two axes.
+struct FixOptions {
+  // One GNSS fix at the first ping's time and one at the last's (the vehicle at the surface before
+  // and after the survey), source "gnss". Default off.
+  bool surface_gnss = false;
+  double gnss_sigma_m = 1.5;  // 1-sigma GNSS error per horizontal axis (north, east), m
+  // One USBL fix every this many seconds from the first ping's time + interval up to the last
+  // ping's time, source "usbl", at the true position interpolated between the pings around it.
+  double usbl_interval_s = 0.0;  // s; 0 = no USBL
+  double usbl_sigma_m = 2.0;     // 1-sigma USBL error per horizontal axis, m (written as sigma_m)
+  // Each USBL fix is independently an outlier (multipath) with this probability; an outlier's
+  // error is a random direction with a magnitude uniform in [usbl_outlier_min_m,
+  // usbl_outlier_max_m] instead of the Gaussian error. Its sigma_m is still usbl_sigma_m.
+  double usbl_outlier_fraction = 0.03;  // 0..1
+  double usbl_outlier_min_m = 10.0;     // m
+  double usbl_outlier_max_m = 40.0;     // m
+  // With surface_gnss: the INS is initialised from the first GNSS fix, so the whole logged
+  // horizontal DR is shifted by that fix's error (it starts where the GNSS said, not at the true
+  // first pose). Without surface_gnss it has no effect. Default on.
+  bool ins_initialised_from_gnss = true;
+
+  // True when any fix is simulated.
+  bool Enabled() const { return surface_gnss || usbl_interval_s > 0.0; }
+  std::string Check() const;
+};
+
 enum class SpeckleModel {
   kNone,   // no speckle (geometry tests)
   kGamma,  // intensity ~ Gamma(looks, 1/looks); looks = 1 is Rayleigh amplitude speckle
@@ -159,6 +187,7 @@ struct SimulatorOptions {
   SurveyPlanOptions plan;
   VehicleOptions vehicle;
   DeadReckoningOptions dead_reckoning;
+  FixOptions fixes;
   ImagingOptions imaging;
   OracleOptions oracle;
   int threads = 0;  // worker threads for image formation; 0 = all cores

@@ -12,7 +12,7 @@
 namespace sss::sim {
 namespace {
 
-enum Stream : int64_t { kSeabedStream = 301, kVehicleStream, kImageStream, kOracle };
+enum Stream : int64_t { kSeabedStream = 301, kVehicleStream, kImageStream, kOracle, kFixesStream };
 
 class StageClock {
  public:
@@ -57,6 +57,11 @@ SimulationResult Simulate(const SimulatorOptions& o, const ProgressCallback& pro
   report_progress("vehicle", 0.15);
   VehicleTracks tracks = SimulateVehicle(path, o.vehicle, o.dead_reckoning, o.sonar.ping_rate_hz,
                                          result.seabed.bathymetry, HashSeed(o.seed, {kVehicleStream}));
+  SimulatedFixes fixes = SimulateFixes(tracks.truth, o.fixes, HashSeed(o.seed, {kFixesStream}));
+  if (o.fixes.surface_gnss && o.fixes.ins_initialised_from_gnss && !fixes.truth.empty())
+    ShiftHorizontally(tracks.dead_reckoning, fixes.truth.front().error_m);
+  result.fixes = std::move(fixes.fixes);
+  result.fix_truth = std::move(fixes.truth);
   result.report.drift = MeasureDrift(tracks.truth, tracks.dead_reckoning);
   clock.Finish("vehicle");
 

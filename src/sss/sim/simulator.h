@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "sss/core/position_fix.h"
 #include "sss/core/survey.h"
+#include "sss/sim/fixes.h"
 #include "sss/sim/options.h"
 #include "sss/sim/seabed.h"
 #include "sss/sim/vehicle.h"
@@ -33,12 +35,18 @@ struct SimulationResult {
   Survey survey;  // swaths with DR navigation, bathymetry, truth
   Seabed seabed;
   SimulationReport report;
+  // Absolute position fixes (options.fixes; none by default), in time order, and what each got
+  // wrong: fix_truth[i] belongs to fixes[i].
+  std::vector<PositionFix> fixes;
+  std::vector<FixTruth> fix_truth;
 };
 
 // Called with a stage name and the fraction of all work done, in [0, 1].
 using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
 
-// Runs the whole simulation. Preconditions: options.Check() is empty.
+// Runs the whole simulation. With options.fixes.surface_gnss and ins_initialised_from_gnss the
+// logged navigation (survey.swaths[].nav, and report.drift) starts at the first GNSS fix.
+// Preconditions: options.Check() is empty.
 SimulationResult Simulate(const SimulatorOptions& options, const ProgressCallback& progress = {});
 
 // The names of the built-in presets ("small", "paper", "micro-auv", "rocky"; see
