@@ -1,4 +1,5 @@
 // The built-in presets: valid options, and the properties each preset is there to exercise.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -82,6 +83,60 @@ TEST(PresetsTest, RockyHasInsErrorsDenseBouldersAndOppositeSideOverlap) {
            s.sonar.bins_per_side;
   };
   EXPECT_LT(pixels(o), pixels(paper));
+}
+
+// tracked: rocky's survey with a DR error dominated by a heading bias >= 0.3 deg, and fixes.
+TEST(PresetsTest, TrackedIsRockyWithAHeadingBiasAndFixes) {
+  const SimulatorOptions o = PresetOptions("tracked");
+  const SimulatorOptions rocky = PresetOptions("rocky");
+  ASSERT_EQ(o.Check(), "");
+  constexpr double kDeg = M_PI / 180.0;
+  EXPECT_NEAR(o.dead_reckoning.heading_bias_rad, 0.35 * kDeg, 1e-12);
+  EXPECT_EQ(o.dead_reckoning.speed_scale_error, 0.003);
+  EXPECT_TRUE(o.fixes.surface_gnss);
+  EXPECT_TRUE(o.fixes.ins_initialised_from_gnss);
+  EXPECT_EQ(o.fixes.usbl_interval_s, 10.0);
+  EXPECT_EQ(o.fixes.usbl_sigma_m, FixOptions().usbl_sigma_m);
+  EXPECT_EQ(o.fixes.usbl_outlier_fraction, FixOptions().usbl_outlier_fraction);
+  EXPECT_FALSE(rocky.fixes.Enabled());
+  // The survey itself is rocky's.
+  EXPECT_EQ(o.plan.lines, rocky.plan.lines);
+  EXPECT_EQ(o.plan.line_length_m, rocky.plan.line_length_m);
+  EXPECT_EQ(o.plan.line_spacing_m, rocky.plan.line_spacing_m);
+  EXPECT_EQ(o.sonar.max_range_m, rocky.sonar.max_range_m);
+  EXPECT_EQ(o.sonar.bins_per_side, rocky.sonar.bins_per_side);
+  EXPECT_EQ(o.seabed.boulders_per_hectare, rocky.seabed.boulders_per_hectare);
+  EXPECT_EQ(o.dead_reckoning.drift_percent, rocky.dead_reckoning.drift_percent);
+
+  // The configured bias is far larger than rocky's random-sign one (drift_percent / 100 x
+  // sqrt((1 - world share) / 2) rad) and, over the survey, than the speed-scale error.
+  const DeadReckoningOptions& dr = o.dead_reckoning;
+  EXPECT_GT(dr.heading_bias_rad,
+            5.0 * dr.drift_percent / 100.0 * std::sqrt((1.0 - dr.world_error_share) / 2.0));
+  EXPECT_GT(dr.heading_bias_rad, std::abs(dr.speed_scale_error));
+  // Alone, it rotates the DR about the start: the largest error is bias x the largest distance
+  // from the start (~4 m), within the DVL noise (flat seabed, constant depth).
+  SimulatorOptions flat = o;
+  flat.vehicle.altitude_mode = AltitudeMode::kConstantDepth;
+  const Seabed seabed = FlatSeabed({-1000, 1000, -1000, 1000}, 10.0, 60.0);
+  const SurveyPath path(flat.plan);
+  DeadReckoningOptions bias_only = dr;
+  bias_only.drift_percent = 0.0;
+  bias_only.speed_scale_error = 0.0;
+  bias_only.heading_random_walk_rad_per_sqrt_s = 0.0;
+  const VehicleTracks tracks = SimulateVehicle(path, flat.vehicle, bias_only,
+                                               flat.sonar.ping_rate_hz, seabed.bathymetry, 1);
+  double farthest_m = 0.0;
+  const Eigen::Vector3d start = tracks.truth.front().front().position_m;
+  for (const Trajectory& swath : tracks.truth)
+    for (const PingNav& ping : swath)
+      farthest_m = std::max(farthest_m, (ping.position_m - start).head<2>().norm());
+  const double max_error_m = MeasureDrift(tracks.truth, tracks.dead_reckoning).max_error_m;
+  const double predicted_m = dr.heading_bias_rad * farthest_m;
+  EXPECT_NEAR(max_error_m, predicted_m, 0.1 * predicted_m);
+  EXPECT_GT(max_error_m, 3.5);
+  // About 175 USBL fixes (one per 10 s over ~1760 s).
+  EXPECT_GT(path.LengthM() / o.vehicle.speed_mps / o.fixes.usbl_interval_s, 150.0);
 }
 
 }  // namespace

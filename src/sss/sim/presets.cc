@@ -177,17 +177,41 @@ SimulatorOptions Rocky() {
   return o;
 }
 
+// The fixes benchmark: a survey with a DR heading bias of >= 0.3 deg, tracked from the ship by
+// USBL. A constant heading bias (the logged yaw carries it too) rotates the whole DR survey about
+// its start, which relative constraints such as loop closures cannot see; absolute fixes can.
+// `rocky` (its seabed, plan, sonar and random DR drift) with:
+// - DR heading bias 0.35 deg: alone, up to ~4 m of DR error (6 mm per metre from the start,
+//   tests/sim/presets_test.cc), about as much as rocky's random drift of 0.15 % (~4.5 m at the
+//   end, seeds 1-5), not more; and a DVL speed scale error of +0.3 %;
+// - a GNSS fix at the surface before and after the survey (1.5 m per axis), the INS initialised
+//   from the first one (so the DR starts off by that fix's error);
+// - a USBL fix every 10 s (2 m per axis, 3 % multipath outliers of 10-40 m).
+SimulatorOptions Tracked() {
+  SimulatorOptions o = Rocky();
+  o.name = "tracked";
+  o.dead_reckoning.heading_bias_rad = 0.35 * kDeg;
+  o.dead_reckoning.speed_scale_error = 0.003;
+  o.fixes.surface_gnss = true;
+  o.fixes.ins_initialised_from_gnss = true;
+  o.fixes.usbl_interval_s = 10.0;
+  return o;
+}
+
 }  // namespace
 
-std::vector<std::string> PresetNames() { return {"small", "paper", "micro-auv", "rocky"}; }
+std::vector<std::string> PresetNames() {
+  return {"small", "paper", "micro-auv", "rocky", "tracked"};
+}
 
 SimulatorOptions PresetOptions(const std::string& name) {
   if (name == "paper") return Paper();
   if (name == "small") return Small();
   if (name == "micro-auv") return MicroAuv();
   if (name == "rocky") return Rocky();
+  if (name == "tracked") return Tracked();
   throw std::invalid_argument("unknown preset '" + name +
-                              "' (expected small, paper, micro-auv or rocky)");
+                              "' (expected small, paper, micro-auv, rocky or tracked)");
 }
 
 }  // namespace sss::sim
