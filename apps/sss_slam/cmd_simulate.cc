@@ -13,6 +13,9 @@
 #include "progress.h"
 #include "sim_config.h"
 #include "sss/core/error.h"
+#include "sss/geo/local_frame.h"
+#include "sss/io/csv.h"
+#include "sss/io/fixes_csv.h"
 #include "sss/io/survey_io.h"
 #include "sss/sim/simulator.h"
 #include "sss/viz/preview.h"
@@ -46,6 +49,32 @@ std::map<std::string, int> PairCounts(const Survey& survey) {
   return counts;
 }
 
+// Fix counts by source, and the outliers among them.
+struct FixCounts {
+  std::map<std::string, int> per_source;
+  int outliers = 0;
+};
+
+FixCounts CountFixes(const sim::SimulationResult& result) {
+  FixCounts counts;
+  for (size_t i = 0; i < result.fixes.size(); ++i) {
+    ++counts.per_source[result.fixes[i].source];
+    counts.outliers += result.fix_truth[i].outlier ? 1 : 0;
+  }
+  return counts;
+}
+
+// truth/fix_errors.csv (docs/formats.md): what each fix of fixes.csv got wrong, row by row.
+std::string FixErrorsCsvText(const sim::SimulationResult& result) {
+  io::CsvWriter csv({"time", "source", "error_north_m", "error_east_m", "outlier"});
+  for (size_t i = 0; i < result.fixes.size(); ++i) {
+    const sim::FixTruth& truth = result.fix_truth[i];
+    csv.Add(result.fixes[i].time_s).AddText(result.fixes[i].source);
+    csv.Add(truth.error_m.x()).Add(truth.error_m.y()).Add(truth.outlier ? 1 : 0).EndRow();
+  }
+  return csv.text();
+}
+
 // What the simulation produced; deterministic (no timings), so identical runs give identical files.
 nlohmann::json ReportJson(const sim::SimulationResult& result) {
   const sim::SimulationReport& r = result.report;
@@ -62,6 +91,10 @@ nlohmann::json ReportJson(const sim::SimulationResult& result) {
                          {"rms_error_m", r.drift.rms_error_m},
                          {"max_error_m", r.drift.max_error_m}};
   j["correspondences_per_pair"] = PairCounts(result.survey);
+  if (!result.fixes.empty()) {  // only then, so that surveys without fixes keep their report
+    const FixCounts counts = CountFixes(result);
+    j["fixes"] = {{"per_source", counts.per_source}, {"outliers", counts.outliers}};
+  }
   return j;
 }
 
@@ -102,6 +135,11 @@ int RunSimulate(const SimulateArgs& args) {
   }
   progress.Update("writing", 0.97);
   write.extra_text_files["truth/simulation_report.json"] = ReportJson(result).dump(2) + "\n";
+  if (!result.fixes.empty()) {
+    const geo::LocalFrame frame(*result.survey.origin);
+    write.extra_text_files["fixes.csv"] = io::FixesCsvText(result.fixes, frame);
+    write.extra_text_files["truth/fix_errors.csv"] = FixErrorsCsvText(result);
+  }
   io::WriteSurvey(result.survey, args.out, write);
   progress.Done();
 
@@ -115,6 +153,14 @@ int RunSimulate(const SimulateArgs& args) {
   std::printf("  dead reckoning: %.2f m error at the end of %.0f m (%.3f %%), RMS %.2f m, max %.2f m\n",
               drift.final_error_m, drift.distance_m, drift.final_error_percent, drift.rms_error_m,
               drift.max_error_m);
+  if (!result.fixes.empty()) {
+    const FixCounts counts = CountFixes(result);
+    std::string sources;
+    for (const auto& [source, count] : counts.per_source)
+      sources += fmt::format("{}{} {}", sources.empty() ? "" : ", ", count, source);
+    std::printf("  position fixes: %s (%d outliers) in %s/fixes.csv\n", sources.c_str(),
+                counts.outliers, args.out.c_str());
+  }
   if (args.previews) std::printf("  previews: %s/previews/*.png\n", args.out.c_str());
   std::string stages;
   for (const sim::StageTime& t : result.report.timings) stages += fmt::format(", {} {:.1f} s", t.stage, t.seconds);

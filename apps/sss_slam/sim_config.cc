@@ -19,7 +19,7 @@ using sss::sim::AltitudeMode;
 using sss::sim::SimulatorOptions;
 using sss::sim::SpeckleModel;
 
-using FieldRef = std::variant<double*, int*, uint64_t*, std::string*, Eigen::Vector3d*,
+using FieldRef = std::variant<double*, int*, uint64_t*, bool*, std::string*, Eigen::Vector3d*,
                               AltitudeMode*, SpeckleModel*>;
 
 struct Field {
@@ -36,6 +36,7 @@ std::vector<Field> Fields(SimulatorOptions& o) {
   auto& p = o.plan;
   auto& v = o.vehicle;
   auto& d = o.dead_reckoning;
+  auto& f = o.fixes;
   auto& i = o.imaging;
   auto& q = o.oracle;
   return {
@@ -120,6 +121,14 @@ std::vector<Field> Fields(SimulatorOptions& o) {
       {"dead_reckoning", "velocity_noise_mps", &d.velocity_noise_mps, "m/s per axis, DVL noise"},
       {"dead_reckoning", "depth_noise_m", &d.depth_noise_m, "m, pressure depth noise"},
       {"dead_reckoning", "altitude_noise_m", &d.altitude_noise_m, "m, logged altitude noise"},
+      {"fixes", "surface_gnss", &f.surface_gnss, "true | false, a GNSS fix (source gnss) at the first and the last ping"},
+      {"fixes", "gnss_sigma_m", &f.gnss_sigma_m, "m, 1-sigma GNSS error per horizontal axis"},
+      {"fixes", "usbl_interval_s", &f.usbl_interval_s, "s, one USBL fix (source usbl) every this often after the first ping; 0 = none"},
+      {"fixes", "usbl_sigma_m", &f.usbl_sigma_m, "m, 1-sigma USBL error per horizontal axis (the sigma_m written, outliers too)"},
+      {"fixes", "usbl_outlier_fraction", &f.usbl_outlier_fraction, "0..1, chance that a USBL fix is a multipath outlier"},
+      {"fixes", "usbl_outlier_min_m", &f.usbl_outlier_min_m, "m, smallest outlier error (random direction, uniform magnitude)"},
+      {"fixes", "usbl_outlier_max_m", &f.usbl_outlier_max_m, "m, largest outlier error"},
+      {"fixes", "ins_initialised_from_gnss", &f.ins_initialised_from_gnss, "true | false, the DR starts at the first GNSS fix (shifted by its error); needs surface_gnss"},
       {"imaging", "along_track_rays", &i.along_track_rays, "rays across the along-track beam"},
       {"imaging", "ground_samples_per_bin", &i.ground_samples_per_bin, "seabed samples per slant bin (min)"},
       {"imaging", "max_ground_step_m", &i.max_ground_step_m, "m, largest seabed sampling step"},
@@ -181,6 +190,7 @@ void Assign(const Field& field, const YAML::Node& node, const std::string& sourc
           using T = std::remove_pointer_t<decltype(target)>;
           if constexpr (std::is_same_v<T, double>) fail("a number");
           else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, uint64_t>) fail("an integer");
+          else if constexpr (std::is_same_v<T, bool>) fail("true or false");
           else fail("a value of the documented kind");
         },
         field.ref);

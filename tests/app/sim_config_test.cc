@@ -32,6 +32,24 @@ TEST(SimConfigTest, OverridesKeys) {
   EXPECT_EQ(options.plan.lines, 3);  // untouched keys keep the preset's value
 }
 
+TEST(SimConfigTest, FixesSectionSetsTheFixOptions) {
+  sim::SimulatorOptions options = sim::PresetOptions("small");
+  EXPECT_FALSE(options.fixes.Enabled());
+  ApplySimulatorConfigText(
+      "fixes:\n  surface_gnss: true\n  usbl_interval_s: 12.5\n  usbl_outlier_fraction: 0\n"
+      "  ins_initialised_from_gnss: false\n",
+      "my.yaml", options);
+  EXPECT_TRUE(options.fixes.surface_gnss);
+  EXPECT_EQ(options.fixes.usbl_interval_s, 12.5);
+  EXPECT_EQ(options.fixes.usbl_outlier_fraction, 0.0);
+  EXPECT_FALSE(options.fixes.ins_initialised_from_gnss);
+  EXPECT_EQ(options.fixes.usbl_sigma_m, 2.0);  // untouched
+  const std::string printed = SimulatorConfigYaml(options);
+  EXPECT_NE(printed.find("\nfixes:\n  surface_gnss: true  # "), std::string::npos) << printed;
+  EXPECT_NE(printed.find("  ins_initialised_from_gnss: false  # "), std::string::npos);
+  EXPECT_NE(printed.find("  usbl_sigma_m: 2  # m, "), std::string::npos);
+}
+
 TEST(SimConfigTest, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(ErrorOf("seed: 1\nsonar:\n  bins: 3\n"), "my.yaml: line 3: unknown key 'sonar.bins'");
   EXPECT_EQ(ErrorOf("sonar:\n  max_range_m: far\n"),
@@ -45,6 +63,10 @@ TEST(SimConfigTest, ErrorsNameFileLineAndKey) {
             "my.yaml: line 2: vehicle.altitude_mode: expected hold_altitude or constant_depth, got 'sideways'");
   EXPECT_NE(ErrorOf("sonar: [unclosed\n").find("my.yaml: line"), std::string::npos);
   EXPECT_EQ(ErrorOf("nonsense: 1\n"), "my.yaml: line 1: unknown key 'nonsense'");
+  EXPECT_EQ(ErrorOf("fixes:\n  surface_gnss: maybe\n"),
+            "my.yaml: line 2: fixes.surface_gnss: expected true or false");
+  EXPECT_EQ(ErrorOf("fixes:\n  usbl_outlier_fraction: 1.5\n"),
+            "my.yaml: fixes.usbl_outlier_fraction: expected a number in [0, 1]");
 }
 
 TEST(SimConfigTest, PrintedConfigReadsBackToTheSameOptions) {

@@ -51,6 +51,15 @@ done
 # The written config reproduces the run.
 expect 0 "" -- "$bin" simulate --config "$work/a/simulation.yaml" --preset small --out "$work/d"
 cmp -s "$work/a/navigation.csv" "$work/d/navigation.csv" || fail "simulation.yaml does not reproduce the survey"
+# Position fixes when the config asks for them: fixes.csv and truth/fix_errors.csv, row for row.
+[ -e "$work/a/fixes.csv" ] && fail "simulate wrote fixes.csv without fixes"
+printf 'fixes:\n  surface_gnss: true\n  usbl_interval_s: 10\n' > "$work/fixes.yaml"
+expect 0 "" -- "$bin" simulate --preset small --config "$work/fixes.yaml" --no-previews --out "$work/f"
+grep -qE "position fixes: 2 gnss, 22 usbl \([0-9]+ outliers\)" "$work/out" || fail "simulate does not count the fixes: $(cat "$work/out")"
+head -1 "$work/f/fixes.csv" | grep -qx "time,latitude,longitude,sigma_m,source" || fail "fixes.csv header: $(head -1 "$work/f/fixes.csv")"
+head -1 "$work/f/truth/fix_errors.csv" | grep -qx "time,source,error_north_m,error_east_m,outlier" || fail "fix_errors.csv header"
+[ "$(wc -l < "$work/f/fixes.csv")" -eq 25 ] || fail "fixes.csv: expected 24 fixes, got $(($(wc -l < "$work/f/fixes.csv") - 1))"
+[ "$(cut -d, -f1 "$work/f/fixes.csv")" = "$(cut -d, -f1 "$work/f/truth/fix_errors.csv")" ] || fail "fixes.csv and fix_errors.csv rows differ in time"
 # Previews of a survey folder and of the real XTF file.
 expect 0 "" -- "$bin" preview "$work/a" --out "$work/previews"
 [ -s "$work/previews/line_02.png" ] || fail "preview of a survey folder wrote no line_02.png"
