@@ -106,7 +106,7 @@ TEST(PresetsTest, TrackedIsRockyWithAHeadingBiasAndFixes) {
   EXPECT_EQ(o.sonar.max_range_m, rocky.sonar.max_range_m);
   EXPECT_EQ(o.sonar.bins_per_side, rocky.sonar.bins_per_side);
   EXPECT_EQ(o.seabed.boulders_per_hectare, rocky.seabed.boulders_per_hectare);
-  EXPECT_EQ(o.dead_reckoning.drift_percent, rocky.dead_reckoning.drift_percent);
+  EXPECT_EQ(o.dead_reckoning.drift_percent, 0.05);  // a third of rocky's: the bias dominates
 
   // The configured bias is far larger than rocky's random-sign one (drift_percent / 100 x
   // sqrt((1 - world share) / 2) rad) and, over the survey, than the speed-scale error.

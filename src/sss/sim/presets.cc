@@ -182,8 +182,9 @@ SimulatorOptions Rocky() {
 // its start, which relative constraints such as loop closures cannot see; absolute fixes can.
 // `rocky` (its seabed, plan, sonar and random DR drift) with:
 // - DR heading bias 0.35 deg: alone, up to ~4 m of DR error (6 mm per metre from the start,
-//   tests/sim/presets_test.cc), about as much as rocky's random drift of 0.15 % (~4.5 m at the
-//   end, seeds 1-5), not more; and a DVL speed scale error of +0.3 %;
+//   tests/sim/presets_test.cc); the random-sign/world-frame drift lowered from rocky's 0.15 % (as
+//   much again, ~4.5 m at the end) to 0.05 %, so that the bias dominates; a DVL speed scale
+//   error of +0.3 %;
 // - a GNSS fix at the surface before and after the survey (1.5 m per axis), the INS initialised
 //   from the first one (so the DR starts off by that fix's error);
 // - a USBL fix every 10 s (2 m per axis, 3 % multipath outliers of 10-40 m).
@@ -192,6 +193,7 @@ SimulatorOptions Tracked() {
   o.name = "tracked";
   o.dead_reckoning.heading_bias_rad = 0.35 * kDeg;
   o.dead_reckoning.speed_scale_error = 0.003;
+  o.dead_reckoning.drift_percent = 0.05;
   o.fixes.surface_gnss = true;
   o.fixes.ins_initialised_from_gnss = true;
   o.fixes.usbl_interval_s = 10.0;
