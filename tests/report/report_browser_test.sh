@@ -57,8 +57,29 @@ timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=15
   --screenshot="$screenshot" "file://$report" > /dev/null 2> "$work/shot.log"
 [ -s "$screenshot" ] || fail "no screenshot at $screenshot"
 
+# A run with position fixes (surface GNSS and USBL with outliers): the fixes panel is drawn and
+# the top-down plot shows the fixes.
+printf 'fixes:\n  surface_gnss: true\n  usbl_interval_s: 10\n  usbl_outlier_fraction: 0.2\n' > "$work/fixes.yaml"
+"$bin" simulate --preset small --seed 1 --config "$work/fixes.yaml" --no-previews --out "$work/survey_fixes" > "$work/log" 2>&1 ||
+  { cat "$work/log"; exit 1; }
+"$bin" run "$work/survey_fixes" --no-mosaics --out "$work/run_fixes" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+"$bin" evaluate "$work/run_fixes" > "$work/evaluate.out" 2>&1 || { cat "$work/evaluate.out"; exit 1; }
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$work/run_fixes/report.html" \
+  > "$work/dom_fixes.html" 2> "$work/chrome_fixes.log"
+status_fixes=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom_fixes.html" | sed 's/<[^>]*>//g')
+[ "$status_fixes" = "ok" ] || fail "the report with fixes has status '$status_fixes' (expected ok)"
+sed 's/<div id="plot-/\n&/g' "$work/dom_fixes.html" > "$work/plots_fixes.txt"
+section=$(grep '^<div id="plot-fixes"' "$work/plots_fixes.txt")
+[ -n "$section" ] || fail "the report with fixes has no plot-fixes"
+echo "$section" | grep -q '<g class="trace' || fail "plot-fixes has no trace"
+grep '^<div id="plot-trajectory"' "$work/plots_fixes.txt" | grep -q 'fixes: used' ||
+  fail "the top-down plot does not show the used fixes"
+grep -q 'id="plot-fixes"' "$report" && fail "the report without fixes has a fixes panel"
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
+  --screenshot="${screenshot%.png}_fixes.png" "file://$work/run_fixes/report.html" > /dev/null 2> "$work/shot.log"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s); report status: $status"
   exit 1
 fi
-echo "report browser test passed: status ok, 4 plots drawn ($traces trace layers), screenshot $screenshot"
+echo "report browser test passed: status ok, 4 plots drawn ($traces trace layers), screenshot $screenshot; with fixes: status ok, fixes panel drawn"
