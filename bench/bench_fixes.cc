@@ -5,6 +5,9 @@
 //   closures only (no fixes; today's run without fixes.csv), and for GNSS only (the source
 //   "gnss" rows) and for all fixes (GNSS + USBL): fixes only (--no-loop-closures: odometry and
 //   fixes) and fixes + closures (the full run).
+// Also the "internal" ATE of the fixes runs: the horizontal RMSE after the best 2-D rigid motion
+// (rotation + translation) onto the truth, what is left once the fixes' own noise (a rotation and
+// shift of the whole survey that no closure can observe) is taken out.
 // Also: the INS heading bias estimated by the full runs against the true one (the mean of the
 // logged minus the true yaw over all pings), and the injected USBL outliers (truth/fix_errors.csv)
 // against the fixes the runs rejected. Ends with the targets checked over all seeds.
@@ -20,9 +23,11 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "child_process.h"
@@ -38,11 +43,32 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct Run {
   bool ok = false;
-  double ate_dr = 0, ate = 0, seconds = 0;
+  double ate_dr = 0, ate = 0, internal = 0, seconds = 0;
   double bias_deg = NAN, bias_sigma_deg = NAN;
   int used = 0, rejected = 0;
   std::set<long long> rejected_ms;  // rejected fix times, ms
 };
+
+// Horizontal RMSE of `estimate` against `truth` after the best 2-D rigid motion (closed form).
+double RigidAlignedRmse(const std::vector<sss::Trajectory>& estimate, const std::vector<sss::Trajectory>& truth) {
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> p;
+  for (size_t s = 0; s < truth.size(); ++s)
+    for (size_t k = 0; k < truth[s].size(); ++k)
+      p.emplace_back(estimate[s][k].position_m.head<2>(), truth[s][k].position_m.head<2>());
+  if (p.empty()) return NAN;
+  Eigen::Vector2d ca = Eigen::Vector2d::Zero(), cb = Eigen::Vector2d::Zero();
+  for (const auto& [a, b] : p) ca += a, cb += b;
+  ca /= p.size(), cb /= p.size();
+  double dot = 0, cross = 0;
+  for (const auto& [a, b] : p) {
+    const Eigen::Vector2d u = a - ca, v = b - cb;
+    dot += u.dot(v), cross += u.x() * v.y() - u.y() * v.x();
+  }
+  const Eigen::Rotation2Dd rotation(std::atan2(cross, dot));
+  double sum = 0;
+  for (const auto& [a, b] : p) sum += (rotation * (a - ca) + cb - b).squaredNorm();
+  return std::sqrt(sum / p.size());
+}
 
 Run RunOnce(const std::string& binary, const std::string& survey, const std::string& out,
             const std::vector<std::string>& extra) {
@@ -54,6 +80,8 @@ Run RunOnce(const std::string& binary, const std::string& survey, const std::str
   std::ifstream in(fs::path(out) / "run.json");
   const json j = json::parse(in);
   r.ate_dr = j["ate_m"]["dr"], r.ate = j["ate_m"]["slam"], r.seconds = child.wall_s;
+  r.internal = RigidAlignedRmse(sss::io::ReadTrajectoryCsv(fs::path(out) / "trajectory_slam.csv"),
+                                sss::io::ReadTrajectoryCsv(fs::path(survey) / "truth" / "trajectory.csv"));
   if (j.contains("fixes")) {
     const json& f = j["fixes"];
     r.used = f["used"], r.rejected = f["rejected"];
@@ -125,11 +153,11 @@ int main(int argc, char** argv) {
               "and last ping only and with all fixes (GNSS + USBL); the INS heading bias (deg) true and estimated\n"
               "by the full runs; USBL outliers injected / rejected by the all-fixes full run (missed, false).\n",
               preset.c_str(), sim_config.empty() ? "" : (" with " + sim_config).c_str());
-  std::printf("  %-4s %6s %6s | %6s %6s %5s | %6s %6s %5s %5s | %6s %13s %13s | %9s | %5s\n", "seed", "DR", "clos",
-              "G fix", "G full", "/DR", "A fix", "A full", "/fix", "/DR", "bias", "G est+-sig", "A est+-sig",
-              "outliers", "run s");
+  std::printf("  %-4s %6s %6s | %6s %6s %5s | %6s %6s %5s %5s | %11s %5s | %6s %13s %13s | %9s | %5s\n", "seed", "DR",
+              "clos", "G fix", "G full", "/DR", "A fix", "A full", "/fix", "/DR", "int fix/full", "/fix", "bias",
+              "G est+-sig", "A est+-sig", "outliers", "run s");
   int failures = 0, ran = 0, gnss_fail = 0, all_fail = 0, missed_total = 0, false_total = 0, injected_total = 0;
-  double worst_bias_error = 0, worst_gnss = 0, worst_fix_ratio = 0, worst_all_dr = 0;
+  double worst_bias_error = 0, worst_gnss = 0, worst_fix_ratio = 0, worst_all_dr = 0, worst_internal = 0;
   for (const std::string& seed : seeds) {
     const fs::path survey = dir / ("survey-" + seed);
     std::vector<std::string> sim = {binary, "simulate", "--preset", preset, "--seed", seed, "--no-previews",
@@ -161,10 +189,11 @@ int main(int argc, char** argv) {
     for (const long long t : injected) missed += a_full.rejected_ms.count(t) == 0;
     for (const long long t : a_full.rejected_ms) false_rejections += injected.count(t) == 0;
     const double dr = closures.ate_dr;
-    std::printf("  %-4s %6.2f %6.2f | %6.2f %6.2f %5.2f | %6.2f %6.2f %5.2f %5.2f | %6.3f %6.3f+-%.3f %6.3f+-%.3f | "
-                "%3zu %2d %2d | %5.0f\n",
+    std::printf("  %-4s %6.2f %6.2f | %6.2f %6.2f %5.2f | %6.2f %6.2f %5.2f %5.2f | %5.2f %5.2f %5.2f | %6.3f "
+                "%6.3f+-%.3f %6.3f+-%.3f | %3zu %2d %2d | %5.0f\n",
                 seed.c_str(), dr, closures.ate, g_fix.ate, g_full.ate, g_full.ate / dr, a_fix.ate, a_full.ate,
-                a_full.ate / a_fix.ate, a_full.ate / dr, bias, g_full.bias_deg, g_full.bias_sigma_deg, a_full.bias_deg,
+                a_full.ate / a_fix.ate, a_full.ate / dr, a_fix.internal, a_full.internal,
+                a_full.internal / a_fix.internal, bias, g_full.bias_deg, g_full.bias_sigma_deg, a_full.bias_deg,
                 a_full.bias_sigma_deg, injected.size(), missed, false_rejections,
                 closures.seconds + g_fix.seconds + g_full.seconds + a_fix.seconds + a_full.seconds);
     gnss_fail += g_full.ate > 0.5 * dr;
@@ -174,13 +203,15 @@ int main(int argc, char** argv) {
     worst_gnss = std::max(worst_gnss, g_full.ate / dr);
     worst_fix_ratio = std::max(worst_fix_ratio, a_full.ate / a_fix.ate);
     worst_all_dr = std::max(worst_all_dr, a_full.ate / dr);
+    worst_internal = std::max(worst_internal, a_full.internal / a_fix.internal);
   }
   if (ran > 0)
     std::printf("\n  over %d seeds: GNSS full / DR max %.2f (target <= 0.5; %d seeds miss); all fixes: full / fixes-only "
                 "max %.2f (target <= 0.7), full / DR max %.2f (target <= 0.35); %d seeds miss;\n  USBL outliers: %d "
-                "injected, %d missed (target 0), %d good fixes rejected; heading bias error (all fixes) max %.3f deg\n",
+                "injected, %d missed (target 0), %d good fixes rejected; heading bias error (all fixes) max %.3f deg;\n"
+                "  internal ATE (after the best rigid motion) full / fixes-only max %.2f\n",
                 ran, worst_gnss, gnss_fail, worst_fix_ratio, worst_all_dr, all_fail, injected_total, missed_total,
-                false_total, worst_bias_error);
+                false_total, worst_bias_error, worst_internal);
   std::printf("\n");
   fs::remove_all(dir);
   return failures == 0 ? 0 : 1;
