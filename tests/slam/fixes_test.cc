@@ -180,5 +180,18 @@ TEST(PoseGraphFixesTest, FixesOutsideTheSpanLeaveTheDrUnchanged) {
   EXPECT_FALSE(report.heading_bias_estimated);
 }
 
+// A single ping spans no time: its fix is not used (and nothing breaks).
+TEST(PoseGraphFixesTest, ASinglePingSurveyIgnoresItsFix) {
+  std::vector<Trajectory> one(1, Trajectory(1));
+  one[0][0].time_s = 5.0;
+  std::vector<PositionFix> fixes(1);
+  fixes[0].time_s = 5.0;
+  fixes[0].position_m = {3.0, 4.0};
+  PoseGraphReport report;
+  const std::vector<Trajectory> out = OptimizePoseGraph(one, {}, fixes, {}, &report);
+  EXPECT_EQ(report.fix_outcomes[0], FixOutcome::kOutsideSpan);
+  EXPECT_EQ(out[0][0].position_m, one[0][0].position_m);
+}
+
 }  // namespace
 }  // namespace sss::slam

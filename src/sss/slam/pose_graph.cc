@@ -111,8 +111,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   const std::vector<FixPlacement> placement = PlaceFixes(dr, fixes, o.max_fix_gap_s);
   std::vector<int> placed;  // indices into `fixes`
   for (size_t k = 0; k < fixes.size(); ++k) {
-    r.fix_outcomes[k] = placement[k].outcome;
-    if (placement[k].outcome != FixOutcome::kUsed) continue;
+    r.fix_outcomes[k] = n < 2 ? FixOutcome::kOutsideSpan : placement[k].outcome;  // one ping spans no time
+    if (r.fix_outcomes[k] != FixOutcome::kUsed) continue;
     placed.push_back(static_cast<int>(k));
     r.fix_residual_dr_m[k] = PositionAt(pings, placement[k]) - fixes[k].position_m;
   }
