@@ -229,8 +229,10 @@ int RunRun(RunArgs args) {
   std::vector<PixelMatch> matches = args.no_loop_closures ? std::vector<PixelMatch>{}
                                     : args.oracle         ? OracleMatches(survey)
                                                           : matched.pixel_matches;
-  stages.Done("match", fmt::format("{} overlapping pairs, {} {}", matched.overlapping_pairs.size(), matches.size(),
-                                   args.oracle ? "oracle correspondences" : "matches"));
+  stages.Done("match", args.no_loop_closures
+                           ? std::string("skipped (--no-loop-closures)")
+                           : fmt::format("{} overlapping pairs, {} {}", matched.overlapping_pairs.size(), matches.size(),
+                                         args.oracle ? "oracle correspondences" : "matches"));
 
   progress.Update("relative poses", 0.4);
   slam::ClosureReport closure_report;
@@ -403,10 +405,14 @@ int RunRun(RunArgs args) {
   io::WriteFileAtomically(out / "run.json", j.dump(2) + "\n");
   progress.Done();
 
-  std::printf("run: %zu swaths, %d pings, %zu overlapping pairs, %zu %s, %d of %d relative poses accepted as loop "
-              "closures\n",
-              survey.swaths.size(), survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
-              args.oracle ? "oracle correspondences" : "matches", closure_report.accepted, closure_report.problems);
+  if (args.no_loop_closures)
+    std::printf("run: %zu swaths, %d pings; matching and loop closures skipped (--no-loop-closures)\n",
+                survey.swaths.size(), survey.NumPings());
+  else
+    std::printf("run: %zu swaths, %d pings, %zu overlapping pairs, %zu %s, %d of %d relative poses accepted as loop "
+                "closures\n",
+                survey.swaths.size(), survey.NumPings(), matched.overlapping_pairs.size(), matches.size(),
+                args.oracle ? "oracle correspondences" : "matches", closure_report.accepted, closure_report.problems);
   if (j.contains("fixes"))
     std::printf("  position fixes: %d used, %d rejected as outliers, %d outside the time span, %d in gaps%s\n",
                 j["fixes"]["used"].get<int>(), j["fixes"]["rejected"].get<int>(), j["fixes"]["outside_span"].get<int>(),

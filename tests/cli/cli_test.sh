@@ -250,6 +250,7 @@ awk -F, 'NR > 1 && (NR % 50) == 2 { printf "%s,%.9f,%.9f,1.0,usbl\n", $3, 58.25 
 { echo "time,latitude,longitude,sigma_m,source"; cat "$work/fix_rows"; echo "999999,58.25,11.45,1,late"; } > "$work/fixes.csv"
 expect 0 "" -- "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-loop-closures --no-mosaics --out "$work/run_fix"
 grep -qE "position fixes: [0-9]+ used, 0 rejected" "$work/out" || fail "run --fixes does not report the fixes: $(cat "$work/out")"
+grep -q "loop closures skipped (--no-loop-closures)" "$work/out" || fail "run --no-loop-closures does not say it skipped them"
 grep -q "1 of [0-9]* position fixes are outside the survey's time span" "$work/out" || fail "run --fixes does not note the late fix"
 [ -s "$work/run_fix/fix_residuals.csv" ] || fail "run --fixes wrote no fix_residuals.csv"
 grep -q ',late,outside_span,' "$work/run_fix/fix_residuals.csv" || fail "fix_residuals.csv does not mark the late fix"
