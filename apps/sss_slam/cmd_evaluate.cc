@@ -5,6 +5,7 @@
 // truth (mosaic consistency, counts, timings from run.json). Writes RUN_DIR/metrics.json and
 // RUN_DIR/report.html; says which metrics it skipped and why.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +26,7 @@
 #include "sss/eval/closure_error.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
+#include "sss/eval/run_checks.h"
 #include "sss/eval/trajectory_metrics.h"
 #include "sss/image/downsample.h"
 #include "sss/io/atomic_file.h"
@@ -184,6 +186,46 @@ json PairClosureJson(const eval::PairClosureQuality& q) {
   return j;
 }
 
+// Every problem's normalised residual against DR and SLAM; per swath pair, over the accepted
+// closures: count, median before and after, the largest after, and how many are not satisfied.
+json ClosureResidualsJson(const std::vector<eval::ClosureResidual>& residuals) {
+  const eval::RunCheckOptions checks;
+  json rows = {{"swath_a", json::array()}, {"swath_b", json::array()}, {"ping_a", json::array()},
+               {"ping_b", json::array()}, {"status", json::array()}, {"before", json::array()}, {"after", json::array()}};
+  std::map<std::pair<int, int>, std::pair<std::vector<double>, std::vector<double>>> of_pair;
+  for (const eval::ClosureResidual& r : residuals) {
+    rows["swath_a"].push_back(r.swath_a);
+    rows["swath_b"].push_back(r.swath_b);
+    rows["ping_a"].push_back(r.ping_a);
+    rows["ping_b"].push_back(r.ping_b);
+    rows["status"].push_back(slam::OutcomeName(r.outcome));
+    rows["before"].push_back(Round(r.before, 1e-3));
+    rows["after"].push_back(Round(r.after, 1e-3));
+    if (r.outcome != slam::ProblemOutcome::kAccepted) continue;
+    auto& [before, after] = of_pair[{r.swath_a, r.swath_b}];
+    before.push_back(r.before);
+    after.push_back(r.after);
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  json pairs = json::array();
+  for (const auto& [pair, values] : of_pair) {
+    const auto& [before, after] = values;
+    pairs.push_back({{"swath_a", pair.first},
+                     {"swath_b", pair.second},
+                     {"accepted", before.size()},
+                     {"median_before", Round(median(before), 1e-3)},
+                     {"median_after", Round(median(after), 1e-3)},
+                     {"max_after", Round(*std::max_element(after.begin(), after.end()), 1e-3)},
+                     {"not_satisfied", std::count_if(after.begin(), after.end(),
+                                                     [&](double a) { return a > checks.max_residual_after; })}});
+  }
+  return {{"closures", rows}, {"pairs", pairs}, {"threshold", checks.max_residual_after}};
+}
+
 // Every relative-pose problem of the run against the true relative pose of its two pings.
 json ClosureQualityJson(const std::vector<slam::LoopClosure>& problems, const std::vector<Trajectory>& truth,
                         const std::string& file) {
@@ -325,6 +367,30 @@ int RunEvaluate(const EvaluateArgs& args) {
     skip("closure_quality", reference ? "the run folder has no loop_closures.csv" : no_reference);
   }
 
+  // What needs no truth: each closure against the DR and the SLAM trajectory, and the warnings.
+  {
+    std::vector<slam::LoopClosure> problems;
+    if (fs::exists(run_dir / "loop_closures.csv")) problems = ReadLoopClosuresCsv(run_dir / "loop_closures.csv");
+    std::vector<eval::ClosureResidual> residuals;
+    try {
+      residuals = eval::MeasureClosureResiduals(problems, dr, slam);
+    } catch (const std::invalid_argument& e) {
+      throw InputError((run_dir / "loop_closures.csv").string(), "", std::string(e.what()) + " (does it belong to this run?)");
+    }
+    metrics["closure_residuals"] = ClosureResidualsJson(residuals);
+    eval::RunCheckOptions checks;
+    checks.check_correction = !run.contains("fixes");  // fixes may move the whole survey
+    json warnings = json::array();
+    for (const eval::RunWarning& w : eval::FindRunWarnings(problems, residuals, matches, dr, slam, checks))
+      warnings.push_back({{"kind", w.kind}, {"text", w.text}});
+    metrics["warnings"] = warnings;
+    const eval::Correction c = eval::MeasureCorrection(dr, slam);
+    double largest = 0.0, sum = 0.0;
+    for (const double h : c.horizontal_m) largest = std::max(largest, h), sum += h;
+    metrics["correction"] = {{"max_horizontal_m", Round(largest, 1e-3)},
+                             {"mean_horizontal_m", Round(c.horizontal_m.empty() ? 0.0 : sum / c.horizontal_m.size(), 1e-3)}};
+  }
+
   // Landmark consistency of the annotated or oracle correspondences.
   std::vector<PixelMatch> correspondences;
   std::string source;
@@ -405,6 +471,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   if (args.report) report_note = WriteEvaluationReport(run_dir, metrics, reference, dr, slam, args.plotly);
 
   std::printf("evaluate: %s\n", args.run_dir.c_str());
+  for (const json& w : metrics["warnings"]) std::printf("  warning: %s\n", w["text"].get<std::string>().c_str());
   if (ate_dr)
     std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", reference_label.c_str(),
                 ate_dr->error_m.rmse, ate_slam->error_m.rmse, ate_dr->error_m.max, ate_slam->error_m.max);

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sss/io/atomic_file.h"
+#include "sss/eval/run_checks.h"
 #include "sss/io/csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
@@ -85,22 +86,47 @@ json TopDown(const std::vector<Trajectory>& trajectories) {
   return {{"x", x}, {"y", y}};
 }
 
-// The loop closures of loop_closures.csv as segments between the SLAM positions of their pings.
+// Every problem of loop_closures.csv as a segment between the SLAM positions of its pings, one
+// polyline per outcome (accepted, and each reason of rejection).
 json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) {
-  json x = json::array(), y = json::array();
-  if (!fs::exists(path)) return {{"x", x}, {"y", y}};
+  json by_outcome = json::object();
+  if (!fs::exists(path)) return by_outcome;
   auto valid = [&](int s, int p) { return s >= 0 && s < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[s].size()); };
   for (const slam::LoopClosure& c : ReadLoopClosuresCsv(path)) {
-    if (c.outcome != slam::ProblemOutcome::kAccepted) continue;  // rejected problems are not drawn
     if (!valid(c.swath_a, c.ping_a) || !valid(c.swath_b, c.ping_b)) continue;
+    json& segments = by_outcome[slam::OutcomeName(c.outcome)];
+    if (segments.is_null()) segments = {{"x", json::array()}, {"y", json::array()}, {"count", 0}};
     for (const Eigen::Vector3d& p : {slam[c.swath_a][c.ping_a].position_m, slam[c.swath_b][c.ping_b].position_m}) {
-      x.push_back(std::round(p.y() * 100) / 100);
-      y.push_back(std::round(p.x() * 100) / 100);
+      segments["x"].push_back(std::round(p.y() * 100) / 100);
+      segments["y"].push_back(std::round(p.x() * 100) / 100);
     }
-    x.push_back(nullptr);
-    y.push_back(nullptr);
+    segments["x"].push_back(nullptr);
+    segments["y"].push_back(nullptr);
+    segments["count"] = segments["count"].get<int>() + 1;
   }
-  return {{"x", x}, {"y", y}};
+  return by_outcome;
+}
+
+// The correction SLAM - DR along the survey (decimated) and at the SLAM positions for the map.
+json CorrectionData(const std::vector<Trajectory>& dr, const std::vector<Trajectory>& slam) {
+  const eval::Correction c = eval::MeasureCorrection(dr, slam);
+  const size_t step = std::max<size_t>(1, c.travelled_m.size() / kMaxPointsPerTrajectory);
+  json travelled = json::array(), horizontal = json::array(), vertical = json::array(), x = json::array(),
+       y = json::array();
+  std::vector<const PingNav*> pings;
+  for (const Trajectory& t : slam)
+    for (const PingNav& p : t) pings.push_back(&p);
+  for (size_t k = 0; k < c.travelled_m.size() && k < pings.size(); k += step) {
+    travelled.push_back(std::round(c.travelled_m[k] * 10) / 10);
+    horizontal.push_back(std::round(c.horizontal_m[k] * 1000) / 1000);
+    vertical.push_back(std::round(c.vertical_m[k] * 1000) / 1000);
+    x.push_back(std::round(pings[k]->position_m.y() * 100) / 100);
+    y.push_back(std::round(pings[k]->position_m.x() * 100) / 100);
+  }
+  json starts = json::array();
+  for (const double m : c.swath_start_m) starts.push_back(std::round(m * 10) / 10);
+  return {{"travelled_m", travelled}, {"horizontal_m", horizontal}, {"vertical_m", vertical},
+          {"x", x}, {"y", y}, {"swath_start_m", starts}};
 }
 
 // The fixes of fix_residuals.csv (when the run had fixes): position, status, time and the
@@ -167,15 +193,6 @@ constexpr const char* kPageScript = R"JS(
       xaxis: {title: {text: x}}, yaxis: {title: {text: y}}, legend: {orientation: 'h', y: -0.25}}, extra || {});
   const pairAxis = {title: {text: 'swath pair'}, type: 'category', categoryorder: 'category ascending'};
   const config = {responsive: true, displaylogo: false};
-  const empty = (id, why) => {
-    const div = document.getElementById(id);
-    div.innerHTML = '<p class="sss-empty">Not available: ' + why + '</p>';
-    return Promise.resolve();
-  };
-  const skippedReason = (metric) => {
-    const s = (m.skipped || []).find(e => e.metric === metric);
-    return s ? s.reason : 'no data';
-  };
   const pairName = p => p.swath_a + '-' + p.swath_b;
   const plots = [];
 
@@ -185,9 +202,22 @@ constexpr const char* kPageScript = R"JS(
                                  mode: 'lines', line: {color: '#222', width: 2}});
   traj.push({x: data.dr.x, y: data.dr.y, name: 'DR', mode: 'lines', line: {color: '#d62728'}});
   traj.push({x: data.slam.x, y: data.slam.y, name: 'SLAM', mode: 'lines', line: {color: '#1f77b4'}});
-  if (data.closures.x.length > 0)
-    traj.push({x: data.closures.x, y: data.closures.y, name: 'loop closures', mode: 'lines',
-               line: {color: 'rgba(44,160,44,0.5)', width: 1}});
+  // The correction SLAM - DR as colour along the SLAM trajectory.
+  const corr = data.correction;
+  traj.push({x: corr.x, y: corr.y, name: '|SLAM - DR|', mode: 'markers', showlegend: false,
+             marker: {size: 3, color: corr.horizontal_m, colorscale: 'Viridis', showscale: true,
+                      colorbar: {title: {text: '|SLAM - DR| [m]'}, len: 0.6}},
+             hovertemplate: '%{marker.color:.2f} m<extra>correction</extra>'});
+  // Every relative-pose problem: accepted closures green, rejected ones grey/orange by reason.
+  const outcomeColour = {accepted: 'rgba(44,160,44,0.6)', rejected_by_graph: 'rgba(214,39,40,0.8)',
+                         inconsistent_with_pair: 'rgba(255,127,14,0.6)', inconsistent_with_dr: 'rgba(148,103,189,0.6)',
+                         too_uncertain: 'rgba(127,127,127,0.5)', not_converged: 'rgba(140,86,75,0.5)',
+                         no_covariance: 'rgba(227,119,194,0.5)', no_geometry: 'rgba(188,189,34,0.5)',
+                         disagreement_not_reduced: 'rgba(23,190,207,0.5)'};
+  for (const [outcome, seg] of Object.entries(data.closures))
+    traj.push({x: seg.x, y: seg.y, name: (outcome === 'accepted' ? 'loop closures' : 'rejected: ' + outcome.replace(/_/g, ' ')) +
+               ' (' + seg.count + ')', mode: 'lines', visible: outcome === 'accepted' ? true : 'legendonly',
+               line: {color: outcomeColour[outcome] || 'rgba(0,0,0,0.4)', width: 1}});
   const fx = data.fixes;
   const fixIndex = (pred) => fx && fx.time ? fx.time.map((_, k) => k).filter(k => pred(fx.status[k])) : [];
   const fixStyles = [['used', '#2ca02c', 'circle'], ['rejected', '#e377c2', 'x'], ['outside_span', '#7f7f7f', 'circle-open'],
@@ -199,11 +229,41 @@ constexpr const char* kPageScript = R"JS(
                ' (' + idx.length + ')', mode: 'markers', text: idx.map(k => fx.source[k] + ' t=' + fx.time[k] + ' s'),
                marker: {color: color, symbol: symbol, size: status === 'used' ? 5 : 8}});
   }
+  // Sized to the survey: the plot's height follows the survey's north/east extent (equal axes).
+  const finite = v => v.filter(e => e !== null);
+  const xs = finite(data.slam.x), ys = finite(data.slam.y);
+  const spanE = Math.max(...xs) - Math.min(...xs), spanN = Math.max(...ys) - Math.min(...ys);
+  const trajDiv = document.getElementById('plot-trajectory');
+  const height = Math.round(Math.min(1000, Math.max(420, (trajDiv.clientWidth || 700) * spanN / Math.max(spanE, 1) + 160)));
+  trajDiv.style.height = height + 'px';
   plots.push(Plotly.newPlot('plot-trajectory', traj,
-      layout('Trajectories, top down', 'east [m]', 'north [m]',
-             {xaxis: {title: {text: 'east [m]'}, constrain: 'domain'},
+      layout('Trajectories, top down (colour: |SLAM - DR|)', 'east [m]', 'north [m]',
+             {height: height, xaxis: {title: {text: 'east [m]'}, constrain: 'domain'},
               yaxis: {title: {text: 'north [m]'}, scaleanchor: 'x', scaleratio: 1, constrain: 'domain'}}),
       config));
+
+  // The correction along the survey, swath boundaries marked.
+  plots.push(Plotly.newPlot('plot-correction', [
+      {x: corr.travelled_m, y: corr.horizontal_m, name: 'horizontal |SLAM - DR|', mode: 'lines', line: {color: '#1f77b4'}},
+      {x: corr.travelled_m, y: corr.vertical_m, name: 'vertical SLAM - DR (down)', mode: 'lines', line: {color: '#ff7f0e'}}],
+      layout('Correction along the survey', 'DR distance travelled [m]', 'correction [m]',
+             {shapes: corr.swath_start_m.slice(1).map(m => ({type: 'line', x0: m, x1: m, yref: 'paper', y0: 0, y1: 1,
+                                                             line: {color: '#999', dash: 'dot', width: 1}}))}),
+      config));
+
+  // Closure residuals before (DR) and after (SLAM) the solve, normalised by their sigmas.
+  if (document.getElementById('plot-residuals')) {
+    const r = m.closure_residuals.closures;
+    const acc = r.status.map((_, k) => k).filter(k => r.status[k] === 'accepted');
+    const cap = v => Math.min(v, 20);
+    plots.push(Plotly.newPlot('plot-residuals', [
+        {x: acc.map(k => cap(r.before[k])), name: 'along DR (before)', type: 'histogram', opacity: 0.6,
+         marker: {color: '#d62728'}, xbins: {start: 0, end: 20, size: 0.5}},
+        {x: acc.map(k => cap(r.after[k])), name: 'along SLAM (after)', type: 'histogram', opacity: 0.6,
+         marker: {color: '#1f77b4'}, xbins: {start: 0, end: 20, size: 0.5}}],
+        layout('Closure residuals, ' + acc.length + ' accepted (> ' + m.closure_residuals.threshold +
+               ': not satisfied)', 'normalised residual [sigmas], capped at 20', 'closures', {barmode: 'overlay'}), config));
+  }
 
   // Fix residuals along DR and SLAM (only when the run had fixes).
   if (document.getElementById('plot-fixes')) {
@@ -225,18 +285,16 @@ constexpr const char* kPageScript = R"JS(
   }
 
   // ATE per ping.
-  if (m.ate) {
+  if (m.ate && document.getElementById('plot-ate')) {
     const c = m.ate.per_ping;
     plots.push(Plotly.newPlot('plot-ate', [
         {x: c.travelled_m, y: c.dr_m, name: 'DR', mode: 'lines', line: {color: '#d62728'}},
         {x: c.travelled_m, y: c.slam_m, name: 'SLAM', mode: 'lines', line: {color: '#1f77b4'}}],
         layout('Absolute position error per ping', 'distance travelled [m]', 'error [m]'), config));
-  } else {
-    plots.push(empty('plot-ate', skippedReason('ate')));
   }
 
   // Landmark consistency per pair.
-  if (m.landmark_consistency) {
+  if (m.landmark_consistency && document.getElementById('plot-consistency')) {
     const pairs = m.landmark_consistency.pairs;
     const bar = (key, name, color) => ({x: pairs.map(pairName), y: pairs.map(p => p[key] ? p[key].mean_m : null),
                                         name: name, type: 'bar', marker: {color: color}});
@@ -245,13 +303,11 @@ constexpr const char* kPageScript = R"JS(
     plots.push(Plotly.newPlot('plot-consistency', traces,
         layout('Landmark consistency per swath pair (mean)', 'swath pair', 'distance between seabed points [m]',
                {barmode: 'group', xaxis: pairAxis}), config));
-  } else {
-    plots.push(empty('plot-consistency', skippedReason('landmark_consistency')));
   }
 
   // Match counts per pair.
   const mp = m.matches_per_pair || [];
-  if (mp.length > 0) {
+  if (mp.length > 0 && document.getElementById('plot-matches')) {
     const traces = [{x: mp.map(pairName), y: mp.map(p => p.matches), name: 'matches', type: 'bar',
                      marker: {color: '#9467bd'}}];
     if (m.match_quality) {
@@ -264,14 +320,12 @@ constexpr const char* kPageScript = R"JS(
                    marker: {color: '#bcbd22'}});
     plots.push(Plotly.newPlot('plot-matches', traces,
         layout('Matches per swath pair', 'swath pair', 'count', {barmode: 'group', xaxis: pairAxis}), config));
-  } else {
-    plots.push(empty('plot-matches', 'the run has no matches'));
   }
 
   // Loop closures against the truth: one plot per swath pair, the error of every problem's
   // relative pose (along and across track) along swath a, accepted and rejected.
   const container = document.getElementById('closure-plots');
-  if (m.closure_quality && m.closure_quality.closures.swath_a.length > 0) {
+  if (container && m.closure_quality && m.closure_quality.closures.swath_a.length > 0) {
     const c = m.closure_quality.closures;
     for (const p of m.closure_quality.pairs) {
       const id = 'plot-closures-' + p.swath_a + '-' + p.swath_b;
@@ -296,8 +350,6 @@ constexpr const char* kPageScript = R"JS(
                                         p.across.rms_m.toFixed(2) + ' m; ' + p.accepted + ' of ' + p.problems + ' accepted');
       plots.push(Plotly.newPlot(id, traces, layout(title, 'anchor ping of swath ' + p.swath_a, 'error [m]'), config));
     }
-  } else {
-    container.innerHTML = '<p class="sss-empty">Not available: ' + skippedReason('closure_quality') + '</p>';
   }
 
   Promise.all(plots).then(() => {
@@ -339,11 +391,39 @@ td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: left; vertica
 .mosaics img { width: 100%; background: #000; }
 .sss-empty { color: #777; padding: 2em; }
 #sss-status { color: #777; font-size: 0.8em; }
+.sss-warnings { border: 2px solid #e6a700; background: #fff8e1; padding: 0.2em 1em; margin: 1em 0; }
 )CSS";
 
 std::string Number(const json& j, const char* unit, int decimals = 2) {
   if (!j.is_number()) return "—";
   return fmt::format("{:.{}f}{}", j.get<double>(), decimals, unit);
+}
+
+// The warnings of metrics.json, at the top of the page (nothing when there are none).
+std::string WarningsList(const json& m) {
+  const json warnings = m.value("warnings", json::array());
+  if (warnings.empty()) return "";
+  std::string items;
+  for (const json& w : warnings)
+    items += fmt::format("<li><b>{}</b>: {}</li>\n", Escape(w.value("kind", "")), Escape(w.value("text", "")));
+  return "<div id=\"sss-warnings\" class=\"sss-warnings\"><h2>Warnings</h2><ul>\n" + items + "</ul></div>\n";
+}
+
+// Per swath pair: the accepted closures' normalised residuals before and after the solve.
+std::string ClosureResidualTable(const json& m) {
+  const json& r = m["closure_residuals"];
+  std::string rows;
+  for (const json& p : r["pairs"])
+    rows += fmt::format("<tr><td>{}-{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                        p["swath_a"].get<int>(), p["swath_b"].get<int>(), p["accepted"].get<int>(),
+                        Number(p["median_before"], ""), Number(p["median_after"], ""), Number(p["max_after"], ""),
+                        p["not_satisfied"].get<int>());
+  return fmt::format("<p>Each accepted closure's relative pose against the trajectory's, along and across track and in "
+                     "yaw, each over its sigma (floored as in the graph's test), combined (3 degrees of freedom). "
+                     "Above {} the solution does not satisfy it.</p>\n<table><tr><th>pair</th><th>accepted</th>"
+                     "<th>median before (DR)</th><th>median after (SLAM)</th><th>max after</th><th>not satisfied</th>"
+                     "</tr>\n{}</table>\n",
+                     Number(r["threshold"], ""), rows);
 }
 
 std::string HeadlineTable(const json& m) {
@@ -454,6 +534,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   }
   data["closures"] = ClosureSegments(run_dir / "loop_closures.csv", slam);
   data["fixes"] = Fixes(run_dir / "fix_residuals.csv");
+  data["correction"] = CorrectionData(dr, slam);
   const bool with_fixes = !data["fixes"].empty();
 
   const std::string dr_mosaic = MosaicDataUri(run_dir / "mosaic_dr.png");
@@ -475,16 +556,25 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   html += "<h1>sss-slam evaluation: " + Escape(run_dir.string()) + "</h1>\n";
   html += "<p>Survey: " + Escape(metrics.value("survey", json("not found")).dump()) +
           "; correspondences used by the run: " + Escape(metrics.value("correspondences_used_by_run", "")) + "</p>\n";
+  html += WarningsList(metrics);
   html += HeadlineTable(metrics);
+  // Only the panels that can be drawn; what was skipped is listed at the end.
+  const bool with_matches = !metrics.value("matches_per_pair", json::array()).empty();
+  const bool with_residuals = metrics.contains("closure_residuals") && !metrics["closure_residuals"]["pairs"].empty();
   html += "<div class=\"grid\">\n<div id=\"plot-trajectory\" class=\"sss-plot\"></div>\n"
-          "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n"
-          "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n"
-          "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n";
+          "<div id=\"plot-correction\" class=\"sss-plot\"></div>\n";
+  if (metrics.contains("ate")) html += "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n";
+  if (metrics.contains("landmark_consistency")) html += "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n";
+  if (with_matches) html += "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n";
+  if (with_residuals) html += "<div id=\"plot-residuals\" class=\"sss-plot\"></div>\n";
   if (with_fixes) html += "<div id=\"plot-fixes\" class=\"sss-plot\"></div>\n";
   html += "</div>\n";
-  html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
-  html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
-          "</div>\n";
+  if (with_residuals) html += "<h2>Loop closures against the solution</h2>\n" + ClosureResidualTable(metrics);
+  if (metrics.contains("closure_quality"))
+    html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
+  if (!dr_mosaic.empty() || !slam_mosaic.empty())
+    html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
+            "</div>\n";
   if (metrics.contains("stages")) html += "<h2>Stages</h2>\n" + StagesTable(metrics["stages"]);
   if (metrics.contains("counts")) html += "<h2>Counts</h2>\n" + KeyValueTable(metrics["counts"]);
   if (metrics.contains("config")) html += "<h2>Configuration</h2>\n" + KeyValueTable(metrics["config"]);

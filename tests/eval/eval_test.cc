@@ -4,6 +4,7 @@
 // seabed points, along the truth and along shifted trajectories.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -14,6 +15,7 @@
 #include "sss/eval/error_stats.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
+#include "sss/eval/run_checks.h"
 #include "sss/eval/trajectory_metrics.h"
 
 namespace sss::eval {
@@ -376,6 +378,60 @@ TEST(ClosureErrorTest, MeasuresTheErrorInTheFirstPingsFrameAndSummarizesPerPair)
   slam::LoopClosure outside;
   outside.ping_b = 500;
   EXPECT_THROW(MeasureClosureError(outside, truth), std::invalid_argument);
+}
+
+// Checks without truth: the correction per ping, closure residuals before and after, and the
+// warnings naming an injected wrong closure, a pair with matches but no closure, an implausible
+// correction and a swath matched to nothing.
+TEST(RunChecksTest, CorrectionResidualsAndWarningsNameWhatIsWrong) {
+  const std::vector<Trajectory> slam = {Line(100, 0.0, 0.0, std::numbers::pi / 2), Line(100, 99.0, 30.0, -std::numbers::pi / 2),
+                                        Line(100, 0.0, 60.0, std::numbers::pi / 2)};
+  const std::vector<Trajectory> dr = Shifted(slam, {0.0, 0.5, 0.0});  // SLAM moved everything by 0.5 m
+  const Correction c = MeasureCorrection(dr, slam);
+  ASSERT_EQ(c.horizontal_m.size(), 300u);
+  EXPECT_NEAR(c.horizontal_m[150], 0.5, 1e-12);
+  EXPECT_NEAR(c.travelled_m[99], 99.0, 1e-9);
+  ASSERT_EQ(c.swath_start_m.size(), 3u);
+  EXPECT_NEAR(c.swath_start_m[1], 99.0 + std::hypot(99.0, 69.0), 1e-9);  // the gap between the lines counts
+
+  std::vector<slam::LoopClosure> problems;
+  for (int k = 0; k < 4; ++k) {
+    slam::LoopClosure cl;
+    cl.swath_a = 0, cl.ping_a = 10 + 20 * k, cl.swath_b = 1, cl.ping_b = 89 - 20 * k;
+    cl.a_from_b = slam[0][cl.ping_a].WorldFromBody().inverse() * slam[1][cl.ping_b].WorldFromBody();
+    cl.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 0.0025;  // 5 cm, 0.05 rad
+    if (k == 2) cl.a_from_b.translation().y() += 3.0;                   // the wrong one
+    problems.push_back(cl);
+  }
+  const std::vector<ClosureResidual> r = MeasureClosureResiduals(problems, dr, slam);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_NEAR(r[0].after, 0.0, 1e-9);
+  EXPECT_NEAR(r[2].after, 3.0 / std::sqrt(0.0025 + 0.15 * 0.15), 1e-6);  // floored sigma
+  EXPECT_NEAR(r[0].before, 0.0, 1e-9);  // a common shift does not change relative poses
+
+  std::vector<PixelMatch> matches;
+  for (int k = 0; k < 30; ++k) matches.push_back({0, 10.0, 5.0, 1, 20.0, 6.0, 0.1});
+  for (int k = 0; k < 25; ++k) matches.push_back({1, 10.0, 5.0, 2, 20.0, 6.0, 0.1});  // pair 1-2: no closure
+  RunCheckOptions options;
+  options.dr_min_sigma_m = 0.1;  // so that the 0.5 m correction is beyond 3 sigma at the start
+  const std::vector<RunWarning> w = FindRunWarnings(problems, r, matches, dr, slam, options);
+  auto has = [&](const std::string& kind, const std::string& text) {
+    return std::any_of(w.begin(), w.end(), [&](const RunWarning& x) {
+      return x.kind == kind && x.text.find(text) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(has("closure_not_satisfied", "pair 0-1: the closure between pings 50 and 49"));
+  EXPECT_EQ(std::count_if(w.begin(), w.end(), [](const RunWarning& x) { return x.kind == "closure_not_satisfied"; }), 1);
+  EXPECT_TRUE(has("no_closure_for_pair", "pair 1-2: 25 matches but no accepted loop closure"));
+  EXPECT_TRUE(has("correction_too_large", "0.50 m"));
+  EXPECT_FALSE(has("swath_unmatched", ""));
+  // Without the matches of swath 2 it is matched to nothing; with the default DR model 0.5 m is fine.
+  matches.resize(30);
+  const std::vector<RunWarning> w2 = FindRunWarnings(problems, r, matches, dr, slam, {});
+  EXPECT_TRUE(std::any_of(w2.begin(), w2.end(), [](const RunWarning& x) {
+    return x.kind == "swath_unmatched" && x.text.find("swath 2 ") != std::string::npos;
+  }));
+  EXPECT_FALSE(std::any_of(w2.begin(), w2.end(), [](const RunWarning& x) { return x.kind == "correction_too_large"; }));
 }
 
 }  // namespace

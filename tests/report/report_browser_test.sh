@@ -3,10 +3,13 @@
 # the report offline; the page must report no errors (console errors included: the page records
 # them into <pre id="sss-status">), every plot div must hold a drawn Plotly plot, and a
 # screenshot is saved. Exit 77 (CTest: skipped) only when Chromium is missing or cannot start.
-# Usage: report_browser_test.sh SSS_SLAM_BINARY SCREENSHOT_PNG
+# Also: the report of a run on a real XTF file without truth draws every panel it shows and
+# leaves out (not empty) what it cannot draw.
+# Usage: report_browser_test.sh SSS_SLAM_BINARY SCREENSHOT_PNG TEST_DATA_DIR
 set -u
 bin="$1"
 screenshot="$2"
+data="$3"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -43,7 +46,7 @@ status=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom.html" | sed 's/<[
 grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome.log" && fail "console errors in the Chromium log"
 # Every plot div is there, drawn by Plotly, with at least one trace (the DOM cut at each plot div).
 sed 's/<div id="plot-/\n&/g' "$work/dom.html" > "$work/plots.txt"
-for id in plot-trajectory plot-ate plot-consistency plot-matches; do
+for id in plot-trajectory plot-correction plot-ate plot-consistency plot-matches plot-residuals; do
   section=$(grep "^<div id=\"$id\"" "$work/plots.txt")
   [ -n "$section" ] || { fail "plot div $id is missing"; continue; }
   echo "$section" | grep -q '<div class="plot-container plotly"' || fail "plot div $id was not drawn"
@@ -56,6 +59,24 @@ mkdir -p "$(dirname "$screenshot")"
 timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
   --screenshot="$screenshot" "file://$report" > /dev/null 2> "$work/shot.log"
 [ -s "$screenshot" ] || fail "no screenshot at $screenshot"
+
+# A run on a real XTF file (one line, no truth): the panels that need truth or matches are left
+# out, the others drawn, nothing shown empty.
+"$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/run_xtf" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+"$bin" evaluate "$work/run_xtf" > "$work/evaluate.out" 2>&1 || { cat "$work/evaluate.out"; exit 1; }
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$work/run_xtf/report.html" \
+  > "$work/dom_xtf.html" 2> "$work/chrome_xtf.log"
+status_xtf=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom_xtf.html" | sed 's/<[^>]*>//g')
+[ "$status_xtf" = "ok" ] || fail "the report of the XTF run has status '$status_xtf' (expected ok)"
+sed 's/<div id="plot-/\n&/g' "$work/dom_xtf.html" > "$work/plots_xtf.txt"
+for id in plot-trajectory plot-correction; do
+  grep "^<div id=\"$id\"" "$work/plots_xtf.txt" | grep -q '<g class="trace' || fail "the XTF report's $id is not drawn"
+done
+for id in plot-ate plot-consistency plot-residuals; do
+  grep -q "^<div id=\"$id\"" "$work/plots_xtf.txt" && fail "the XTF report shows $id without data"
+done
+grep -q 'Not available' "$work/dom_xtf.html" && fail "the XTF report shows an empty panel"
+grep -q '<h2>Skipped metrics</h2>' "$work/dom_xtf.html" || fail "the XTF report does not list what it skipped"
 
 # A run with position fixes (surface GNSS and USBL with outliers): the fixes panel is drawn and
 # the top-down plot shows the fixes.
