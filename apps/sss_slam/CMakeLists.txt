@@ -21,4 +21,9 @@ set(SSS_PLOTLY_JS "${PROJECT_SOURCE_DIR}/third_party/npm/node_modules/plotly.js-
 if(NOT EXISTS "${SSS_PLOTLY_JS}")
   message(STATUS "plotly.min.js not found at ${SSS_PLOTLY_JS}: run scripts/setup, or evaluate writes no report.html")
 endif()
-set_source_files_properties(evaluation_report.cc PROPERTIES COMPILE_DEFINITIONS "SSS_PLOTLY_JS_DEFAULT=\"${SSS_PLOTLY_JS}\"")
+# Leaflet (the report's mosaic viewer), installed by scripts/setup like Plotly.js; SSS_LEAFLET_DIR
+# (the folder holding leaflet.js and leaflet.css) overrides it at run time.
+set(SSS_LEAFLET_DIR "${PROJECT_SOURCE_DIR}/third_party/npm/node_modules/leaflet/dist"
+    CACHE PATH "folder of leaflet.js and leaflet.css embedded by sss-slam evaluate in report.html")
+set_source_files_properties(evaluation_report.cc PROPERTIES COMPILE_DEFINITIONS
+                            "SSS_PLOTLY_JS_DEFAULT=\"${SSS_PLOTLY_JS}\";SSS_LEAFLET_DIR_DEFAULT=\"${SSS_LEAFLET_DIR}\"")

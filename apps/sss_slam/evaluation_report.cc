@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +16,7 @@
 #include "sss/io/atomic_file.h"
 #include "sss/eval/run_checks.h"
 #include "sss/io/csv.h"
+#include "sss/io/geotiff.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
 #define SSS_PLOTLY_JS_DEFAULT ""
@@ -159,6 +161,44 @@ json Fixes(const fs::path& path) {
     }
   }
   return {{"time", t}, {"x", x}, {"y", y}, {"status", st}, {"source", src}, {"dr_m", dr}, {"slam_m", slam}};
+}
+
+// Leaflet's folder (leaflet.js, leaflet.css, images/): $SSS_LEAFLET_DIR, else the one found at
+// build time; empty when neither has leaflet.js.
+std::string FindLeafletDir() {
+  for (const char* candidate : {static_cast<const char*>(std::getenv("SSS_LEAFLET_DIR")), SSS_LEAFLET_DIR_DEFAULT})
+    if (candidate && *candidate && fs::exists(fs::path(candidate) / "leaflet.js") &&
+        fs::exists(fs::path(candidate) / "leaflet.css"))
+      return candidate;
+  return "";
+}
+
+// leaflet.css with its url(images/...) references inlined as data URIs (the page stays offline,
+// and Chromium logs no failed load).
+std::string InlineLeafletCss(const fs::path& dir) {
+  std::string css = ReadText(dir / "leaflet.css");
+  std::string out;
+  size_t at = 0;
+  while (true) {
+    const size_t url = css.find("url(images/", at);
+    if (url == std::string::npos) break;
+    const size_t end = css.find(')', url);
+    if (end == std::string::npos) break;
+    const std::string name = css.substr(url + 11, end - url - 11);
+    out += css.substr(at, url - at);
+    const std::string bytes = fs::exists(dir / "images" / name) ? ReadText(dir / "images" / name) : "";
+    out += "url(data:image/png;base64," + Base64(std::vector<uchar>(bytes.begin(), bytes.end())) + ")";
+    at = end + 1;
+  }
+  return out + css.substr(at);
+}
+
+// The mosaic's bounds [[south, west], [north, east]] (world north, east, m) from its GeoTIFF.
+json MosaicBounds(const fs::path& tif) {
+  io::RasterGeoreference g;
+  const cv::Mat image = io::ReadGeoTiff(tif, &g);
+  return json::array({json::array({g.north_max_m - image.rows * g.cell_size_m, g.east_min_m}),
+                      json::array({g.north_max_m, g.east_min_m + image.cols * g.cell_size_m})});
 }
 
 // JSON that is safe inside <script>: no "</" sequence.
@@ -352,6 +392,42 @@ constexpr const char* kPageScript = R"JS(
     }
   }
 
+  // The mosaic viewer (Leaflet, CRS.Simple: lat = north, lng = east, in metres): the DR and SLAM
+  // mosaics as base layers (the images of the static panel below), trajectories and closures on top.
+  const viewerDiv = document.getElementById('mosaic-viewer');
+  if (viewerDiv && window.L && data.viewer) {
+    const map = L.map('mosaic-viewer', {crs: L.CRS.Simple, minZoom: -6, maxZoom: 6, zoomSnap: 0.25,
+                                         attributionControl: false});
+    const base = {};
+    for (const layer of data.viewer.layers) {
+      const img = document.getElementById(layer.image);
+      if (img) base[layer.name + ' mosaic'] = L.imageOverlay(img.src, layer.bounds);
+    }
+    const names = Object.keys(base);
+    if (names.length > 0) base[names[names.length - 1]].addTo(map);
+    const polyline = (t, colour) => {
+      const parts = [];
+      let part = [];
+      for (let k = 0; k < t.x.length; ++k) {
+        if (t.x[k] === null) { if (part.length > 0) parts.push(part); part = []; } else part.push([t.y[k], t.x[k]]);
+      }
+      if (part.length > 0) parts.push(part);
+      return L.polyline(parts, {color: colour, weight: 1.5, interactive: false});
+    };
+    const overlays = {'DR trajectory': polyline(data.dr, '#d62728'), 'SLAM trajectory': polyline(data.slam, '#1f77b4')};
+    overlays['SLAM trajectory'].addTo(map);
+    if (data.closures.accepted) overlays['loop closures'] = polyline(data.closures.accepted, '#2ca02c').addTo(map);
+    L.control.layers(base, overlays, {collapsed: false}).addTo(map);
+    map.fitBounds(L.latLngBounds(data.viewer.layers.map(l => l.bounds).flat()));
+    const viewerStatus = document.getElementById('sss-viewer');
+    viewerStatus.textContent = 'ready, zoom ' + map.getZoom().toFixed(2);
+    if (location.hash === '#zoomtest') {  // the browser test: a scripted zoom must change the view
+      const before = map.getZoom(), centre = map.getCenter();
+      map.setZoomAround(centre, before + 1, {animate: false});
+      viewerStatus.textContent = 'zoom ' + before.toFixed(2) + ' -> ' + map.getZoom().toFixed(2);
+    }
+  }
+
   Promise.all(plots).then(() => {
     const missing = Array.from(document.querySelectorAll('.sss-plot'))
         .filter(div => !div.querySelector('.main-svg') && !div.querySelector('.sss-empty')).map(div => div.id);
@@ -391,6 +467,8 @@ td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: left; vertica
 .mosaics img { width: 100%; background: #000; }
 .sss-empty { color: #777; padding: 2em; }
 #sss-status { color: #777; font-size: 0.8em; }
+.sss-viewer { height: 640px; border: 1px solid #ccc; background: #000; }
+#sss-viewer { color: #777; font-size: 0.8em; }
 .sss-warnings { border: 2px solid #e6a700; background: #fff8e1; padding: 0.2em 1em; margin: 1em 0; }
 )CSS";
 
@@ -539,10 +617,27 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
 
   const std::string dr_mosaic = MosaicDataUri(run_dir / "mosaic_dr.png");
   const std::string slam_mosaic = MosaicDataUri(run_dir / "mosaic_slam.png");
-  auto mosaic = [](const std::string& uri, const char* name) {
+  auto mosaic = [](const std::string& uri, const char* name, const char* id) {
     return uri.empty() ? fmt::format("<div><h3>{}</h3><p class=\"sss-empty\">no mosaic in the run</p></div>", name)
-                       : fmt::format("<div><h3>{}</h3><img alt=\"{} mosaic\" src=\"{}\"></div>", name, name, uri);
+                       : fmt::format("<div><h3>{}</h3><img id=\"{}\" alt=\"{} mosaic\" src=\"{}\"></div>", name, id,
+                                     name, uri);
   };
+  // The viewer: both mosaics with their GeoTIFF bounds, when Leaflet is there.
+  const std::string leaflet_dir = FindLeafletDir();
+  std::string viewer_head;
+  if (!leaflet_dir.empty() && (!dr_mosaic.empty() || !slam_mosaic.empty())) {
+    json layers = json::array();
+    for (const auto& [name, uri, id, tif] : {std::tuple<const char*, const std::string*, const char*, const char*>{
+                                                 "DR", &dr_mosaic, "mosaic-img-dr", "mosaic_dr.tif"},
+                                             {"SLAM", &slam_mosaic, "mosaic-img-slam", "mosaic_slam.tif"}})
+      if (!uri->empty() && fs::exists(run_dir / tif))
+        layers.push_back({{"name", name}, {"image", id}, {"bounds", MosaicBounds(run_dir / tif)}});
+    if (!layers.empty()) {
+      data["viewer"] = {{"layers", layers}};
+      viewer_head = "<style>" + InlineLeafletCss(leaflet_dir) + "</style>\n<script>" +
+                    ReadText(fs::path(leaflet_dir) / "leaflet.js") + "\n</script>\n";
+    }
+  }
   std::string skipped;
   for (const json& s : metrics.value("skipped", json::array()))
     skipped += fmt::format("<li><b>{}</b>: {}</li>\n", Escape(s.value("metric", "")), Escape(s.value("reason", "")));
@@ -552,7 +647,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   html += "<title>sss-slam evaluation: " + Escape(run_dir.string()) + "</title>\n";
   html += "<style>" + std::string(kStyle) + "</style>\n";
   html += "<script>" + std::string(kErrorCapture) + "</script>\n";
-  html += "<script>" + plotly + "\n</script>\n</head><body>\n";
+  html += "<script>" + plotly + "\n</script>\n" + viewer_head + "</head><body>\n";
   html += "<h1>sss-slam evaluation: " + Escape(run_dir.string()) + "</h1>\n";
   html += "<p>Survey: " + Escape(metrics.value("survey", json("not found")).dump()) +
           "; correspondences used by the run: " + Escape(metrics.value("correspondences_used_by_run", "")) + "</p>\n";
@@ -572,9 +667,14 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   if (with_residuals) html += "<h2>Loop closures against the solution</h2>\n" + ClosureResidualTable(metrics);
   if (metrics.contains("closure_quality"))
     html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
+  if (data.contains("viewer"))
+    html += "<h2>Mosaic viewer</h2>\n<p>Zoom and pan; the layer control switches between the DR and the SLAM "
+            "mosaic and shows the trajectories and closures. The full-resolution GeoTIFFs (mosaic_dr.tif, "
+            "mosaic_slam.tif) are in the run folder.</p>\n<div id=\"mosaic-viewer\" class=\"sss-viewer\"></div>\n"
+            "<pre id=\"sss-viewer\">loading</pre>\n";
   if (!dr_mosaic.empty() || !slam_mosaic.empty())
-    html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR") + mosaic(slam_mosaic, "SLAM") +
-            "</div>\n";
+    html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR", "mosaic-img-dr") +
+            mosaic(slam_mosaic, "SLAM", "mosaic-img-slam") + "</div>\n";
   if (metrics.contains("stages")) html += "<h2>Stages</h2>\n" + StagesTable(metrics["stages"]);
   if (metrics.contains("counts")) html += "<h2>Counts</h2>\n" + KeyValueTable(metrics["counts"]);
   if (metrics.contains("config")) html += "<h2>Configuration</h2>\n" + KeyValueTable(metrics["config"]);

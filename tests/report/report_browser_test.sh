@@ -53,6 +53,15 @@ for id in plot-trajectory plot-correction plot-ate plot-consistency plot-matches
   echo "$section" | grep -q '<g class="trace' || fail "plot $id has no trace"
 done
 traces=$(grep -oE '<g class="trace (scatter|bars)' "$work/dom.html" | wc -l)
+# The mosaic viewer loads, and a scripted zoom (the page's #zoomtest) changes the view.
+grep -q 'id="mosaic-viewer"' "$work/dom.html" || fail "the report has no mosaic viewer"
+grep -q 'leaflet-image-layer' "$work/dom.html" || fail "the mosaic viewer shows no mosaic layer"
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$report#zoomtest" \
+  > "$work/dom_zoom.html" 2> "$work/chrome_zoom.log"
+zoom=$(grep -o '<pre id="sss-viewer">[^<]*</pre>' "$work/dom_zoom.html" | sed 's/<[^>]*>//g; s/&gt;/>/g')
+echo "$zoom" | awk '$1 == "zoom" && $4 > $2 { ok = 1 } END { exit ok ? 0 : 1 }' ||
+  fail "the scripted zoom did not change the viewer's zoom: '$zoom'"
+grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome_zoom.log" && fail "console errors with the viewer zoomed"
 grep -q 'src="data:image/png;base64,' "$work/dom.html" || fail "no embedded mosaic image"
 
 mkdir -p "$(dirname "$screenshot")"
