@@ -105,6 +105,7 @@ std::vector<PixelMatch> OracleMatches(const Survey& survey) {
 struct MosaicResult {
   double mean_ncc = 0.0;
   int pairs = 0;
+  std::vector<mosaic::PairConsistency> per_pair;
 };
 
 struct LoadedFixes {
@@ -172,7 +173,7 @@ MosaicResult WriteMosaic(const std::string& base, const Survey& survey, const st
   const mosaic::Mosaic m = mosaic::BuildMosaic(canonical, geos, options);
   const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(m, {});
   WriteMosaicFiles(base, m, survey);
-  return {consistency.mean_ncc, consistency.scored_pairs};
+  return {consistency.mean_ncc, consistency.scored_pairs, consistency.pairs};
 }
 
 int RunRun(RunArgs args) {
@@ -394,8 +395,17 @@ int RunRun(RunArgs args) {
                             {graph_report.world_velocity_error_mps.x(), graph_report.world_velocity_error_mps.y()}}};
   if (!why_unchanged.empty()) j["trajectory_unchanged_because"] = why_unchanged;
   j["stages"] = stages.json();
-  if (args.mosaics)
+  if (args.mosaics) {
     j["mosaic_consistency"] = {{"dr", mosaic_dr.mean_ncc}, {"slam", mosaic_slam.mean_ncc}, {"pairs", mosaic_slam.pairs}};
+    // The seams per overlapping pair, along DR and along SLAM (pairs scored in both).
+    nlohmann::json per_pair = nlohmann::json::array();
+    for (const mosaic::PairConsistency& d : mosaic_dr.per_pair)
+      for (const mosaic::PairConsistency& c : mosaic_slam.per_pair)
+        if (c.swath_a == d.swath_a && c.swath_b == d.swath_b)
+          per_pair.push_back({{"swath_a", c.swath_a}, {"swath_b", c.swath_b}, {"dr", d.ncc}, {"slam", c.ncc},
+                              {"shared_area_m2", c.shared_area_m2}});
+    j["mosaic_consistency"]["per_pair"] = per_pair;
+  }
   if (ate_dr)
     j["ate_m"] = {{"dr", ate_dr->rmse_m}, {"slam", ate_slam->rmse_m}, {"dr_horizontal", ate_dr->horizontal_rmse_m},
                   {"slam_horizontal", ate_slam->horizontal_rmse_m}};

@@ -392,6 +392,16 @@ constexpr const char* kPageScript = R"JS(
     }
   }
 
+  // The seams: mosaic consistency per overlapping pair along DR and along SLAM.
+  if (document.getElementById('plot-seams')) {
+    const sp = m.mosaic_consistency.per_pair;
+    plots.push(Plotly.newPlot('plot-seams', [
+        {x: sp.map(pairName), y: sp.map(p => p.dr), name: 'DR', type: 'bar', marker: {color: '#d62728'}},
+        {x: sp.map(pairName), y: sp.map(p => p.slam), name: 'SLAM', type: 'bar', marker: {color: '#1f77b4'}}],
+        layout('Seams: mosaic consistency per overlapping pair', 'swath pair', 'NCC of the two swaths (higher = agree)',
+               {barmode: 'group', xaxis: pairAxis}), config));
+  }
+
   // The mosaic viewer (Leaflet, CRS.Simple: lat = north, lng = east, in metres): the DR and SLAM
   // mosaics as base layers (the images of the static panel below), trajectories and closures on top.
   const viewerDiv = document.getElementById('mosaic-viewer');
@@ -662,6 +672,8 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   if (metrics.contains("landmark_consistency")) html += "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n";
   if (with_matches) html += "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n";
   if (with_residuals) html += "<div id=\"plot-residuals\" class=\"sss-plot\"></div>\n";
+  if (metrics.contains("mosaic_consistency") && !metrics["mosaic_consistency"].value("per_pair", json::array()).empty())
+    html += "<div id=\"plot-seams\" class=\"sss-plot\"></div>\n";
   if (with_fixes) html += "<div id=\"plot-fixes\" class=\"sss-plot\"></div>\n";
   html += "</div>\n";
   if (with_residuals) html += "<h2>Loop closures against the solution</h2>\n" + ClosureResidualTable(metrics);

@@ -296,6 +296,17 @@ grep -qE "loop closures vs truth: [0-9]+ of [0-9]+ accepted; across-track error 
 grep -q '"closure_quality"' "$work/run1/metrics.json" || fail "metrics.json has no closure_quality"
 head -1 "$work/run1/loop_closures.csv" | grep -q ',status$' || fail "loop_closures.csv has no status column"
 grep -q '"closure_outcomes"' "$work/run1/run.json" || fail "run.json has no closure_outcomes"
+# A wrong closure injected into the run's accepted ones (3 m across track): evaluate's warnings name it.
+cp -r "$work/run1" "$work/run_wrong"
+awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; print; next }
+  !done && $col["status"] == "accepted" { $col["y"] += 3.0; pa = $col["ping_a"]; pb = $col["ping_b"]; done = 1;
+    print pa " " pb > "/dev/stderr" } { print }' "$work/run1/loop_closures.csv" > "$work/run_wrong/loop_closures.csv" 2> "$work/wrong_pings"
+read -r wrong_a wrong_b < "$work/wrong_pings"
+expect 0 "" -- "$bin" evaluate "$work/run_wrong" --no-report
+grep -q "warning: pair [0-9]-[0-9]: the closure between pings $wrong_a and $wrong_b is not satisfied" "$work/out" ||
+  fail "evaluate does not warn about the injected wrong closure ($wrong_a, $wrong_b): $(grep warning "$work/out")"
+grep -q '"closure_not_satisfied"' "$work/run_wrong/metrics.json" || fail "metrics.json has no closure_not_satisfied warning"
+grep -q "is not satisfied" "$work/run1/metrics.json" && fail "the untouched run warns of an unsatisfied closure"
 # The ATE agrees with run's.
 ate_run=$(printf '%.2f' "$(grep -A4 '"ate_m"' "$work/run1/run.json" | grep '"slam":' | grep -oE '[0-9.e+-]+' | head -1)")
 grep -q "SLAM $ate_run m RMSE" "$work/out" || fail "evaluate's ATE differs from run.json's ($ate_run): $(cat "$work/out")"

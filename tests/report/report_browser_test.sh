@@ -46,7 +46,7 @@ status=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom.html" | sed 's/<[
 grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome.log" && fail "console errors in the Chromium log"
 # Every plot div is there, drawn by Plotly, with at least one trace (the DOM cut at each plot div).
 sed 's/<div id="plot-/\n&/g' "$work/dom.html" > "$work/plots.txt"
-for id in plot-trajectory plot-correction plot-ate plot-consistency plot-matches plot-residuals; do
+for id in plot-trajectory plot-correction plot-ate plot-consistency plot-matches plot-residuals plot-seams; do
   section=$(grep "^<div id=\"$id\"" "$work/plots.txt")
   [ -n "$section" ] || { fail "plot div $id is missing"; continue; }
   echo "$section" | grep -q '<div class="plot-container plotly"' || fail "plot div $id was not drawn"
