@@ -447,6 +447,7 @@ constexpr const char* kPageScript = R"JS(
   function setStatus() {
     const status = document.getElementById('sss-status');
     status.textContent = window.sssErrors.length === 0 ? 'ok' : 'errors: ' + window.sssErrors.join(' | ');
+    document.body.setAttribute('data-drawn-ms', String(Math.round(performance.now())));
     document.body.setAttribute('data-status', window.sssErrors.length === 0 ? 'ok' : 'error');
   }
 })();
