@@ -30,6 +30,7 @@ using nlohmann::json;
 
 constexpr int kMaxPointsPerTrajectory = 4000;  // top-down plot, decimated beyond
 constexpr int kMaxMosaicWidthPx = 1400;         // mosaics are downscaled to this width at most
+constexpr int kMosaicJpegQuality = 75;          // of the embedded mosaics, 0..100
 
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -53,7 +54,7 @@ std::string Base64(const std::vector<uchar>& bytes) {
   return out;
 }
 
-// The mosaic PNG as a data URI, downscaled to kMaxMosaicWidthPx; empty when absent.
+// The mosaic PNG as a JPEG data URI, downscaled to kMaxMosaicWidthPx; empty when absent.
 std::string MosaicDataUri(const fs::path& path) {
   if (!fs::exists(path)) return "";
   cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
@@ -62,9 +63,11 @@ std::string MosaicDataUri(const fs::path& path) {
     const double scale = static_cast<double>(kMaxMosaicWidthPx) / image.cols;
     cv::resize(image, image, cv::Size(), scale, scale, cv::INTER_AREA);
   }
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) return "";
-  return "data:image/png;base64," + Base64(png);
+  // JPEG: a sonar mosaic is speckle; at quality 75 it is 44 % of the PNG's size on `paper`; the full-resolution
+  // GeoTIFFs stay in the run folder.
+  std::vector<uchar> jpeg;
+  if (!cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, kMosaicJpegQuality})) return "";
+  return "data:image/jpeg;base64," + Base64(jpeg);
 }
 
 // East (x) and north (y) of every swath, null between swaths, decimated.

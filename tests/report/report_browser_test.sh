@@ -62,7 +62,7 @@ zoom=$(grep -o '<pre id="sss-viewer">[^<]*</pre>' "$work/dom_zoom.html" | sed 's
 echo "$zoom" | awk '$1 == "zoom" && $4 > $2 { ok = 1 } END { exit ok ? 0 : 1 }' ||
   fail "the scripted zoom did not change the viewer's zoom: '$zoom'"
 grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome_zoom.log" && fail "console errors with the viewer zoomed"
-grep -q 'src="data:image/png;base64,' "$work/dom.html" || fail "no embedded mosaic image"
+grep -q 'src="data:image/jpeg;base64,' "$work/dom.html" || fail "no embedded mosaic image"
 
 mkdir -p "$(dirname "$screenshot")"
 timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
