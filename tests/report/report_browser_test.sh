@@ -3,8 +3,8 @@
 # the report offline; the page must report no errors (console errors included: the page records
 # them into <pre id="sss-status">), every plot div must hold a drawn Plotly plot, and a
 # screenshot is saved. Exit 77 (CTest: skipped) only when Chromium is missing or cannot start.
-# Also: the report of a run on a real XTF file without truth draws every panel it shows and
-# leaves out (not empty) what it cannot draw.
+# Also: the reports of runs on XTF files without truth draw every panel they show and leave out
+# (not empty) what they cannot draw; the report of a run with fixes shows them.
 # Usage: report_browser_test.sh SSS_SLAM_BINARY SCREENSHOT_PNG TEST_DATA_DIR
 set -u
 bin="$1"
@@ -69,23 +69,40 @@ timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=15
   --screenshot="$screenshot" "file://$report" > /dev/null 2> "$work/shot.log"
 [ -s "$screenshot" ] || fail "no screenshot at $screenshot"
 
-# A run on a real XTF file (one line, no truth): the panels that need truth or matches are left
-# out, the others drawn, nothing shown empty.
-"$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/run_xtf" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
-"$bin" evaluate "$work/run_xtf" > "$work/evaluate.out" 2>&1 || { cat "$work/evaluate.out"; exit 1; }
-timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$work/run_xtf/report.html" \
-  > "$work/dom_xtf.html" 2> "$work/chrome_xtf.log"
-status_xtf=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom_xtf.html" | sed 's/<[^>]*>//g')
-[ "$status_xtf" = "ok" ] || fail "the report of the XTF run has status '$status_xtf' (expected ok)"
-sed 's/<div id="plot-/\n&/g' "$work/dom_xtf.html" > "$work/plots_xtf.txt"
-for id in plot-trajectory plot-correction; do
-  grep "^<div id=\"$id\"" "$work/plots_xtf.txt" | grep -q '<g class="trace' || fail "the XTF report's $id is not drawn"
+# A run on an XTF file without truth (the small survey written as XTF: lines cut at the turns,
+# nothing but the recording): every panel it shows is drawn, those that need truth are left out
+# (not shown empty) and listed as skipped, the viewer zooms, a screenshot is saved. Also the real
+# one-line Iver2 file (no overlap, no matches).
+"$bin" write-xtf "$work/survey" --out "$work/small.xtf" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+for name in small.xtf iver2; do
+  input="$work/small.xtf"
+  [ "$name" = iver2 ] && input="$data/real/opensidescan/scotsman-iver2.xtf"
+  "$bin" run "$input" --out "$work/run_$name" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+  "$bin" evaluate "$work/run_$name" > "$work/evaluate.out" 2>&1 || { cat "$work/evaluate.out"; exit 1; }
+  page="$work/run_$name/report.html"
+  timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --dump-dom "file://$page#zoomtest" \
+    > "$work/dom_$name.html" 2> "$work/chrome_$name.log"
+  status_xtf=$(grep -o '<pre id="sss-status">[^<]*</pre>' "$work/dom_$name.html" | sed 's/<[^>]*>//g')
+  [ "$status_xtf" = "ok" ] || fail "the report of the $name run has status '$status_xtf' (expected ok)"
+  grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome_$name.log" && fail "console errors in the $name report"
+  sed 's/<div id="plot-/\n&/g' "$work/dom_$name.html" > "$work/plots_$name.txt"
+  drawn="plot-trajectory plot-correction"
+  [ "$name" = small.xtf ] && drawn="$drawn plot-matches plot-residuals plot-seams"
+  for id in $drawn; do
+    grep "^<div id=\"$id\"" "$work/plots_$name.txt" | grep -q '<g class="trace' || fail "the $name report's $id is not drawn"
+  done
+  for id in plot-ate plot-consistency; do
+    grep -q "^<div id=\"$id\"" "$work/plots_$name.txt" && fail "the $name report shows $id without truth"
+  done
+  grep -q 'Not available' "$work/dom_$name.html" && fail "the $name report shows an empty panel"
+  grep -q '<h2>Skipped metrics</h2>' "$work/dom_$name.html" || fail "the $name report does not list what it skipped"
+  zoom=$(grep -o '<pre id="sss-viewer">[^<]*</pre>' "$work/dom_$name.html" | sed 's/<[^>]*>//g; s/&gt;/>/g')
+  echo "$zoom" | awk '$1 == "zoom" && $4 > $2 { ok = 1 } END { exit ok ? 0 : 1 }' ||
+    fail "the $name report's viewer did not zoom: '$zoom'"
 done
-for id in plot-ate plot-consistency plot-residuals; do
-  grep -q "^<div id=\"$id\"" "$work/plots_xtf.txt" && fail "the XTF report shows $id without data"
-done
-grep -q 'Not available' "$work/dom_xtf.html" && fail "the XTF report shows an empty panel"
-grep -q '<h2>Skipped metrics</h2>' "$work/dom_xtf.html" || fail "the XTF report does not list what it skipped"
+timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
+  --screenshot="${screenshot%.png}_xtf.png" "file://$work/run_small.xtf/report.html" > /dev/null 2> "$work/shot.log"
+[ -s "${screenshot%.png}_xtf.png" ] || fail "no screenshot of the XTF report"
 
 # A run with position fixes (surface GNSS and USBL with outliers): the fixes panel is drawn and
 # the top-down plot shows the fixes.

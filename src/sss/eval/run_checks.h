@@ -46,8 +46,10 @@ std::vector<ClosureResidual> MeasureClosureResiduals(const std::vector<slam::Loo
 struct RunCheckOptions {
   ClosureResidualOptions residual;
   // An accepted closure whose normalised residual after the solve exceeds this is "not
-  // satisfied": sqrt of the chi-square 99.9 % point for 3 degrees of freedom.
-  double max_residual_after = 4.03;
+  // satisfied": sqrt of the graph's own chi-square threshold (pose_graph.h closure_gate_chi2,
+  // 22.46, 6 dof at 99.9 %), so a flagged closure fails the graph's test on these three components
+  // alone.
+  double max_residual_after = 4.74;
   // A pair with at least this many matches and no accepted closure is suspicious.
   int min_matches_for_a_closure = 20;
   // The DR's uncertainty: sigma = max(dr_min_sigma_m, dr_sigma_fraction x distance travelled
