@@ -204,6 +204,97 @@ json MosaicBounds(const fs::path& tif) {
                       json::array({g.north_max_m, g.east_min_m + image.cols * g.cell_size_m})});
 }
 
+struct SeamCropOptions {
+  double size_m = 50.0;        // side of a crop, m
+  double min_spacing_m = 50.0;  // between the centres of two crops, m
+  int count = 3;                // crops, at most
+  double min_shared = 0.5;      // share of the crop both mosaics must cover
+};
+
+// Where the DR and SLAM mosaics differ most: among the accepted closures' anchor positions (the
+// overlaps), the places whose two crops (size_m across, from the full-resolution PNGs placed by
+// their GeoTIFFs) differ most in mean |DR - SLAM| (8-bit grey over the pixels both cover); each
+// as DR and SLAM JPEG crops side by side. Empty when a mosaic or the closures are missing.
+std::string SeamCrops(const fs::path& run_dir, const std::vector<Trajectory>& slam, const SeamCropOptions& o = {}) {
+  const fs::path closures = run_dir / "loop_closures.csv";
+  if (!fs::exists(closures)) return "";
+  struct Layer {
+    cv::Mat image;
+    io::RasterGeoreference g;
+  };
+  std::vector<Layer> layers;
+  for (const char* name : {"mosaic_dr", "mosaic_slam"}) {
+    const fs::path png = run_dir / (std::string(name) + ".png"), tif = run_dir / (std::string(name) + ".tif");
+    if (!fs::exists(png) || !fs::exists(tif)) return "";
+    Layer l;
+    l.image = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat raster = io::ReadGeoTiff(tif, &l.g);
+    if (l.image.empty() || l.image.size() != raster.size()) return "";
+    layers.push_back(std::move(l));
+  }
+  // The crop of one layer around (north, east), resampled to `pixels` square; empty when outside.
+  const int pixels = static_cast<int>(std::lround(o.size_m / layers[1].g.cell_size_m));
+  auto crop = [&](const Layer& l, const Eigen::Vector2d& centre) {
+    const double cell = l.g.cell_size_m;
+    const int c0 = static_cast<int>(std::floor((centre.y() - 0.5 * o.size_m - l.g.east_min_m) / cell));
+    const int r0 = static_cast<int>(std::floor((l.g.north_max_m - (centre.x() + 0.5 * o.size_m)) / cell));
+    const int side = static_cast<int>(std::lround(o.size_m / cell));
+    const cv::Rect rect(c0, r0, side, side);
+    if ((rect & cv::Rect(0, 0, l.image.cols, l.image.rows)) != rect) return cv::Mat();
+    cv::Mat out;
+    cv::resize(l.image(rect), out, cv::Size(pixels, pixels), 0, 0, cv::INTER_AREA);
+    return out;
+  };
+  struct Candidate {
+    Eigen::Vector2d centre;
+    double difference;
+    cv::Mat dr, slam;
+  };
+  std::vector<Candidate> candidates;
+  auto valid = [&](int sw, int p) { return sw >= 0 && sw < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[sw].size()); };
+  for (const slam::LoopClosure& c : ReadLoopClosuresCsv(closures)) {
+    if (c.outcome != slam::ProblemOutcome::kAccepted || !valid(c.swath_a, c.ping_a)) continue;
+    const Eigen::Vector2d centre = slam[c.swath_a][c.ping_a].position_m.head<2>();
+    bool near = false;
+    for (const Candidate& k : candidates) near = near || (k.centre - centre).norm() < 0.5 * o.min_spacing_m;
+    if (near) continue;
+    const cv::Mat a = crop(layers[0], centre), b = crop(layers[1], centre);
+    if (a.empty() || b.empty()) continue;
+    const cv::Mat both = (a > 0) & (b > 0);
+    const int shared = cv::countNonZero(both);
+    if (shared < o.min_shared * pixels * pixels) continue;
+    cv::Mat diff;
+    cv::absdiff(a, b, diff);
+    candidates.push_back({centre, cv::mean(diff, both)[0], a, b});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.difference > y.difference; });
+  std::vector<const Candidate*> chosen;
+  for (const Candidate& k : candidates) {
+    bool near = false;
+    for (const Candidate* c : chosen) near = near || (c->centre - k.centre).norm() < o.min_spacing_m;
+    if (!near) chosen.push_back(&k);
+    if (static_cast<int>(chosen.size()) == o.count) break;
+  }
+  if (chosen.empty()) return "";
+  auto uri = [](const cv::Mat& image) {
+    std::vector<uchar> jpeg;
+    cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, kMosaicJpegQuality});
+    return "data:image/jpeg;base64," + Base64(jpeg);
+  };
+  std::string html = fmt::format(
+      "<h2>Where the DR and SLAM mosaics differ most</h2>\n<p>{} of {} places in the overlaps (the accepted "
+      "closures' anchor positions), ranked by the mean |DR − SLAM| grey difference of their {:.0f} m crops; DR left, "
+      "SLAM right, north up.</p>\n<div class=\"sss-crops\">\n",
+      chosen.size(), candidates.size(), o.size_m);
+  for (const Candidate* k : chosen)
+    html += fmt::format("<figure><img class=\"sss-crop\" alt=\"DR crop\" src=\"{}\"><img class=\"sss-crop\" "
+                        "alt=\"SLAM crop\" src=\"{}\"><figcaption>north {:.0f} m, east {:.0f} m: mean |DR − SLAM| "
+                        "{:.1f} grey levels</figcaption></figure>\n",
+                        uri(k->dr), uri(k->slam), k->centre.x(), k->centre.y(), k->difference);
+  return html + "</div>\n";
+}
+
 // JSON that is safe inside <script>: no "</" sequence.
 std::string ScriptSafe(const std::string& text) {
   std::string out;
@@ -481,6 +572,8 @@ td, th { border: 1px solid #ccc; padding: 0.2em 0.6em; text-align: left; vertica
 .mosaics img { width: 100%; background: #000; }
 .sss-empty { color: #777; padding: 2em; }
 #sss-status { color: #777; font-size: 0.8em; }
+.sss-crops { display: flex; flex-wrap: wrap; gap: 1.5em; }
+.sss-crops figure { margin: 0; } .sss-crop { width: 260px; height: 260px; margin-right: 4px; }
 .sss-viewer { height: 640px; border: 1px solid #ccc; background: #000; }
 #sss-viewer { color: #777; font-size: 0.8em; }
 .sss-warnings { border: 2px solid #e6a700; background: #fff8e1; padding: 0.2em 1em; margin: 1em 0; }
@@ -499,6 +592,18 @@ std::string WarningsList(const json& m) {
   for (const json& w : warnings)
     items += fmt::format("<li><b>{}</b>: {}</li>\n", Escape(w.value("kind", "")), Escape(w.value("text", "")));
   return "<div id=\"sss-warnings\" class=\"sss-warnings\"><h2>Warnings</h2><ul>\n" + items + "</ul></div>\n";
+}
+
+// Matches, problems, accepted and rejected per reason (run.json closure_outcomes).
+std::string OutcomeTable(const json& m) {
+  std::string rows = fmt::format("<tr><td>matches</td><td>{}</td></tr>\n",
+                                 m.contains("counts") ? m["counts"].value("matches", 0) : 0);
+  int problems = 0;
+  for (const auto& [name, count] : m["closure_outcomes"].items()) problems += count.get<int>();
+  rows += fmt::format("<tr><td>relative-pose problems</td><td>{}</td></tr>\n", problems);
+  for (const auto& [name, count] : m["closure_outcomes"].items())
+    if (count.get<int>() > 0) rows += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(name), count.get<int>());
+  return "<table><tr><th>what</th><th>count</th></tr>\n" + rows + "</table>\n";
 }
 
 // Per swath pair: the accepted closures' normalised residuals before and after the solve.
@@ -680,6 +785,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
     html += "<div id=\"plot-seams\" class=\"sss-plot\"></div>\n";
   if (with_fixes) html += "<div id=\"plot-fixes\" class=\"sss-plot\"></div>\n";
   html += "</div>\n";
+  if (metrics.contains("closure_outcomes")) html += "<h2>Relative-pose problems per outcome</h2>\n" + OutcomeTable(metrics);
   if (with_residuals) html += "<h2>Loop closures against the solution</h2>\n" + ClosureResidualTable(metrics);
   if (metrics.contains("closure_quality"))
     html += "<h2>Loop closures against the truth</h2>\n<div id=\"closure-plots\" class=\"grid\"></div>\n";
@@ -688,6 +794,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
             "mosaic and shows the trajectories and closures. The full-resolution GeoTIFFs (mosaic_dr.tif, "
             "mosaic_slam.tif) are in the run folder.</p>\n<div id=\"mosaic-viewer\" class=\"sss-viewer\"></div>\n"
             "<pre id=\"sss-viewer\">loading</pre>\n";
+  html += SeamCrops(run_dir, slam);
   if (!dr_mosaic.empty() || !slam_mosaic.empty())
     html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR", "mosaic-img-dr") +
             mosaic(slam_mosaic, "SLAM", "mosaic-img-slam") + "</div>\n";

@@ -63,6 +63,8 @@ echo "$zoom" | awk '$1 == "zoom" && $4 > $2 { ok = 1 } END { exit ok ? 0 : 1 }' 
   fail "the scripted zoom did not change the viewer's zoom: '$zoom'"
 grep -E 'CONSOLE.*(Uncaught|Error)|Failed to load resource' "$work/chrome_zoom.log" && fail "console errors with the viewer zoomed"
 grep -q 'src="data:image/jpeg;base64,' "$work/dom.html" || fail "no embedded mosaic image"
+crops=$(grep -o 'class="sss-crop"' "$work/dom.html" | wc -l)
+[ "$crops" -ge 2 ] && [ $((crops % 2)) -eq 0 ] || fail "expected DR/SLAM crop pairs where the mosaics differ most, found $crops crops"
 
 mkdir -p "$(dirname "$screenshot")"
 timeout 120 "$chrome" "${flags[@]}" --virtual-time-budget=30000 --window-size=1500,2600 \
