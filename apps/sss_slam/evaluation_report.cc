@@ -342,7 +342,7 @@ constexpr const char* kPageScript = R"JS(
              marker: {size: 3, color: corr.horizontal_m, colorscale: 'Viridis', showscale: true,
                       colorbar: {title: {text: '|SLAM - DR| [m]'}, len: 0.6}},
              hovertemplate: '%{marker.color:.2f} m<extra>correction</extra>'});
-  // Every relative-pose problem: accepted closures green, rejected ones grey/orange by reason.
+  // Every relative-pose problem: accepted closures green, rejected ones coloured by reason (the legend hides any).
   const outcomeColour = {accepted: 'rgba(44,160,44,0.6)', rejected_by_graph: 'rgba(214,39,40,0.8)',
                          inconsistent_with_pair: 'rgba(255,127,14,0.6)', inconsistent_with_dr: 'rgba(148,103,189,0.6)',
                          too_uncertain: 'rgba(127,127,127,0.5)', not_converged: 'rgba(140,86,75,0.5)',
@@ -350,7 +350,7 @@ constexpr const char* kPageScript = R"JS(
                          disagreement_not_reduced: 'rgba(23,190,207,0.5)'};
   for (const [outcome, seg] of Object.entries(data.closures))
     traj.push({x: seg.x, y: seg.y, name: (outcome === 'accepted' ? 'loop closures' : 'rejected: ' + outcome.replace(/_/g, ' ')) +
-               ' (' + seg.count + ')', mode: 'lines', visible: outcome === 'accepted' ? true : 'legendonly',
+               ' (' + seg.count + ')', mode: 'lines',
                line: {color: outcomeColour[outcome] || 'rgba(0,0,0,0.4)', width: 1}});
   const fx = data.fixes;
   const fixIndex = (pred) => fx && fx.time ? fx.time.map((_, k) => k).filter(k => pred(fx.status[k])) : [];
