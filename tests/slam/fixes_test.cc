@@ -180,6 +180,29 @@ TEST(PoseGraphFixesTest, FixesOutsideTheSpanLeaveTheDrUnchanged) {
   EXPECT_FALSE(report.heading_bias_estimated);
 }
 
+// A fix exactly at the last ping of a swath (its factor also refers to the next swath's first
+// ping, not yet in the graph when that swath is solved incrementally): used, and the solve is sound.
+TEST(PoseGraphFixesTest, AFixAtTheLastPingOfASwathIsUsed) {
+  const std::vector<Trajectory> truth = Lawnmower(3, 200.0, 40.0);
+  const std::vector<Trajectory> dr = InsDr(truth, 0.3 * kDeg, 0.0);
+  std::vector<PositionFix> fixes = TrueFixes(truth, 25, 1.0, 3);
+  PositionFix at_end;
+  at_end.time_s = truth[0].back().time_s;
+  at_end.position_m = truth[0].back().position_m.head<2>();
+  at_end.sigma_m = 1.0;
+  fixes.push_back(at_end);
+  PoseGraphReport report;
+  const std::vector<Trajectory> out = OptimizePoseGraph(dr, {}, fixes, {}, &report);
+  EXPECT_EQ(report.fix_outcomes.back(), FixOutcome::kUsed);
+  EXPECT_TRUE(report.converged);
+  EXPECT_TRUE(std::isfinite(AbsoluteTrajectoryError(out, truth).rmse_m));
+  EXPECT_LT(report.fix_residual_m.back().norm(), 3.0);
+  // The same as with the fix a microsecond earlier (between the last two pings of the swath).
+  fixes.back().time_s -= 1e-6;
+  const std::vector<Trajectory> before = OptimizePoseGraph(dr, {}, fixes, {});
+  EXPECT_LT(MaxHorizontalDifference(out, before), 0.01);
+}
+
 // A single ping spans no time: its fix is not used (and nothing breaks).
 TEST(PoseGraphFixesTest, ASinglePingSurveyIgnoresItsFix) {
   std::vector<Trajectory> one(1, Trajectory(1));

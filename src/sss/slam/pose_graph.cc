@@ -15,8 +15,8 @@ namespace sss::slam {
 namespace {
 
 struct PoseBlock {
-  double t[3];
-  double q[4];  // Eigen order x, y, z, w
+  double t[3] = {0.0, 0.0, 0.0};
+  double q[4] = {0.0, 0.0, 0.0, 1.0};  // Eigen order x, y, z, w
 };
 
 Eigen::Isometry3d ToIsometry(const PoseBlock& b) {
@@ -244,10 +244,11 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                                  new HeadingCost(pings[i]->rpy_rad.z(), sigma)),
                              nullptr, blocks[i].q, &heading_bias);
   };
-  // The fix factors, added with the later of their two pings; (fix index, residual block).
+  // The fix factors, added with the later of their two pings (the factor refers to both, also at
+  // alpha 0: a fix at the last ping of a swath waits for the next one); (fix index, residual block).
   std::vector<std::vector<int>> fixes_of(dr.size());
   for (const int k : placed) {
-    const int last = placement[k].ping + (placement[k].alpha > 0.0 ? 1 : 0);
+    const int last = std::min(placement[k].ping + 1, n - 1);
     const int swath = static_cast<int>(std::upper_bound(first.begin(), first.end(), last) - first.begin()) - 1;
     fixes_of[swath].push_back(k);
   }
