@@ -252,20 +252,8 @@ int RunRun(RunArgs args) {
   slam::PoseGraphReport graph_report;
   std::string why_unchanged;
   std::vector<Trajectory> corrected = dr;
-  const std::vector<slam::FixPlacement> placement = slam::PlaceFixes(dr, fixes.fixes, args.graph.max_fix_gap_s);
-  const bool fixes_in_graph = std::any_of(placement.begin(), placement.end(), [](const slam::FixPlacement& p) {
-    return p.outcome == slam::FixOutcome::kUsed;
-  });
-  graph_report.fix_outcomes.resize(fixes.fixes.size(), slam::FixOutcome::kOutsideSpan);
-  for (size_t k = 0; k < placement.size(); ++k) graph_report.fix_outcomes[k] = placement[k].outcome;
-  graph_report.fix_residual_m.assign(fixes.fixes.size(), Eigen::Vector2d::Constant(std::nan("")));
-  graph_report.fix_residual_dr_m = graph_report.fix_residual_m;
-  if (closures.empty() && !fixes_in_graph) {
-    why_unchanged = args.no_loop_closures               ? "--no-loop-closures and no usable position fixes"
-                    : matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
-                    : matches.empty()                   ? "no matches between the overlapping swaths"
-                                                        : "no relative pose passed the acceptance tests";
-  } else {
+  if (!closures.empty() || !fixes.fixes.empty()) {
+    // The graph places the fixes itself and reports each one's outcome.
     corrected = slam::OptimizePoseGraph(dr, closures, fixes.fixes, args.graph, &graph_report);
     // The graph's rejections, marked on the problems (accepted closures keep their order there).
     std::vector<size_t> accepted_index;
@@ -273,6 +261,14 @@ int RunRun(RunArgs args) {
       if (problems[k].outcome == slam::ProblemOutcome::kAccepted) accepted_index.push_back(k);
     for (const int k : graph_report.rejected_closures) problems[accepted_index[k]].outcome = slam::ProblemOutcome::kRejectedByGraph;
     closure_report = slam::ClosureReport::Of(problems);
+  }
+  const bool fixes_in_graph = graph_report.fixes_used + graph_report.fixes_rejected > 0;
+  if (graph_report.solves == 0) {  // nothing in the graph: the trajectory is the DR's
+    why_unchanged = args.no_loop_closures               ? "--no-loop-closures"
+                    : matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
+                    : matches.empty()                   ? "no matches between the overlapping swaths"
+                                                        : "no relative pose passed the acceptance tests";
+    if (!fixes.fixes.empty()) why_unchanged += ", and no position fix inside the survey's time span";
   }
   stages.Done("pose graph", why_unchanged.empty()
                                 ? fmt::format("{} poses, {} odometry and {} loop-closure factors ({} removed by the "

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -196,12 +197,24 @@ std::string InlineLeafletCss(const fs::path& dir) {
   return out + css.substr(at);
 }
 
-// The mosaic's bounds [[south, west], [north, east]] (world north, east, m) from its GeoTIFF.
-json MosaicBounds(const fs::path& tif) {
+// Where a mosaic of the run lies: its GeoTIFF's georeference and size (the PNG's too); read once
+// for the viewer and the crops. Empty when the run has no such GeoTIFF.
+struct MosaicGrid {
   io::RasterGeoreference g;
-  const cv::Mat image = io::ReadGeoTiff(tif, &g);
-  return json::array({json::array({g.north_max_m - image.rows * g.cell_size_m, g.east_min_m}),
-                      json::array({g.north_max_m, g.east_min_m + image.cols * g.cell_size_m})});
+  cv::Size size;
+};
+std::optional<MosaicGrid> ReadMosaicGrid(const fs::path& tif) {
+  if (!fs::exists(tif)) return std::nullopt;
+  MosaicGrid grid;
+  grid.size = io::ReadGeoTiff(tif, &grid.g).size();
+  return grid;
+}
+
+// The mosaic's bounds [[south, west], [north, east]] (world north, east, m).
+json MosaicBounds(const MosaicGrid& m) {
+  const io::RasterGeoreference& g = m.g;
+  return json::array({json::array({g.north_max_m - m.size.height * g.cell_size_m, g.east_min_m}),
+                      json::array({g.north_max_m, g.east_min_m + m.size.width * g.cell_size_m})});
 }
 
 struct SeamCropOptions {
@@ -215,7 +228,9 @@ struct SeamCropOptions {
 // overlaps), the places whose two crops (size_m across, from the full-resolution PNGs placed by
 // their GeoTIFFs) differ most in mean |DR - SLAM| (8-bit grey over the pixels both cover); each
 // as DR and SLAM JPEG crops side by side. Empty when a mosaic or the closures are missing.
-std::string SeamCrops(const fs::path& run_dir, const std::vector<Trajectory>& slam, const SeamCropOptions& o = {}) {
+std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& dr_grid,
+                      const std::optional<MosaicGrid>& slam_grid, const std::vector<Trajectory>& slam,
+                      const SeamCropOptions& o = {}) {
   const fs::path closures = run_dir / "loop_closures.csv";
   if (!fs::exists(closures)) return "";
   struct Layer {
@@ -223,13 +238,13 @@ std::string SeamCrops(const fs::path& run_dir, const std::vector<Trajectory>& sl
     io::RasterGeoreference g;
   };
   std::vector<Layer> layers;
-  for (const char* name : {"mosaic_dr", "mosaic_slam"}) {
-    const fs::path png = run_dir / (std::string(name) + ".png"), tif = run_dir / (std::string(name) + ".tif");
-    if (!fs::exists(png) || !fs::exists(tif)) return "";
+  for (const auto& [name, grid] : {std::pair{"mosaic_dr.png", &dr_grid}, std::pair{"mosaic_slam.png", &slam_grid}}) {
+    const fs::path png = run_dir / name;
+    if (!*grid || !fs::exists(png)) return "";
     Layer l;
     l.image = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat raster = io::ReadGeoTiff(tif, &l.g);
-    if (l.image.empty() || l.image.size() != raster.size()) return "";
+    l.g = (*grid)->g;
+    if (l.image.empty() || l.image.size() != (*grid)->size) return "";
     layers.push_back(std::move(l));
   }
   // The crop of one layer around (north, east), resampled to `pixels` square; empty when outside.
@@ -741,16 +756,18 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
                        : fmt::format("<div><h3>{}</h3><img id=\"{}\" alt=\"{} mosaic\" src=\"{}\"></div>", name, id,
                                      name, uri);
   };
+  const std::optional<MosaicGrid> dr_grid = ReadMosaicGrid(run_dir / "mosaic_dr.tif");
+  const std::optional<MosaicGrid> slam_grid = ReadMosaicGrid(run_dir / "mosaic_slam.tif");
   // The viewer: both mosaics with their GeoTIFF bounds, when Leaflet is there.
   const std::string leaflet_dir = FindLeafletDir();
   std::string viewer_head;
   if (!leaflet_dir.empty() && (!dr_mosaic.empty() || !slam_mosaic.empty())) {
     json layers = json::array();
-    for (const auto& [name, uri, id, tif] : {std::tuple<const char*, const std::string*, const char*, const char*>{
-                                                 "DR", &dr_mosaic, "mosaic-img-dr", "mosaic_dr.tif"},
-                                             {"SLAM", &slam_mosaic, "mosaic-img-slam", "mosaic_slam.tif"}})
-      if (!uri->empty() && fs::exists(run_dir / tif))
-        layers.push_back({{"name", name}, {"image", id}, {"bounds", MosaicBounds(run_dir / tif)}});
+    for (const auto& [name, uri, id, grid] :
+         {std::tuple<const char*, const std::string*, const char*, const std::optional<MosaicGrid>*>{
+              "DR", &dr_mosaic, "mosaic-img-dr", &dr_grid},
+          {"SLAM", &slam_mosaic, "mosaic-img-slam", &slam_grid}})
+      if (!uri->empty() && *grid) layers.push_back({{"name", name}, {"image", id}, {"bounds", MosaicBounds(**grid)}});
     if (!layers.empty()) {
       data["viewer"] = {{"layers", layers}};
       viewer_head = "<style>" + InlineLeafletCss(leaflet_dir) + "</style>\n<script>" +
@@ -794,7 +811,7 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
             "mosaic and shows the trajectories and closures. The full-resolution GeoTIFFs (mosaic_dr.tif, "
             "mosaic_slam.tif) are in the run folder.</p>\n<div id=\"mosaic-viewer\" class=\"sss-viewer\"></div>\n"
             "<pre id=\"sss-viewer\">loading</pre>\n";
-  html += SeamCrops(run_dir, slam);
+  html += SeamCrops(run_dir, dr_grid, slam_grid, slam);
   if (!dr_mosaic.empty() || !slam_mosaic.empty())
     html += "<h2>Mosaics</h2>\n<div class=\"mosaics\">" + mosaic(dr_mosaic, "DR", "mosaic-img-dr") +
             mosaic(slam_mosaic, "SLAM", "mosaic-img-slam") + "</div>\n";
