@@ -9,55 +9,17 @@
 #include <ogr_spatialref.h>
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <vector>
 
 #include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
+#include "sss/io/gdal_util.h"
 
 namespace sss::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-void RegisterGdalOnce() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
-
-// Collects this thread's GDAL errors while in scope instead of letting GDAL print them, so they
-// end up in one sss::InputError.
-class ScopedGdalErrors {
- public:
-  ScopedGdalErrors() {
-    CPLErrorReset();
-    CPLPushErrorHandlerEx(&ScopedGdalErrors::Handle, this);
-  }
-  ~ScopedGdalErrors() { CPLPopErrorHandler(); }
-  ScopedGdalErrors(const ScopedGdalErrors&) = delete;
-  ScopedGdalErrors& operator=(const ScopedGdalErrors&) = delete;
-
-  bool Failed() const { return !messages_.empty(); }
-  // `what`, followed by GDAL's messages when it reported any.
-  std::string Describe(const std::string& what) const {
-    return messages_.empty() ? what : fmt::format("{} ({})", what, fmt::join(messages_, "; "));
-  }
-
- private:
-  static void CPL_STDCALL Handle(CPLErr level, CPLErrorNum, const char* message) {
-    auto* self = static_cast<ScopedGdalErrors*>(CPLGetErrorHandlerUserData());
-    if (self != nullptr && level >= CE_Failure && message != nullptr) {
-      self->messages_.emplace_back(message);
-    }
-  }
-  std::vector<std::string> messages_;
-};
-
-struct DatasetCloser {
-  void operator()(GDALDataset* dataset) const { GDALClose(GDALDataset::ToHandle(dataset)); }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 GDALDataType GdalTypeOf(int cv_depth) {
   switch (cv_depth) {
@@ -116,8 +78,8 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
   CPLStringList create_options;
   create_options.SetNameValue("TILED", "YES");
   create_options.SetNameValue("COMPRESS", "DEFLATE");
-  DatasetPtr dataset(driver->Create(temp_path.c_str(), image.cols, image.rows, 1,
-                                    GdalTypeOf(image.depth()), create_options.List()));
+  GdalDatasetPtr dataset(driver->Create(temp_path.c_str(), image.cols, image.rows, 1,
+                                        GdalTypeOf(image.depth()), create_options.List()));
   if (dataset == nullptr) fail("GDAL cannot create the file (does the directory exist?)");
 
   double geotransform[6] = {georef.east_min_m,  georef.cell_size_m, 0.0, georef.north_max_m, 0.0,
@@ -157,7 +119,7 @@ cv::Mat ReadGeoTiff(const fs::path& path, RasterGeoreference* georef,
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", errors.Describe(what));
   };
-  DatasetPtr dataset(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  GdalDatasetPtr dataset(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
   if (dataset == nullptr) fail("cannot open as a raster");
   if (dataset->GetRasterCount() < 1) fail("expected at least one raster band");
   GDALRasterBand* band = dataset->GetRasterBand(1);

@@ -1,0 +1,40 @@
+#pragma once
+// Shared plumbing for the GDAL-backed writers and readers (GeoTIFF, GeoPackage): one driver
+// registration, GDAL's error messages collected instead of printed, and datasets closed by RAII.
+
+#include <gdal_priv.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sss::io {
+
+// GDALAllRegister, once per process (thread-safe).
+void RegisterGdalOnce();
+
+// Collects this thread's GDAL errors (CE_Failure and worse) while in scope instead of letting
+// GDAL print them, so they end up in one sss::InputError.
+class ScopedGdalErrors {
+ public:
+  ScopedGdalErrors();
+  ~ScopedGdalErrors();
+  ScopedGdalErrors(const ScopedGdalErrors&) = delete;
+  ScopedGdalErrors& operator=(const ScopedGdalErrors&) = delete;
+
+  bool Failed() const { return !messages_.empty(); }
+  // `what`, followed by GDAL's messages when it reported any.
+  std::string Describe(const std::string& what) const;
+
+ private:
+  static void CPL_STDCALL Handle(CPLErr level, CPLErrorNum number, const char* message);
+  std::vector<std::string> messages_;
+};
+
+struct GdalDatasetCloser {
+  void operator()(GDALDataset* dataset) const { GDALClose(GDALDataset::ToHandle(dataset)); }
+};
+// An open dataset, closed (and flushed) on destruction.
+using GdalDatasetPtr = std::unique_ptr<GDALDataset, GdalDatasetCloser>;
+
+}  // namespace sss::io
