@@ -50,6 +50,7 @@ add_subdirectory(src/sss/mosaic)
 add_subdirectory(src/sss/match)
 add_subdirectory(src/sss/slam)
 add_subdirectory(src/sss/eval)
+add_subdirectory(src/sss/gis)
 add_subdirectory(apps/sss_slam)
 
 if(SSS_BUILD_TESTS)
