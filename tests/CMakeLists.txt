@@ -105,3 +105,7 @@ add_test(NAME report_browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.sh $<TARGET_FILE:sss_slam_cli>
                  ${CMAKE_BINARY_DIR}/report_browser/report.png ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+sss_add_test(gis_test
+  SOURCES gis/gis_test.cc io/io_test_util.cc
+  DEPS sss::gis GDAL::GDAL)
