@@ -79,6 +79,10 @@ sss_add_test(slam_test
   SOURCES slam/slam_test.cc
   DEPS sss::slam sss::match sss::sim)
 
+sss_add_test(correction_through_gaps_test
+  SOURCES slam/correction_through_gaps_test.cc
+  DEPS sss::slam sss::xtf sss::sim sss::geo)
+
 sss_add_test(closure_test
   SOURCES slam/closure_test.cc slam/synthetic_lawnmower.cc
   DEPS sss::slam)

@@ -631,6 +631,7 @@ Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
   survey.sonar = DescribeSonar(file, summary, waterfall_options, pings, nav, options, out);
   SplitIntoSwaths(file, summary, rows, nav, waterfall, altitude_origin, options.line_split, &survey,
                   out);
+  out->navigation = std::move(nav);
   out->pings_used = survey.NumPings();
   ValidateSurvey(survey, file);
   return survey;
@@ -692,6 +693,14 @@ Survey SurveyFromXtfFiles(std::vector<XtfFile> files, const XtfSurveyOptions& op
     if (imports != nullptr) imports->push_back(std::move(import));
   }
   return survey;
+}
+
+Trajectory RecordedNavigation(const std::vector<XtfFileImport>& imports) {
+  Trajectory nav;
+  for (const XtfFileImport& import : imports) {
+    nav.insert(nav.end(), import.report.navigation.begin(), import.report.navigation.end());
+  }
+  return nav;
 }
 
 int ConvertProjectedNavigation(XtfFile* file, const std::string& crs) {

@@ -108,6 +108,10 @@ struct XtfSurveyReport {
   int pings_in_turns = 0;                 // pings cut out as turns
   int pings_in_short_lines = 0;           // pings of runs too short to be lines (dropped)
   std::vector<XtfLineReport> lines;       // one per swath, in order
+  // The navigation of every ping kept (pings_used + pings_in_turns + pings_in_short_lines), in
+  // time order, in the survey's world frame, altitude as chosen: the turns and short runs cut
+  // out of the swaths keep theirs here. Each swath's nav is the part from its line's first ping.
+  Trajectory navigation;
   std::vector<std::string> notes;         // dropped pings, fallbacks, ignored metadata
 };
 
@@ -135,6 +139,11 @@ sss::Survey SurveyFromXtfFiles(const std::vector<std::filesystem::path>& paths,
                                const XtfSurveyOptions& options,
                                const XtfReadOptions& read_options = {},
                                std::vector<XtfFileImport>* imports = nullptr);
+
+// The recorded navigation of every ping kept from the files of `imports` (as SurveyFromXtfFiles
+// returns them, in time order): their XtfSurveyReport::navigation one after the other, all in
+// the survey's world frame. Time increases strictly through it.
+Trajectory RecordedNavigation(const std::vector<XtfFileImport>& imports);
 
 // The same for files already decoded (e.g. JSF recordings through sss::jsf::JsfAsXtf, or a mix
 // of XTF and JSF): each XtfFile's path names it in errors and in the swath names.
