@@ -117,6 +117,40 @@ TEST_F(SimulatedXtfTest, LineSplittingRecoversTheSimulatedLines) {
   for (const XtfLineReport& line : report.lines) EXPECT_GT(line.pings, 200) << line.name;
 }
 
+TEST_F(SimulatedXtfTest, ReportKeepsTheNavigationOfTheTurnsCutOut) {
+  XtfSurveyOptions options;
+  options.origin = survey_->origin;
+  XtfSurveyReport report;
+  const XtfFile file = ReadXtf(*path_);
+  const Survey read = SurveyFromXtf(file, options, &report);
+  // Every ping of the recording (each has navigation), lines and turns, in time order.
+  ASSERT_EQ(static_cast<int>(report.navigation.size()), survey_->NumPings());
+  EXPECT_EQ(report.pings_used + report.pings_in_turns + report.pings_in_short_lines,
+            survey_->NumPings());
+  for (std::size_t i = 0; i < report.navigation.size(); ++i) {
+    ASSERT_EQ(report.navigation[i].time_s, file.pings[i].time_s) << i;
+  }
+  // Each swath is the part of it from its line's first ping on, exactly.
+  for (std::size_t k = 0; k < read.swaths.size(); ++k) {
+    const Trajectory& nav = read.swaths[k].nav;
+    const std::int64_t first = report.lines[k].first_ping;
+    for (std::size_t p = 0; p < nav.size(); ++p) {
+      const PingNav& all = report.navigation[first + p];
+      ASSERT_EQ(nav[p].time_s, all.time_s);
+      ASSERT_EQ(nav[p].position_m, all.position_m);
+      ASSERT_EQ(nav[p].rpy_rad, all.rpy_rad);
+      ASSERT_EQ(nav[p].altitude_m, all.altitude_m);
+    }
+  }
+  // Several files: one after the other.
+  std::vector<XtfFileImport> imports(2);
+  imports[0].report.navigation.assign(report.navigation.begin(), report.navigation.begin() + 10);
+  imports[1].report.navigation.assign(report.navigation.begin() + 10, report.navigation.end());
+  const Trajectory joined = RecordedNavigation(imports);
+  ASSERT_EQ(joined.size(), report.navigation.size());
+  EXPECT_EQ(joined[10].time_s, report.navigation[10].time_s);
+}
+
 TEST(XtfWriterTest, RefusesSurveyWithoutOrigin) {
   Survey survey;
   EXPECT_THROW(WriteXtf(survey, TempPath("none.xtf")), std::invalid_argument);
