@@ -37,6 +37,40 @@ TEST(TrajectoryCsvTest, WriteReadRoundTripIsExact) {
             "swath,ping,time,x,y,z,roll,pitch,yaw,altitude,speed\n");
 }
 
+TEST(TrajectoryCsvTest, EveryPingCsvReadsBackAsOneTrajectoryWithGraphColumns) {
+  const testing::ScratchDir scratch;
+  const Survey survey = testing::MakeSyntheticSurvey();
+  Trajectory every = survey.swaths[0].nav;  // time increases through both swaths
+  every.insert(every.end(), survey.swaths[1].nav.begin(), survey.swaths[1].nav.end());
+  std::vector<PingIndex> graph(every.size());
+  graph[0] = {0, 0};
+  graph[2] = {1, 7};
+  const std::filesystem::path path = scratch.path() / "trajectory_slam_all.csv";
+  WriteEveryPingTrajectoryCsv(path, every, graph);
+  const std::vector<Trajectory> read =
+      ReadTrajectoryCsv(path, {.altitude_speed = AltitudeSpeedColumns::kRequired});
+  ASSERT_EQ(read.size(), 1u);
+  ASSERT_EQ(read[0].size(), every.size());
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    EXPECT_EQ(read[0][i].time_s, every[i].time_s);
+    EXPECT_EQ(read[0][i].position_m, every[i].position_m);
+    EXPECT_EQ(read[0][i].rpy_rad, every[i].rpy_rad);
+  }
+  const CsvTable table = CsvTable::Read(path);
+  const int in_graph = table.RequireColumn("in_graph");
+  const int graph_swath = table.RequireColumn("graph_swath");
+  const int graph_ping = table.RequireColumn("graph_ping");
+  EXPECT_EQ(table.Int(table.rows()[0], in_graph), 1);
+  EXPECT_EQ(table.Int(table.rows()[1], in_graph), 0);
+  EXPECT_EQ(table.Int(table.rows()[1], graph_swath), -1);
+  EXPECT_EQ(table.Int(table.rows()[1], graph_ping), -1);
+  EXPECT_EQ(table.Int(table.rows()[2], graph_swath), 1);
+  EXPECT_EQ(table.Int(table.rows()[2], graph_ping), 7);
+  EXPECT_EQ(testing::ReadText(path).substr(0, 84),
+            "swath,ping,time,x,y,z,roll,pitch,yaw,altitude,speed,in_graph,graph_swath,graph_ping\n");
+  EXPECT_THROW(WriteEveryPingTrajectoryCsv(path, every, {}), std::invalid_argument);
+}
+
 TEST(TrajectoryCsvTest, ColumnsByNameInAnyOrderExtraIgnoredOptionalAbsentIsZero) {
   const auto read = Parse(
       "yaw,extra,pitch,roll,z,y,x,time,ping,swath\n"

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 #include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
 
@@ -79,6 +81,34 @@ void WriteTrajectoryCsv(const std::filesystem::path& path,
       writer.Add(nav.altitude_m).Add(nav.speed_mps);
       writer.EndRow();
     }
+  }
+  WriteFileAtomically(path, writer.text());
+}
+
+const std::vector<std::string>& EveryPingTrajectoryCsvColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = TrajectoryCsvColumns();
+    c.insert(c.end(), {"in_graph", "graph_swath", "graph_ping"});
+    return c;
+  }();
+  return columns;
+}
+
+void WriteEveryPingTrajectoryCsv(const std::filesystem::path& path, const Trajectory& every_ping,
+                                 const std::vector<PingIndex>& graph_ping) {
+  if (graph_ping.size() != every_ping.size()) {
+    throw std::invalid_argument("WriteEveryPingTrajectoryCsv: one graph index per ping expected");
+  }
+  CsvWriter writer(EveryPingTrajectoryCsvColumns());
+  for (std::size_t ping = 0; ping < every_ping.size(); ++ping) {
+    const PingNav& nav = every_ping[ping];
+    writer.Add(0).Add(static_cast<int>(ping)).Add(nav.time_s);
+    for (int i = 0; i < 3; ++i) writer.Add(nav.position_m[i]);
+    for (int i = 0; i < 3; ++i) writer.Add(nav.rpy_rad[i]);
+    writer.Add(nav.altitude_m).Add(nav.speed_mps);
+    const PingIndex& k = graph_ping[ping];
+    writer.Add(k.Valid() ? 1 : 0).Add(k.Valid() ? k.swath : -1).Add(k.Valid() ? k.ping : -1);
+    writer.EndRow();
   }
   WriteFileAtomically(path, writer.text());
 }

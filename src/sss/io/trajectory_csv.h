@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "sss/core/ping_index.h"
 #include "sss/core/survey.h"
 #include "sss/io/csv.h"
 
@@ -42,6 +43,19 @@ const std::vector<std::string>& TrajectoryCsvColumns();
 // rename); throws sss::InputError when `path` cannot be written.
 void WriteTrajectoryCsv(const std::filesystem::path& path,
                         const std::vector<Trajectory>& per_swath);
+
+// The columns of trajectory_slam_all.csv, in written order: those above, then
+//   in_graph,graph_swath,graph_ping
+// (1 and the ping's swath and ping index in trajectory_slam.csv when the ping was in the pose
+// graph; 0, -1, -1 for turn and gap pings).
+const std::vector<std::string>& EveryPingTrajectoryCsvColumns();
+
+// Writes trajectory_slam_all.csv: every ping of the recording(s), in time order, as the one
+// trajectory swath 0 (ping = the index over every ping), so ReadTrajectoryCsv reads it back as
+// one trajectory; `graph_ping` (one per ping) fills the last three columns. Atomic; throws
+// std::invalid_argument when the sizes differ, sss::InputError when `path` cannot be written.
+void WriteEveryPingTrajectoryCsv(const std::filesystem::path& path, const Trajectory& every_ping,
+                                 const std::vector<PingIndex>& graph_ping);
 
 // Reads a trajectory CSV; columns are found by header name in any order, extra columns are
 // ignored. Rows are grouped by swath index; within a swath ping indices must run 0, 1, 2, ... in
