@@ -1,5 +1,7 @@
 // sss-slam export-xtf RUN_DIR --source ORIGINAL.xtf --out CORRECTED.xtf: a copy of a recorded XTF
-// file with its navigation replaced by the corrected trajectory of a run.
+// file with its navigation replaced by the corrected trajectory of a run, for every ping: those
+// not in the trajectory (turns, gaps) move with the correction of its neighbouring pings
+// (sss/slam/correction_through_gaps.h).
 // sss-slam write-xtf SURVEY --out FILE.xtf: a survey folder (e.g. a simulated one) as XTF.
 
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
 #include "sss/io/trajectory_csv.h"
+#include "sss/slam/correction_through_gaps.h"
 #include "sss/xtf/xtf_survey.h"
 #include "sss/xtf/xtf_writer.h"
 #include "survey_input.h"
@@ -69,21 +72,38 @@ int RunExport(const ExportArgs& args) {
   } else if ((origin = OriginFromSurveyJson(fs::path(args.run_dir) / "survey.json"))) {
     origin_from = (fs::path(args.run_dir) / "survey.json").string();
   } else {
-    // The rule import uses: the first valid fix of the file.
-    origin = xtf::SurveyFromXtf(xtf::ReadXtf(args.source), {}).origin;
     origin_from = "the first fix of " + args.source + " (as import sets it)";
   }
 
+  // The recorded navigation of every ping, turns included, in the trajectory's world frame (the
+  // first valid fix when no origin is given: the rule import uses); the trajectory's correction
+  // is carried through the pings it does not hold.
+  xtf::XtfSurveyOptions read_options;
+  read_options.origin = origin;
+  xtf::XtfSurveyReport read_report;
+  const Survey recorded = xtf::SurveyFromXtf(xtf::ReadXtf(args.source), read_options, &read_report);
+  origin = recorded.origin;
+  const slam::EveryPingNavigation every_ping =
+      slam::CorrectedNavigationForEveryPing(read_report.navigation, trajectories);
+
   const xtf::XtfNavigationExportReport report =
-      xtf::WriteXtfWithNavigation(args.source, args.out, trajectories, *origin);
-  std::printf("export-xtf: wrote %s: navigation of %d of %d ping(s) replaced from %s (origin from %s); "
-              "%d ping(s) outside the trajectory kept as recorded\n",
+      xtf::WriteXtfWithNavigation(args.source, args.out, {every_ping.nav}, *origin);
+  std::printf("export-xtf: wrote %s: navigation of %d of %d ping(s) replaced from %s (origin from %s): "
+              "%d in the trajectory, %d between its pings (turns, gaps) and %d before or after it corrected "
+              "as their neighbours; %d ping(s) the reader does not use kept as recorded\n",
               args.out.c_str(), report.pings_updated, report.pings_in_file, trajectory_path.c_str(),
-              origin_from.c_str(), report.pings_unchanged);
+              origin_from.c_str(), every_ping.in_graph, every_ping.interpolated, every_ping.held,
+              report.pings_unchanged);
   std::vector<std::string> notes;
   for (const std::string& w : report.warnings) notes.push_back(args.source + ": " + w);
-  if (report.pings_updated == 0)
-    notes.push_back("no ping time of the source lies within the trajectory: is it the right file?");
+  if (every_ping.in_graph == 0) {
+    notes.push_back("no ping time of the source is in the trajectory: is it the right file? Navigation kept as "
+                    "recorded");
+  } else if (every_ping.corrected_unmatched > 0) {
+    notes.push_back(fmt::format("{} pose(s) of the trajectory match no ping of the source (other files of the "
+                                "survey?)",
+                                every_ping.corrected_unmatched));
+  }
   PrintNotes(notes);
   return 0;
 }

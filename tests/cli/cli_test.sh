@@ -121,6 +121,14 @@ expect 0 "" -- "$bin" write-xtf "$work/a" --out "$work/small.xtf"
 expect 0 "" -- "$bin" info "$work/small.xtf"
 grep -q "lines: 3 " "$work/out" || fail "info of the simulated XTF did not find 3 lines: $(cat "$work/out")"
 expect 0 "" -- "$bin" import "$work/small.xtf" --out "$work/small_imported"
+# export-xtf through the turns: the imported lines moved 3 m north; every ping of the copy is
+# corrected, the turn pings too (they are not in the trajectory).
+mkdir -p "$work/small_run"
+awk -F, 'BEGIN{OFS=","} NR==1{for(i=1;i<=NF;i++) if($i=="x") c=i; print; next} {$c=$c+3; print}' \
+  "$work/small_imported/navigation.csv" > "$work/small_run/trajectory_slam.csv"
+expect 0 "" -- "$bin" export-xtf "$work/small_run" --source "$work/small.xtf" --survey "$work/small_imported" --out "$work/small_corrected.xtf"
+grep -qE "navigation of ([0-9]+) of \1 ping\(s\) replaced" "$work/out" || fail "export-xtf did not replace every ping: $(cat "$work/out")"
+grep -qE "[0-9]+ in the trajectory, [1-9][0-9]* between its pings" "$work/out" || fail "export-xtf did not correct the turns: $(cat "$work/out")"
 
 # JSF input: a synthetic EdgeTech line (120 pings, subsystems 20 of 1000 and 21 of 500 samples,
 # 2091 fixes 0.1 s before each ping) written at test time by the tests' JSF writer.

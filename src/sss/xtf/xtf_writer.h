@@ -37,7 +37,7 @@ void WriteXtf(const Survey& survey, const std::filesystem::path& path,
 struct XtfNavigationExportReport {
   int pings_in_file = 0;    // sonar packets (HeaderType 0) decoded in the source
   int pings_updated = 0;    // of those, navigation replaced
-  int pings_unchanged = 0;  // outside every swath's time span (turns, dropped pings): kept
+  int pings_unchanged = 0;  // outside every trajectory's time span: kept as recorded
   std::vector<std::string> warnings;  // reader warnings of the source file
 };
 
