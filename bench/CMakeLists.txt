@@ -30,3 +30,7 @@ sss_target_settings(bench_closures)
 add_executable(bench_fixes bench_fixes.cc)
 target_link_libraries(bench_fixes PRIVATE sss::io nlohmann_json::nlohmann_json)
 sss_target_settings(bench_fixes)
+
+add_executable(bench_export_steps bench_export_steps.cc)
+target_link_libraries(bench_export_steps PRIVATE sss::slam sss::xtf sss::sim sss::geo)
+sss_target_settings(bench_export_steps)
