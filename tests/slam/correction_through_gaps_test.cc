@@ -143,7 +143,8 @@ TEST(CorrectionThroughGapsTest, CorrectionChangesContinuouslyThroughTheTurn) {
     worst_shift_step = std::max(worst_shift_step, (shift - before).head<2>().norm());
     worst_depth_step = std::max(worst_depth_step, std::abs(shift.z() - before.z()));
     const double yaw = WrapAngle(every.nav[i].rpy_rad.z() - s.recorded[i].rpy_rad.z());
-    const double yaw_before = WrapAngle(every.nav[i - 1].rpy_rad.z() - s.recorded[i - 1].rpy_rad.z());
+    const double yaw_before =
+        WrapAngle(every.nav[i - 1].rpy_rad.z() - s.recorded[i - 1].rpy_rad.z());
     worst_yaw_step = std::max(worst_yaw_step, std::abs(WrapAngle(yaw - yaw_before)));
   }
   // The turn has 157 pings: 3 deg of yaw, ~6 m of shift and 0.4 m of depth spread over them.
@@ -174,8 +175,8 @@ TEST(CorrectionThroughGapsTest, PingsOutsideTheGraphHoldTheNearestCorrection) {
   const EveryPingNavigation every = CorrectedNavigationForEveryPing(s.recorded, lines);
   // The run-in moves as line 1 does (rotated about its first corrected ping), the run-out as
   // line 2.
-  const Trajectory run_in = Moved(Slice(s.recorded, 0, s.line1_begin), {2.0, -1.0},
-                                  1.0 * kDegToRad, {0.0, 0.0});
+  const Trajectory run_in =
+      Moved(Slice(s.recorded, 0, s.line1_begin), {2.0, -1.0}, 1.0 * kDegToRad, {0.0, 0.0});
   for (int i = 0; i < s.line1_begin; ++i) {
     EXPECT_EQ(every.how[i], PingCorrection::kHeld);
     EXPECT_LT((every.nav[i].position_m - run_in[i].position_m).norm(), 1e-9) << i;

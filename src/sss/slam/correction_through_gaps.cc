@@ -1,17 +1,17 @@
 #include "sss/slam/correction_through_gaps.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Core>
 
 #include "sss/core/pose.h"
 
 namespace sss::slam {
 namespace {
 
-// The correction at one graph ping (see the header): T(p) = corrected_ne + R(dyaw) (p - recorded_ne).
+// The correction at one graph ping (see the header):
+//   T(p) = corrected_ne + R(yaw_offset) (p - recorded_ne).
 struct Correction {
   double time_s = 0.0;
   Eigen::Vector2d recorded_ne = Eigen::Vector2d::Zero();   // recorded north/east, m
@@ -55,8 +55,8 @@ PingNav Corrected(const PingNav& recorded, const Correction& a, const Correction
 // Pairs each corrected pose with the recorded ping at its time: pose_of_ping[i] is the pose of
 // recorded ping i, or {-1, -1}.
 std::vector<PingIndex> MatchByTime(const Trajectory& recorded,
-                                   const std::vector<Trajectory>& corrected,
-                                   double tolerance_s, int* unmatched) {
+                                   const std::vector<Trajectory>& corrected, double tolerance_s,
+                                   int* unmatched) {
   std::vector<PingIndex> pose_of_ping(recorded.size());
   for (int s = 0; s < static_cast<int>(corrected.size()); ++s) {
     for (int p = 0; p < static_cast<int>(corrected[s].size()); ++p) {

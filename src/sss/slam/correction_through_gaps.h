@@ -60,11 +60,11 @@ struct EveryPingNavigation {
 // order, time strictly increasing: e.g. sss::xtf::XtfSurveyReport::navigation) from the pose
 // graph's trajectories `corrected` (one per swath, e.g. trajectory_slam.csv), paired by time.
 // With no corrected pose matching a ping, the result is `recorded`, every ping kRecorded.
-// Throws std::invalid_argument when `recorded` is not in strictly increasing
-// time or `options` is invalid.
-EveryPingNavigation CorrectedNavigationForEveryPing(const Trajectory& recorded,
-                                                    const std::vector<Trajectory>& corrected,
-                                                    const CorrectionThroughGapsOptions& options = {});
+// Throws std::invalid_argument when `recorded` is not in strictly increasing time or `options`
+// is invalid.
+EveryPingNavigation CorrectedNavigationForEveryPing(
+    const Trajectory& recorded, const std::vector<Trajectory>& corrected,
+    const CorrectionThroughGapsOptions& options = {});
 
 // The largest horizontal distance between consecutive pings of `nav`, m (0 for < 2 pings).
 double MaxHorizontalStep(const Trajectory& nav);
