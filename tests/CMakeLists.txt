@@ -48,8 +48,8 @@ sss_add_test(reference_layout_test
   DEPS sss::io sss::image)
 
 sss_add_test(app_test
-  SOURCES app/sim_config_test.cc
-  DEPS sss_app_config)
+  SOURCES sim/sim_config_test.cc
+  DEPS sss::sim)
 
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:sss_slam_cli>
@@ -113,3 +113,17 @@ set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 sss_add_test(gis_test
   SOURCES gis/gis_test.cc io/io_test_util.cc
   DEPS sss::gis GDAL::GDAL)
+
+# The Python package (tests/python, pytest with Debian's python3): the build tree's package
+# against the CLI; then `cmake --install` into a fresh prefix and the package imported from there
+# in a clean environment.
+if(SSS_BUILD_PYTHON)
+  add_test(NAME python_package
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${SSS_PYTHON_DIR} SSS_SLAM_CLI=$<TARGET_FILE:sss_slam_cli>
+                   PYTHONDONTWRITEBYTECODE=1
+                   ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES TIMEOUT 900)
+  add_test(NAME python_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/install_test.sh ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE}
+                   ${SSS_PYTHON_INSTALL_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/data)
+endif()

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "front_end_args.h"
 #include "survey_input.h"
+#include "sss/io/image_file.h"
 #include "sss/image/canonical.h"
 
 namespace sss::app {
@@ -32,8 +33,8 @@ int RunCanonical(const CanonicalArgs& args) {
     const image::SwathGeoreference geo = image::MakeCanonicalGeoreference(
         trajectories[s], survey.sonar, options, survey.bathymetry ? &*survey.bathymetry : nullptr);
     const image::CanonicalSwath c = image::MakeCanonical(survey.swaths[s], survey.sonar, geo, options);
-    WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + ".png")).string(), c.image8);
-    WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + "_mask.png")).string(), c.mask);
+    io::WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + ".png")).string(), c.image8);
+    io::WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + "_mask.png")).string(), c.mask);
     usable_percent_sum += static_cast<int>(100.0 * cv::countNonZero(c.mask) / c.mask.total());
   }
   const RangeAxis axis = image::CanonicalGroundAxis(survey.sonar, options);

@@ -18,11 +18,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "closures_csv.h"
 #include "commands.h"
-#include "evaluation_report.h"
-#include "survey_input.h"
 #include "sss/core/error.h"
+#include "sss/eval/evaluate_run.h"
+#include "sss/report/evaluation_report.h"
 #include "sss/eval/closure_error.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
@@ -44,437 +43,26 @@ using nlohmann::json;
 
 struct EvaluateArgs {
   std::string run_dir;
-  std::string truth;        // survey folder; default: run.json "input"
-  std::string reference;    // trajectory CSV; default: the survey's truth
-  std::string annotations;  // annotations.csv; default: SURVEY/annotations.csv, then the oracle
-  eval::RelativePoseErrorOptions rpe;
-  match::EvaluationOptions match;
+  eval::EvaluateOptions options;
   std::string plotly;  // plotly.min.js; default: $SSS_PLOTLY_JS, then the one found at build time
   bool report = true;
 };
 
-// Numbers rounded for a compact file (to 0.1 mm by default; 1e-6 rad for angles).
-double Round(double value, double unit = 1e-4) {
-  const double per_unit = std::round(1.0 / unit);  // dividing by an integer keeps the shortest decimal form
-  return std::round(value * per_unit) / per_unit;
-}
-
-json StatsJson(const eval::ErrorStats& s, const std::string& unit = "m") {
-  const double u = unit == "rad" ? 1e-6 : 1e-4;
-  return {{"count", s.count}, {"rmse_" + unit, Round(s.rmse, u)}, {"mean_" + unit, Round(s.mean, u)},
-          {"median_" + unit, Round(s.median, u)}, {"max_" + unit, Round(s.max, u)}};
-}
-
-json ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "missing file (is this a 'sss-slam run' output folder?)");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path.string(), "", std::string("expected JSON: ") + e.what());
-  }
-}
-
-std::vector<Trajectory> ReadRunTrajectory(const fs::path& path) { return io::ReadTrajectoryCsv(path); }
-
-// The survey the run read (its sonar, bathymetry, truth), downsampled as the run's was.
-std::optional<Survey> LoadRunSurvey(const EvaluateArgs& args, const json& run, std::string* path,
-                                    std::string* why_not) {
-  if (!args.truth.empty()) {
-    *path = args.truth;
-  } else {
-    for (const char* key : {"input", "input_absolute"}) {
-      if (!run.contains(key) || !run[key].is_string()) continue;
-      const std::string candidate = run[key].get<std::string>();
-      if (fs::exists(candidate)) {
-        *path = candidate;
-        break;
-      }
-    }
-    if (path->empty()) {
-      *why_not = fmt::format("the run's survey ('{}' in run.json) is not found; give --truth SURVEY",
-                             run.value("input", std::string()));
-      return std::nullopt;
-    }
-  }
-  if (!fs::exists(*path)) throw InputError(*path, "--truth", "no such survey folder");
-  SurveyInputArgs input;
-  input.input = *path;
-  input.bins_per_side = run.value("bins_per_side", 1301);
-  std::vector<std::string> notes;
-  return LoadSurveyInput(input, &notes);
-}
-
-void CheckTrajectoryShape(const std::vector<Trajectory>& trajectory, const std::vector<Trajectory>& reference,
-                          const std::string& file, const std::string& what) {
-  try {
-    eval::CheckSameShape(trajectory, reference);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(file, "", fmt::format("{} does not fit the run: {}", what, e.what()));
-  }
-}
-
-json AteJson(const eval::AbsoluteTrajectoryError& ate) {
-  json j = StatsJson(ate.error_m);
-  j["horizontal_rmse_m"] = Round(ate.horizontal_rmse_m);
-  j["vertical_rmse_m"] = Round(ate.vertical_rmse_m);
-  j["end_m"] = Round(ate.end_m);
-  return j;
-}
-
-json RpeJson(const eval::RelativePoseError& rpe) {
-  return {{"translation", StatsJson(rpe.translation_m)},
-          {"rotation", StatsJson(rpe.rotation_rad, "rad")},
-          {"mean_percent", Round(rpe.mean_percent)}};
-}
-
-json ConsistencyJson(const eval::LandmarkConsistency& c) {
-  json pairs = json::array();
-  for (const eval::PairLandmarkConsistency& p : c.pairs)
-    pairs.push_back({{"swath_a", p.swath_a}, {"swath_b", p.swath_b}, {"correspondences", p.correspondences},
-                     {"distance", StatsJson(p.distance_m)}});
-  return {{"overall", {{"correspondences", c.overall.correspondences}, {"distance", StatsJson(c.overall.distance_m)}}},
-          {"pairs", pairs}};
-}
-
-// Merges per-trajectory consistency results into one row per pair: {"swath_a", "swath_b",
-// "correspondences", "dr": stats, "slam": stats, ["reference": stats]}.
-json ConsistencyPairsSideBySide(const std::map<std::string, eval::LandmarkConsistency>& by_trajectory) {
-  std::map<std::pair<int, int>, json> rows;
-  for (const auto& [name, c] : by_trajectory)
-    for (const eval::PairLandmarkConsistency& p : c.pairs) {
-      json& row = rows[{p.swath_a, p.swath_b}];
-      row["swath_a"] = p.swath_a;
-      row["swath_b"] = p.swath_b;
-      row["correspondences"] = p.correspondences;
-      row[name] = StatsJson(p.distance_m);
-    }
-  json out = json::array();
-  for (auto& [pair, row] : rows) out.push_back(row);
-  return out;
-}
-
-json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
-  json pairs = json::array();
-  int matches = 0, correct = 0;
-  for (const match::MatchQuality& q : quality) {
-    pairs.push_back({{"swath_a", q.swath_a}, {"swath_b", q.swath_b}, {"matches", q.matches}, {"correct", q.correct},
-                     {"precision", Round(q.precision)}, {"epe_u_median_pings", Round(q.epe_u_median)},
-                     {"epe_v_median_bins", Round(q.epe_v_median)}, {"epe_u_mean_pings", Round(q.epe_u_mean)},
-                     {"epe_v_mean_bins", Round(q.epe_v_mean)},
-                     {"displacement_along_median_m", Round(q.displacement_along_median_m)},
-                     {"displacement_across_median_m", Round(q.displacement_across_median_m)}});
-    matches += q.matches;
-    correct += q.correct;
-  }
-  return {{"pairs", pairs},
-          {"overall", {{"matches", matches}, {"correct", correct},
-                       {"precision", Round(matches > 0 ? static_cast<double>(correct) / matches : 0.0)}}}};
-}
-
-json SignedJson(const eval::SignedErrorStats& s, const std::string& unit) {
-  const double u = unit == "rad" ? 1e-6 : 1e-4;
-  return {{"count", s.count}, {"median_" + unit, Round(s.median, u)}, {"rms_" + unit, Round(s.rms, u)},
-          {"median_abs_normalized", Round(s.median_abs_normalized, 1e-3)}};
-}
-
-json PairClosureJson(const eval::PairClosureQuality& q) {
-  json j = {{"problems", q.problems}, {"accepted", q.accepted}, {"rejected", json(q.rejected)},
-            {"along", SignedJson(q.along_m, "m")}, {"across", SignedJson(q.across_m, "m")},
-            {"yaw", SignedJson(q.yaw_rad, "rad")}};
-  if (q.swath_a >= 0) j["swath_a"] = q.swath_a, j["swath_b"] = q.swath_b;
-  return j;
-}
-
-// Every problem's normalised residual against DR and SLAM; per swath pair, over the accepted
-// closures: count, median before and after, the largest after, and how many are not satisfied.
-json ClosureResidualsJson(const std::vector<eval::ClosureResidual>& residuals) {
-  const eval::RunCheckOptions checks;
-  json rows = {{"swath_a", json::array()}, {"swath_b", json::array()}, {"ping_a", json::array()},
-               {"ping_b", json::array()}, {"status", json::array()}, {"before", json::array()}, {"after", json::array()}};
-  std::map<std::pair<int, int>, std::pair<std::vector<double>, std::vector<double>>> of_pair;
-  for (const eval::ClosureResidual& r : residuals) {
-    rows["swath_a"].push_back(r.swath_a);
-    rows["swath_b"].push_back(r.swath_b);
-    rows["ping_a"].push_back(r.ping_a);
-    rows["ping_b"].push_back(r.ping_b);
-    rows["status"].push_back(slam::OutcomeName(r.outcome));
-    rows["before"].push_back(Round(r.before, 1e-3));
-    rows["after"].push_back(Round(r.after, 1e-3));
-    if (r.outcome != slam::ProblemOutcome::kAccepted) continue;
-    auto& [before, after] = of_pair[{r.swath_a, r.swath_b}];
-    before.push_back(r.before);
-    after.push_back(r.after);
-  }
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  json pairs = json::array();
-  for (const auto& [pair, values] : of_pair) {
-    const auto& [before, after] = values;
-    pairs.push_back({{"swath_a", pair.first},
-                     {"swath_b", pair.second},
-                     {"accepted", before.size()},
-                     {"median_before", Round(median(before), 1e-3)},
-                     {"median_after", Round(median(after), 1e-3)},
-                     {"max_after", Round(*std::max_element(after.begin(), after.end()), 1e-3)},
-                     {"not_satisfied", std::count_if(after.begin(), after.end(),
-                                                     [&](double a) { return a > checks.max_residual_after; })}});
-  }
-  return {{"closures", rows}, {"pairs", pairs}, {"threshold", checks.max_residual_after}};
-}
-
-// Every relative-pose problem of the run against the true relative pose of its two pings.
-json ClosureQualityJson(const std::vector<slam::LoopClosure>& problems, const std::vector<Trajectory>& truth,
-                        const std::string& file) {
-  std::vector<eval::ClosureError> errors;
-  json rows = {{"swath_a", json::array()}, {"swath_b", json::array()}, {"ping_a", json::array()},
-               {"status", json::array()}, {"along_m", json::array()}, {"across_m", json::array()},
-               {"yaw_rad", json::array()}, {"sigma_across_m", json::array()}};
-  for (const slam::LoopClosure& c : problems) {
-    try {
-      errors.push_back(eval::MeasureClosureError(c, truth));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(file, "", std::string(e.what()) + " (does it belong to this run?)");
-    }
-    const eval::ClosureError& e = errors.back();
-    rows["swath_a"].push_back(e.swath_a);
-    rows["swath_b"].push_back(e.swath_b);
-    rows["ping_a"].push_back(e.ping_a);
-    rows["status"].push_back(slam::OutcomeName(e.outcome));
-    rows["along_m"].push_back(Round(e.along_m, 1e-3));
-    rows["across_m"].push_back(Round(e.across_m, 1e-3));
-    rows["yaw_rad"].push_back(Round(e.yaw_rad, 1e-5));
-    rows["sigma_across_m"].push_back(Round(e.sigma_across_m, 1e-3));
-  }
-  const eval::ClosureQuality q = eval::SummarizeClosureErrors(errors);
-  json pairs = json::array();
-  for (const eval::PairClosureQuality& p : q.pairs) pairs.push_back(PairClosureJson(p));
-  return {{"pairs", pairs}, {"overall", PairClosureJson(q.overall)}, {"closures", rows}};
-}
-
-// The relative-pose options the run used (run.json "config"; the rest at their defaults).
-slam::RelativePoseOptions RelativePoseOptionsOfRun(const json& run) {
-  slam::RelativePoseOptions o;
-  const json config = run.value("config", json::object());
-  o.group_window_m = config.value("group_window_m", o.group_window_m);
-  o.max_matches_per_problem = config.value("max_matches_per_problem", o.max_matches_per_problem);
-  o.min_disagreement_reduction = config.value("min_disagreement_reduction", o.min_disagreement_reduction);
-  o.accept_disagreement_m = config.value("accept_disagreement_m", o.accept_disagreement_m);
-  o.sigma_range_m = config.value("sigma_range_m", o.sigma_range_m);
-  o.beam_width_rad = config.value("beam_width_rad", o.beam_width_rad);
-  if (config.value("acceptance", std::string("consistency")) == "disagreement_reduction")
-    o.acceptance = slam::ClosureAcceptance::kDisagreementReduction;
-  if (const std::string e = o.Check(); !e.empty()) throw InputError("run.json", "config", e);
-  return o;
-}
-
 int RunEvaluate(const EvaluateArgs& args) {
-  if (const std::string e = args.rpe.Check(); !e.empty()) throw InputError("", "--segment", e);
   const fs::path run_dir(args.run_dir);
-  const json run = ReadJson(run_dir / "run.json");
-  const std::vector<Trajectory> dr = ReadRunTrajectory(run_dir / "trajectory_dr.csv");
-  const std::vector<Trajectory> slam = ReadRunTrajectory(run_dir / "trajectory_slam.csv");
-  CheckTrajectoryShape(slam, dr, (run_dir / "trajectory_slam.csv").string(), "the SLAM trajectory");
-  const std::vector<PixelMatch> matches = io::ReadMatchesCsv(run_dir / "matches.csv", static_cast<int>(dr.size()));
-
-  json metrics;
-  json skipped = json::array();
-  auto skip = [&](const std::string& metric, const std::string& reason) {
-    skipped.push_back({{"metric", metric}, {"reason", reason}});
-  };
-  metrics["run"] = args.run_dir;
-  metrics["correspondences_used_by_run"] = run.value("correspondences", std::string("detected"));
-  for (const char* key : {"counts", "stages", "config", "mosaic_consistency", "seconds", "peak_rss_mib",
-                          "trajectory_unchanged_because", "closure_outcomes", "dr_calibration", "fixes"})
-    if (run.contains(key)) metrics[key] = run[key];
-  {
-    std::map<std::pair<int, int>, int> per_pair;
-    for (const PixelMatch& m : matches) ++per_pair[{m.swath_a, m.swath_b}];
-    json j = json::array();
-    for (const auto& [pair, n] : per_pair) j.push_back({{"swath_a", pair.first}, {"swath_b", pair.second}, {"matches", n}});
-    metrics["matches_per_pair"] = j;
-  }
-  if (!run.contains("mosaic_consistency")) skip("mosaic_consistency", "the run wrote no mosaics (--no-mosaics)");
-
-  std::string survey_path, why_no_survey;
-  const std::optional<Survey> survey = LoadRunSurvey(args, run, &survey_path, &why_no_survey);
-  metrics["survey"] = survey ? json(survey_path) : json(nullptr);
-  if (survey && survey->swaths.size() != dr.size())
-    throw InputError(survey_path, "", fmt::format("expected a survey of {} swaths (as the run's), got {}", dr.size(),
-                                                  survey->swaths.size()));
-  const bool has_truth = survey && survey->truth;
-
-  // ATE and RPE against the reference.
-  std::optional<std::vector<Trajectory>> reference;
-  std::string reference_label;
-  if (!args.reference.empty()) {
-    io::TrajectoryCsvOptions options;
-    options.expected_swaths = static_cast<int>(dr.size());
-    reference = io::ReadTrajectoryCsv(args.reference, options);
-    CheckTrajectoryShape(*reference, dr, args.reference, "the reference trajectory");
-    reference_label = args.reference;
-  } else if (has_truth) {
-    reference = survey->truth->trajectory;
-    CheckTrajectoryShape(*reference, dr, survey_path, "the survey's truth/trajectory.csv");
-    reference_label = "truth";
-  }
-  const std::string no_reference =
-      survey ? "the survey has no truth/trajectory.csv and no --reference was given" : why_no_survey;
-  std::optional<eval::AbsoluteTrajectoryError> ate_dr, ate_slam;
-  if (reference) {
-    ate_dr = eval::ComputeAbsoluteTrajectoryError(dr, *reference);
-    ate_slam = eval::ComputeAbsoluteTrajectoryError(slam, *reference);
-    json curve = {{"swath", json::array()}, {"ping", json::array()}, {"travelled_m", json::array()},
-                  {"dr_m", json::array()}, {"slam_m", json::array()}};
-    for (size_t k = 0; k < ate_dr->per_ping.size(); ++k) {
-      curve["swath"].push_back(ate_dr->per_ping[k].swath);
-      curve["ping"].push_back(ate_dr->per_ping[k].ping);
-      curve["travelled_m"].push_back(Round(ate_dr->per_ping[k].travelled_m, 1e-2));
-      curve["dr_m"].push_back(Round(ate_dr->per_ping[k].error_m, 1e-3));
-      curve["slam_m"].push_back(Round(ate_slam->per_ping[k].error_m, 1e-3));
-    }
-    metrics["ate"] = {{"reference", reference_label}, {"dr", AteJson(*ate_dr)}, {"slam", AteJson(*ate_slam)},
-                      {"per_ping", curve}};
-    // The part loop closures can observe: after the best rotation and scale about the first ping.
-    for (const auto& [name, trajectory] : {std::pair<std::string, const std::vector<Trajectory>*>{"dr", &dr},
-                                           {"slam", &slam}}) {
-      const eval::ObservableTrajectoryError o = eval::ComputeObservableTrajectoryError(*trajectory, *reference);
-      json j = AteJson(o.ate);
-      j["removed_rotation_rad"] = Round(o.rotation_rad, 1e-6);
-      j["removed_scale"] = Round(o.scale, 1e-6);
-      metrics["observable_ate"][name] = j;
-    }
-    metrics["observable_ate"]["reference"] = reference_label;
-    metrics["rpe"] = {{"reference", reference_label},
-                      {"segment_length_m", args.rpe.segment_length_m},
-                      {"start_spacing_m", args.rpe.start_spacing_m},
-                      {"dr", RpeJson(eval::ComputeRelativePoseError(dr, *reference, args.rpe))},
-                      {"slam", RpeJson(eval::ComputeRelativePoseError(slam, *reference, args.rpe))}};
-  } else {
-    skip("ate", no_reference);
-    skip("rpe", no_reference);
-  }
-
-  // Each relative-pose problem against the true relative pose of its two pings.
-  if (reference && fs::exists(run_dir / "loop_closures.csv")) {
-    metrics["closure_quality"] = ClosureQualityJson(ReadLoopClosuresCsv(run_dir / "loop_closures.csv"), *reference,
-                                                    (run_dir / "loop_closures.csv").string());
-    metrics["closure_quality"]["reference"] = reference_label;
-  } else {
-    skip("closure_quality", reference ? "the run folder has no loop_closures.csv" : no_reference);
-  }
-
-  // What needs no truth: each closure against the DR and the SLAM trajectory, and the warnings.
-  {
-    std::vector<slam::LoopClosure> problems;
-    if (fs::exists(run_dir / "loop_closures.csv")) problems = ReadLoopClosuresCsv(run_dir / "loop_closures.csv");
-    std::vector<eval::ClosureResidual> residuals;
-    try {
-      residuals = eval::MeasureClosureResiduals(problems, dr, slam);
-    } catch (const std::invalid_argument& e) {
-      throw InputError((run_dir / "loop_closures.csv").string(), "", std::string(e.what()) + " (does it belong to this run?)");
-    }
-    metrics["closure_residuals"] = ClosureResidualsJson(residuals);
-    eval::RunCheckOptions checks;
-    checks.check_correction = !run.contains("fixes");  // fixes may move the whole survey
-    json warnings = json::array();
-    for (const eval::RunWarning& w : eval::FindRunWarnings(problems, residuals, matches, dr, slam, checks))
-      warnings.push_back({{"kind", w.kind}, {"text", w.text}});
-    metrics["warnings"] = warnings;
-    const eval::Correction c = eval::MeasureCorrection(dr, slam);
-    double largest = 0.0, sum = 0.0;
-    for (const double h : c.horizontal_m) largest = std::max(largest, h), sum += h;
-    metrics["correction"] = {{"max_horizontal_m", Round(largest, 1e-3)},
-                             {"mean_horizontal_m", Round(c.horizontal_m.empty() ? 0.0 : sum / c.horizontal_m.size(), 1e-3)}};
-  }
-
-  // Landmark consistency of the annotated or oracle correspondences.
-  std::vector<PixelMatch> correspondences;
-  std::string source;
-  std::string annotations = args.annotations;
-  if (annotations.empty() && survey && fs::is_directory(survey_path) && fs::exists(fs::path(survey_path) / "annotations.csv"))
-    annotations = (fs::path(survey_path) / "annotations.csv").string();
-  if (!annotations.empty()) {
-    for (const io::ReferenceAnnotation& a : io::ReadAnnotationsCsv(annotations, static_cast<int>(dr.size())))
-      correspondences.push_back({a.swath_a, a.ping_a, a.bin_a, a.swath_b, a.ping_b, a.bin_b, 0.0});
-    source = annotations;
-  } else if (has_truth) {
-    correspondences = eval::PixelPairsOf(survey->truth->correspondences);
-    source = "oracle (truth/correspondences.csv)";
-  }
-  std::map<std::string, eval::LandmarkConsistency> consistency;
-  if (!survey) {
-    skip("landmark_consistency", why_no_survey);
-  } else if (correspondences.empty()) {
-    skip("landmark_consistency", "no correspondences: the survey has no truth/correspondences.csv or annotations.csv "
-                                 "and no --annotations was given");
-  } else {
-    eval::LandmarkConsistencyOptions options;
-    const BathymetryGrid* bathymetry = survey->bathymetry ? &*survey->bathymetry : nullptr;
-    if (!bathymetry) options.seabed = image::SeabedModel::kFlat;
-    consistency["dr"] = eval::MeasureLandmarkConsistency(correspondences, dr, survey->sonar, bathymetry, options);
-    consistency["slam"] = eval::MeasureLandmarkConsistency(correspondences, slam, survey->sonar, bathymetry, options);
-    if (reference)
-      consistency["reference"] =
-          eval::MeasureLandmarkConsistency(correspondences, *reference, survey->sonar, bathymetry, options);
-    json j = {{"correspondences", source},
-              {"seabed", bathymetry ? "bathymetry (truth/bathymetry.tif, ray casting)"
-                                    : "flat (no bathymetry: depth + altitude per ping)"},
-              {"pairs", ConsistencyPairsSideBySide(consistency)}};
-    for (const auto& [name, c] : consistency) j[name] = ConsistencyJson(c)["overall"];
-    metrics["landmark_consistency"] = j;
-  }
-
-  // Match quality against the truth.
-  if (has_truth && survey->bathymetry) {
-    std::set<std::pair<int, int>> pairs;
-    for (const PixelMatch& m : matches) pairs.insert({m.swath_a, m.swath_b});
-    for (const Correspondence& c : survey->truth->correspondences) pairs.insert({c.swath_a, c.swath_b});
-    json j = MatchQualityJson(
-        match::EvaluateMatches(matches, *survey, {pairs.begin(), pairs.end()}, args.match));
-    j["correct_distance_m"] = args.match.correct_distance_m;
-    j["matches"] = metrics["correspondences_used_by_run"];
-    metrics["match_quality"] = j;
-  } else {
-    skip("match_quality", survey ? "needs the survey's truth trajectory and bathymetry" : why_no_survey);
-  }
-  // Landmark depth error with and without the depth prior: the run's relative-pose problems
-  // solved again both ways (the run does not write its landmarks).
-  if (survey && survey->bathymetry && !matches.empty()) {
-    slam::RelativePoseOptions options = RelativePoseOptionsOfRun(run);
-    json j = {{"matches", metrics["correspondences_used_by_run"]}};
-    for (const bool prior : {true, false}) {
-      options.depth_prior = prior;
-      slam::ClosureReport report;
-      std::vector<slam::LandmarkEstimate> landmarks;
-      slam::EstimateLoopClosures(matches, dr, survey->sonar, options, &report, &landmarks);
-      const eval::LandmarkDepthError e = eval::MeasureLandmarkDepthError(landmarks, *survey->bathymetry);
-      j[prior ? "with_prior" : "without_prior"] = {{"problems", report.problems},
-                                                   {"accepted_problems", report.accepted},
-                                                   {"absolute", StatsJson(e.absolute_m)},
-                                                   {"mean_signed_m", Round(e.mean_signed_m)},
-                                                   {"initial_absolute", StatsJson(e.initial_absolute_m)}};
-    }
-    metrics["landmark_depth_error"] = j;
-  } else {
-    skip("landmark_depth_error", !survey              ? why_no_survey
-                                 : matches.empty()    ? "the run has no matches"
-                                                      : "needs a bathymetry grid (truth/bathymetry.tif)");
-  }
-  metrics["skipped"] = skipped;
+  const eval::RunEvaluation e = eval::EvaluateRun(run_dir, args.options);
+  const json& metrics = e.metrics;
+  const json& skipped = metrics["skipped"];
+  const json run = metrics;  // run.json's sections are carried in metrics
   io::WriteFileAtomically(run_dir / "metrics.json", metrics.dump(1) + "\n");
-
   std::string report_note;
-  if (args.report) report_note = WriteEvaluationReport(run_dir, metrics, reference, dr, slam, args.plotly);
+  if (args.report) report_note = report::WriteEvaluationReport(run_dir, metrics, e.reference, e.dr, e.slam, args.plotly);
 
   std::printf("evaluate: %s\n", args.run_dir.c_str());
   for (const json& w : metrics["warnings"]) std::printf("  warning: %s\n", w["text"].get<std::string>().c_str());
-  if (ate_dr)
-    std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", reference_label.c_str(),
-                ate_dr->error_m.rmse, ate_slam->error_m.rmse, ate_dr->error_m.max, ate_slam->error_m.max);
+  if (e.ate_dr)
+    std::printf("  ATE (%s): DR %.2f m -> SLAM %.2f m RMSE (max %.2f -> %.2f m)\n", e.reference_label.c_str(),
+                e.ate_dr->error_m.rmse, e.ate_slam->error_m.rmse, e.ate_dr->error_m.max, e.ate_slam->error_m.max);
   if (metrics.contains("observable_ate"))
     std::printf("  observable ATE (after the best rotation + scale about the first ping): DR %.2f m -> SLAM %.2f m\n",
                 metrics["observable_ate"]["dr"]["rmse_m"].get<double>(),
@@ -493,13 +81,13 @@ int RunEvaluate(const EvaluateArgs& args) {
     std::printf("  across-track closure error per pair (median/RMS, m):%s\n", per_pair.c_str());
   }
   if (metrics.contains("rpe"))
-    std::printf("  RPE per %.0f m: DR %.2f m -> SLAM %.2f m (mean)\n", args.rpe.segment_length_m,
+    std::printf("  RPE per %.0f m: DR %.2f m -> SLAM %.2f m (mean)\n", args.options.rpe.segment_length_m,
                 metrics["rpe"]["dr"]["translation"]["mean_m"].get<double>(),
                 metrics["rpe"]["slam"]["translation"]["mean_m"].get<double>());
-  if (!consistency.empty())
+  if (!e.consistency.empty())
     std::printf("  landmark consistency (%zu correspondences): DR %.2f m -> SLAM %.2f m (mean)\n",
-                correspondences.size(), consistency["dr"].overall.distance_m.mean,
-                consistency["slam"].overall.distance_m.mean);
+                e.correspondences, e.consistency.at("dr").overall.distance_m.mean,
+                e.consistency.at("slam").overall.distance_m.mean);
   if (metrics.contains("match_quality")) {
     std::string per_pair;
     for (const json& p : metrics["match_quality"]["pairs"])
@@ -532,18 +120,18 @@ int RunEvaluate(const EvaluateArgs& args) {
 CommandRunner RegisterEvaluate(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();
   app.add_option("run_dir", args->run_dir, "an output folder of 'sss-slam run'")->required()->check(CLI::ExistingDirectory);
-  app.add_option("--truth", args->truth,
+  app.add_option("--truth", args->options.truth,
                  "survey folder with truth/ (trajectory, correspondences, bathymetry); default: the run's input "
                  "(run.json)");
-  app.add_option("--reference", args->reference, "trajectory CSV to measure ATE and RPE against; default: the truth")
+  app.add_option("--reference", args->options.reference, "trajectory CSV to measure ATE and RPE against; default: the truth")
       ->check(CLI::ExistingFile);
-  app.add_option("--annotations", args->annotations,
+  app.add_option("--annotations", args->options.annotations,
                  "annotations.csv of hand-made correspondences for the landmark consistency; default: the survey's "
                  "annotations.csv, else its oracle correspondences")
       ->check(CLI::ExistingFile);
-  app.add_option("--segment", args->rpe.segment_length_m, "RPE segment length travelled, m; default 100")
+  app.add_option("--segment", args->options.rpe.segment_length_m, "RPE segment length travelled, m; default 100")
       ->check(PositiveNumber());
-  app.add_option("--correct-distance", args->match.correct_distance_m,
+  app.add_option("--correct-distance", args->options.match.correct_distance_m,
                  "a match is correct when its two seabed points are this close, m; default 1")
       ->check(PositiveNumber());
   app.add_option("--plotly", args->plotly,

@@ -13,7 +13,7 @@
 #include "sss/io/reference_layout.h"
 #include "sss/io/survey_io.h"
 #include "sss/xtf/xtf_survey.h"
-#include "recording.h"
+#include "sss/input/recording.h"
 #include "survey_input.h"
 #include "xtf_args.h"
 
@@ -64,7 +64,7 @@ int RunImport(const ImportArgs& args) {
   if (!args.reference_layout.empty()) return RunReferenceLayoutImport(args);
   std::vector<std::filesystem::path> paths(args.inputs.begin(), args.inputs.end());
   std::vector<xtf::XtfFileImport> imports;
-  Survey survey = SurveyFromRecordings(paths, args.xtf, &imports);
+  Survey survey = input::SurveyFromRecordings(paths, args.xtf, &imports);
   if (args.bins_per_side > 0) survey = image::DownsampleSurvey(std::move(survey), args.bins_per_side);
   io::WriteSurvey(survey, args.out);
   std::printf("import: wrote survey '%s' to %s: %zu swath(s), %d pings, %d bins per side, max range %.2f m\n",

@@ -18,7 +18,7 @@
 #include "sss/core/error.h"
 #include "sss/xtf/xtf_reader.h"
 #include "sss/xtf/xtf_survey.h"
-#include "recording.h"
+#include "sss/input/recording.h"
 #include "xtf_args.h"
 
 namespace sss::app {
@@ -46,7 +46,7 @@ const char* JsfMessageName(int type) {
   }
 }
 
-void PrintJsfHeader(const JsfSummary& jsf) {
+void PrintJsfHeader(const input::JsfSummary& jsf) {
   std::printf("  format: JSF (EdgeTech); side-scan messages paired by subsystem and ping number\n");
   std::string messages;
   for (const auto& [type, count] : jsf.message_counts) {
@@ -189,16 +189,16 @@ void PrintConversion(const xtf::XtfSurveyReport& report) {
 // Prints one file; the reader's error when it could not be read at all.
 std::optional<InputError> PrintInfo(const std::string& input, const XtfArgs& args) {
   std::printf("%s\n", input.c_str());
-  Recording recording;
+  input::Recording recording;
   try {
-    recording = ReadRecording(input, args);
+    recording = input::ReadRecording(input, args);
   } catch (const InputError& error) {
     std::printf("  problems:\n    %s\n", error.what());
     return error;
   }
   const xtf::XtfFile& file = recording.file;
   const xtf::XtfSurveyOptions options = ResolveXtfOptions(args);
-  if (recording.format == RecordingFormat::kJsf) {
+  if (recording.format == input::RecordingFormat::kJsf) {
     PrintJsfHeader(recording.jsf);
   } else {
     PrintFileHeader(file);

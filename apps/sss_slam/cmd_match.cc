@@ -13,6 +13,7 @@
 #include "front_end_args.h"
 #include "progress.h"
 #include "survey_input.h"
+#include "sss/io/image_file.h"
 #include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
 #include "sss/io/csv.h"
@@ -79,7 +80,7 @@ int RunMatch(MatchArgs args) {
   if (args.pictures) {
     fs::create_directories(fs::path(args.out) / "pairs");
     for (const match::PairMatches& pair : result.pairs)
-      WriteImageFile((fs::path(args.out) / "pairs" / fmt::format("matches_{}_{}.jpg", pair.swath_a, pair.swath_b)).string(),
+      io::WriteImageFile((fs::path(args.out) / "pairs" / fmt::format("matches_{}_{}.jpg", pair.swath_a, pair.swath_b)).string(),
                      MatchPicture(result.canonical[pair.swath_a], result.canonical[pair.swath_b], pair));
   }
   std::vector<match::MatchQuality> quality;

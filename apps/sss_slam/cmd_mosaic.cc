@@ -11,7 +11,6 @@
 
 #include "commands.h"
 #include "front_end_args.h"
-#include "mosaic_output.h"
 #include "progress.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
@@ -19,6 +18,7 @@
 #include "sss/image/footprint.h"
 #include "sss/io/atomic_file.h"
 #include "sss/mosaic/mosaic.h"
+#include "sss/mosaic/mosaic_files.h"
 
 namespace sss::app {
 namespace {
@@ -75,7 +75,7 @@ int RunMosaic(MosaicArgs args) {
   progress.Update("writing", 0.9);
   const std::string base = Base(args.out);
   if (fs::path(base).has_parent_path()) fs::create_directories(fs::path(base).parent_path());
-  const WrittenMosaic written = WriteMosaicFiles(base, m, survey);
+  const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey);
 
   nlohmann::json j;
   j["input"] = args.input.input;

@@ -14,8 +14,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
-#include "recording.h"
+#include "sss/input/recording.h"
 #include "survey_input.h"
+#include "sss/io/image_file.h"
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
 #include "sss/viz/preview.h"
@@ -56,7 +57,7 @@ cv::Mat_<float> SelectPings(const cv::Mat_<float>& waterfall, const std::string&
 }
 
 cv::Mat_<float> RecordingInput(const fs::path& path, int bins_per_side) {
-  const xtf::XtfFile file = ReadRecording(path, XtfArgs{}).file;
+  const xtf::XtfFile file = input::ReadRecording(path, XtfArgs{}).file;
   for (const std::string& warning : file.warnings)
     std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), warning.c_str());
   xtf::XtfWaterfallOptions options;
@@ -79,7 +80,7 @@ int RunPreview(const PreviewArgs& args) {
     const Survey survey = io::ReadSurvey(args.inputs[0]);
     fs::create_directories(args.out);
     for (const Swath& swath : survey.swaths)
-      WriteImageFile((fs::path(args.out) / (swath.name + ".png")).string(),
+      io::WriteImageFile((fs::path(args.out) / (swath.name + ".png")).string(),
                viz::RenderWaterfallPreview(SelectPings(swath.waterfall, args.pings, swath.name), options));
     std::printf("preview: wrote %zu waterfall previews of %s to %s/\n", survey.swaths.size(),
                 args.inputs[0].c_str(), args.out.c_str());
@@ -110,7 +111,7 @@ int RunPreview(const PreviewArgs& args) {
   montage.layout = wide ? viz::MontageLayout::kColumn : viz::MontageLayout::kRow;
   montage.size_px = wide ? args.max_width_px : args.height_px;
   const cv::Mat picture = images.size() == 1 ? images[0] : viz::Montage(images, captions, montage);
-  WriteImageFile(args.out, picture);
+  io::WriteImageFile(args.out, picture);
   std::printf("preview: wrote %s (%zu input%s, %d x %d px)\n", args.out.c_str(), args.inputs.size(),
               args.inputs.size() == 1 ? "" : "s side by side", picture.cols, picture.rows);
   return 0;

@@ -2,8 +2,6 @@
 
 #include "commands.h"
 
-#include "sss/core/error.h"
-
 namespace sss::app {
 
 void AddFrontEndOptions(CLI::App& app, FrontEndArgs& args) {
@@ -20,15 +18,6 @@ void AddFrontEndOptions(CLI::App& app, FrontEndArgs& args) {
   app.add_option("--outer-mask", args.canonical.masks.outer_mask_bins,
                  "outermost canonical columns masked per side; default 90")
       ->check(NonNegativeNumber());
-}
-
-image::CanonicalOptions ResolveCanonicalOptions(const FrontEndArgs& args, const Survey& survey) {
-  image::CanonicalOptions options = args.canonical;
-  options.seabed = args.seabed == "bathymetry" ? image::SeabedModel::kBathymetry : image::SeabedModel::kFlat;
-  if (options.seabed == image::SeabedModel::kBathymetry && !survey.bathymetry)
-    throw InputError("", "--seabed bathymetry", "the survey has no bathymetry grid");
-  if (const std::string error = options.Check(); !error.empty()) throw InputError("", "", error);
-  return options;
 }
 
 }  // namespace sss::app

@@ -6,17 +6,14 @@
 #include "sss/core/survey.h"
 #include "sss/image/canonical.h"
 #include "sss/image/georeference.h"
+#include "sss/pipeline/run.h"
 
 namespace sss::app {
 
-struct FrontEndArgs {
-  std::string seabed = "flat";  // flat | bathymetry
-  image::CanonicalOptions canonical;
-};
+using FrontEndArgs = pipeline::FrontEndOptions;
 
 void AddFrontEndOptions(CLI::App& app, FrontEndArgs& args);
 
-// Canonical options with the seabed model resolved against the survey (bathymetry needs a grid).
-image::CanonicalOptions ResolveCanonicalOptions(const FrontEndArgs& args, const Survey& survey);
+using pipeline::ResolveCanonicalOptions;
 
 }  // namespace sss::app

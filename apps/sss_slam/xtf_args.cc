@@ -1,7 +1,5 @@
 #include "xtf_args.h"
 
-#include <numbers>
-
 #include "commands.h"
 
 namespace sss::app {
@@ -34,22 +32,6 @@ void AddXtfOptions(CLI::App& app, XtfArgs& args) {
       ->check(NonNegativeNumber());
   app.add_option("--min-line-pings", split.min_line_pings, "XTF: lines with fewer pings are dropped; default 20")
       ->check(CLI::Range(2, 1 << 30));
-}
-
-xtf::XtfSurveyOptions ResolveXtfOptions(const XtfArgs& args) {
-  xtf::XtfSurveyOptions options = args.options;
-  options.waterfall.frequency_pair =
-      args.frequency == "high" ? xtf::XtfFrequencyPair::kHigh : xtf::XtfFrequencyPair::kLow;
-  options.navigation_source = args.navigation == "header"    ? xtf::XtfNavigationSource::kPingHeaders
-                              : args.navigation == "packets" ? xtf::XtfNavigationSource::kPackets
-                                                             : xtf::XtfNavigationSource::kAuto;
-  options.altitude_source = args.altitude == "file"           ? xtf::XtfAltitudeSource::kFile
-                            : args.altitude == "bottom-track" ? xtf::XtfAltitudeSource::kBottomTrack
-                                                              : xtf::XtfAltitudeSource::kAuto;
-  options.line_split.mode =
-      args.split == "none" ? xtf::LineSplitMode::kNone : xtf::LineSplitMode::kTurnsAndGaps;
-  options.line_split.max_heading_change_rad = args.max_turn_deg * std::numbers::pi / 180.0;
-  return options;
 }
 
 }  // namespace sss::app

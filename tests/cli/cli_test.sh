@@ -339,6 +339,41 @@ mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"
 expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
 [ -f "$work/precious/file.txt" ] || fail "simulate deleted a folder that was not a survey"
 
+# run's output folder: a file in the way, a folder that is not a run's, no permission: one line,
+# exit 2, nothing touched. A run killed half-way leaves no folder that looks complete, and the
+# next run into the same folder removes the dead run's temporary folder.
+echo keep > "$work/a_file"
+expect 2 "a_file: --out: exists and is not a folder" -- "$bin" run "$work/a" --no-mosaics --out "$work/a_file"
+expect 2 "a_file/run: --out: cannot create its parent folder" -- "$bin" run "$work/a" --no-mosaics --out "$work/a_file/run"
+expect 2 "precious: --out: is a folder that holds no run.json" -- "$bin" run "$work/a" --no-mosaics --out "$work/precious"
+[ "$(cat "$work/precious/file.txt")" = keep ] || fail "run touched a folder that was not a run's"
+mkdir -p "$work/locked" && chmod 555 "$work/locked"
+if [ "$(id -u)" -ne 0 ]; then  # root ignores the permission
+  expect 2 "locked/run: --out: cannot create a folder in" -- "$bin" run "$work/a" --no-mosaics --out "$work/locked/run"
+fi
+chmod 755 "$work/locked"
+"$bin" run "$work/a" --out "$work/killed" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 100); do  # until the run has made its temporary folder
+  ls -d "$work"/.killed.partial-* > /dev/null 2>&1 && break
+  sleep 0.05
+done
+kill -9 "$pid" 2> /dev/null
+wait "$pid" 2> /dev/null
+[ -e "$work/killed" ] && fail "a killed run left $work/killed"
+ls -d "$work"/.killed.partial-* > /dev/null 2>&1 || fail "the killed run had no temporary folder (test did not kill it mid-run)"
+expect 0 "" -- "$bin" run "$work/a" --no-mosaics --out "$work/killed"
+[ -f "$work/killed/run.json" ] || fail "the run after the killed one wrote no run.json"
+ls -d "$work"/.killed.partial-* > /dev/null 2>&1 && fail "the dead run's temporary folder was not removed"
+# Running again into a run folder replaces it (evaluate's files go with it).
+touch "$work/killed/metrics.json"
+expect 0 "" -- "$bin" run "$work/a" --no-mosaics --out "$work/killed"
+[ -e "$work/killed/metrics.json" ] && fail "the replaced run folder kept the old metrics.json"
+cmp -s "$work/killed/trajectory_slam.csv" "$work/run1/trajectory_slam.csv" || fail "rerun gave a different trajectory_slam.csv"
+# GIS outputs: WGS 84 GeoJSON (longitude, latitude) and a GeoPackage that GDAL opens.
+grep -q '"type": *"FeatureCollection"' "$work/run1/trajectories.geojson" || fail "trajectories.geojson is not a FeatureCollection"
+[ -s "$work/run1/run.gpkg" ] || fail "run wrote no run.gpkg"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures CLI check(s) failed"
   exit 1

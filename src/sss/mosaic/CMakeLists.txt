@@ -1,3 +1,3 @@
 sss_add_library(mosaic
-  SOURCES mosaic.cc
-  DEPS sss::image sss::viz opencv_imgproc)
+  SOURCES mosaic.cc mosaic_files.cc
+  DEPS sss::geo sss::image sss::io sss::viz opencv_imgproc)

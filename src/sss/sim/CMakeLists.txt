@@ -1,4 +1,4 @@
 sss_add_library(sim
   SOURCES fixes.cc imaging.cc noise_field.cc options.cc oracle.cc presets.cc seabed.cc
-          simulator.cc vehicle.cc
-  DEPS sss::core spdlog::spdlog fmt::fmt)
+          sim_config.cc simulator.cc vehicle.cc
+  DEPS sss::core spdlog::spdlog fmt::fmt yaml-cpp)

@@ -1,6 +1,4 @@
-#include "evaluation_report.h"
-
-#include "closures_csv.h"
+#include "sss/report/evaluation_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,12 +16,13 @@
 #include "sss/eval/run_checks.h"
 #include "sss/io/csv.h"
 #include "sss/io/geotiff.h"
+#include "sss/slam/loop_closures_csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
 #define SSS_PLOTLY_JS_DEFAULT ""
 #endif
 
-namespace sss::app {
+namespace sss::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -98,7 +97,7 @@ json ClosureSegments(const fs::path& path, const std::vector<Trajectory>& slam) 
   json by_outcome = json::object();
   if (!fs::exists(path)) return by_outcome;
   auto valid = [&](int s, int p) { return s >= 0 && s < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[s].size()); };
-  for (const slam::LoopClosure& c : ReadLoopClosuresCsv(path)) {
+  for (const slam::LoopClosure& c : slam::ReadLoopClosuresCsv(path)) {
     if (!valid(c.swath_a, c.ping_a) || !valid(c.swath_b, c.ping_b)) continue;
     json& segments = by_outcome[slam::OutcomeName(c.outcome)];
     if (segments.is_null()) segments = {{"x", json::array()}, {"y", json::array()}, {"count", 0}};
@@ -267,7 +266,7 @@ std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& 
   };
   std::vector<Candidate> candidates;
   auto valid = [&](int sw, int p) { return sw >= 0 && sw < static_cast<int>(slam.size()) && p >= 0 && p < static_cast<int>(slam[sw].size()); };
-  for (const slam::LoopClosure& c : ReadLoopClosuresCsv(closures)) {
+  for (const slam::LoopClosure& c : slam::ReadLoopClosuresCsv(closures)) {
     if (c.outcome != slam::ProblemOutcome::kAccepted || !valid(c.swath_a, c.ping_a)) continue;
     const Eigen::Vector2d centre = slam[c.swath_a][c.ping_a].position_m.head<2>();
     bool near = false;
@@ -827,4 +826,4 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   return "wrote " + path.string();
 }
 
-}  // namespace sss::app
+}  // namespace sss::report

@@ -1,11 +1,11 @@
-#include "sim_config.h"
+#include "sss/sim/sim_config.h"
 
 #include <gtest/gtest.h>
 
 #include "sss/core/error.h"
 #include "sss/sim/simulator.h"
 
-namespace sss::app {
+namespace sss::sim {
 namespace {
 
 std::string ErrorOf(const std::string& yaml) {
@@ -82,4 +82,4 @@ TEST(SimConfigTest, PrintedConfigReadsBackToTheSameOptions) {
 }
 
 }  // namespace
-}  // namespace sss::app
+}  // namespace sss::sim

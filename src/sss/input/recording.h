@@ -13,9 +13,22 @@
 
 #include "sss/xtf/xtf_reader.h"
 #include "sss/xtf/xtf_survey.h"
-#include "xtf_args.h"
 
-namespace sss::app {
+namespace sss::input {
+
+// How side-scan recordings are read and converted into a survey (the CLI's XTF/JSF flags).
+struct RecordingOptions {
+  std::string frequency = "low";     // low | high: side-scan channel pair (XTF) or subsystem (JSF)
+  std::string navigation = "auto";   // auto | header | packets
+  std::string altitude = "auto";     // auto | file | bottom-track
+  std::string split = "turns";       // turns | none
+  double max_turn_deg = 30.0;        // heading change over the turn window that marks a turn, deg
+  std::string crs;                   // projected CRS of NavUnits 0 files (easting/northing); "" = none
+  xtf::XtfSurveyOptions options;     // the rest, with the library's defaults
+};
+
+// The conversion options `options` chooses (bins_per_side 0: the file's own sample count).
+xtf::XtfSurveyOptions ResolveXtfOptions(const RecordingOptions& options);
 
 enum class RecordingFormat { kXtf, kJsf };
 
@@ -44,11 +57,11 @@ struct Recording {
 // side-scan subsystem, high = the highest) and --navigation header keeps every message-80
 // position (otherwise only those valid at ping time, see sss::jsf::JsfPingPosition). Throws
 // sss::InputError as the readers do.
-Recording ReadRecording(const std::filesystem::path& path, const XtfArgs& args);
+Recording ReadRecording(const std::filesystem::path& path, const RecordingOptions& options);
 
 // Reads and converts recordings of one survey (XTF and JSF, mixed) as
 // sss::xtf::SurveyFromXtfFiles does.
-Survey SurveyFromRecordings(const std::vector<std::filesystem::path>& paths, const XtfArgs& args,
+Survey SurveyFromRecordings(const std::vector<std::filesystem::path>& paths, const RecordingOptions& options,
                             std::vector<xtf::XtfFileImport>* imports);
 
-}  // namespace sss::app
+}  // namespace sss::input

@@ -1,4 +1,4 @@
-#include "sim_config.h"
+#include "sss/sim/sim_config.h"
 
 #include <fstream>
 #include <functional>
@@ -12,12 +12,8 @@
 
 #include "sss/core/error.h"
 
-namespace sss::app {
+namespace sss::sim {
 namespace {
-
-using sss::sim::AltitudeMode;
-using sss::sim::SimulatorOptions;
-using sss::sim::SpeckleModel;
 
 using FieldRef = std::variant<double*, int*, uint64_t*, bool*, std::string*, Eigen::Vector3d*,
                               AltitudeMode*, SpeckleModel*>;
@@ -284,4 +280,4 @@ std::string SimulatorConfigYaml(const SimulatorOptions& options) {
   return out;
 }
 
-}  // namespace sss::app
+}  // namespace sss::sim

@@ -7,7 +7,7 @@
 
 #include "sss/slam/loop_closure.h"
 
-namespace sss::app {
+namespace sss::slam {
 
 void WriteLoopClosuresCsv(const std::filesystem::path& path, const std::vector<slam::LoopClosure>& closures);
 
@@ -15,4 +15,4 @@ void WriteLoopClosuresCsv(const std::filesystem::path& path, const std::vector<s
 // column (older runs) hold accepted closures only. Bad cells are sss::InputErrors naming the line.
 std::vector<slam::LoopClosure> ReadLoopClosuresCsv(const std::filesystem::path& path);
 
-}  // namespace sss::app
+}  // namespace sss::slam

@@ -18,7 +18,7 @@
 
 #include "sss/core/survey.h"
 
-namespace sss::app {
+namespace sss::report {
 
 // Where plotly.min.js is: `explicit_path` if given, else $SSS_PLOTLY_JS, else the file found at
 // build time (third_party/npm, installed by scripts/setup); empty when none exists.
@@ -32,4 +32,4 @@ std::string WriteEvaluationReport(const std::filesystem::path& run_dir, const nl
                                   const std::vector<Trajectory>& dr, const std::vector<Trajectory>& slam,
                                   const std::string& plotly_path);
 
-}  // namespace sss::app
+}  // namespace sss::report

@@ -1,14 +1,15 @@
-#include "recording.h"
+#include "sss/input/recording.h"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <fstream>
+#include <numbers>
 #include <utility>
 
 #include "sss/jsf/jsf_reader.h"
 
-namespace sss::app {
+namespace sss::input {
 namespace {
 
 constexpr unsigned char kXtfFileFormat = 0x7B;
@@ -21,7 +22,7 @@ std::string LowerExtension(const std::filesystem::path& path) {
   return extension;
 }
 
-Recording ReadJsfRecording(const std::filesystem::path& path, const XtfArgs& args) {
+Recording ReadJsfRecording(const std::filesystem::path& path, const RecordingOptions& args) {
   jsf::JsfReadOptions options;
   options.ping_position = args.navigation == "header" ? jsf::JsfPingPosition::kAlways
                                                       : jsf::JsfPingPosition::kAtPingTime;
@@ -49,6 +50,22 @@ Recording ReadJsfRecording(const std::filesystem::path& path, const XtfArgs& arg
 
 }  // namespace
 
+xtf::XtfSurveyOptions ResolveXtfOptions(const RecordingOptions& args) {
+  xtf::XtfSurveyOptions options = args.options;
+  options.waterfall.frequency_pair =
+      args.frequency == "high" ? xtf::XtfFrequencyPair::kHigh : xtf::XtfFrequencyPair::kLow;
+  options.navigation_source = args.navigation == "header"    ? xtf::XtfNavigationSource::kPingHeaders
+                              : args.navigation == "packets" ? xtf::XtfNavigationSource::kPackets
+                                                             : xtf::XtfNavigationSource::kAuto;
+  options.altitude_source = args.altitude == "file"           ? xtf::XtfAltitudeSource::kFile
+                            : args.altitude == "bottom-track" ? xtf::XtfAltitudeSource::kBottomTrack
+                                                              : xtf::XtfAltitudeSource::kAuto;
+  options.line_split.mode =
+      args.split == "none" ? xtf::LineSplitMode::kNone : xtf::LineSplitMode::kTurnsAndGaps;
+  options.line_split.max_heading_change_rad = args.max_turn_deg * std::numbers::pi / 180.0;
+  return options;
+}
+
 const char* ToString(RecordingFormat format) {
   return format == RecordingFormat::kJsf ? "JSF (EdgeTech)" : "XTF";
 }
@@ -62,7 +79,7 @@ RecordingFormat DetectRecordingFormat(const std::filesystem::path& path) {
   return LowerExtension(path) == ".jsf" ? RecordingFormat::kJsf : RecordingFormat::kXtf;
 }
 
-Recording ReadRecording(const std::filesystem::path& path, const XtfArgs& args) {
+Recording ReadRecording(const std::filesystem::path& path, const RecordingOptions& args) {
   if (DetectRecordingFormat(path) == RecordingFormat::kJsf) return ReadJsfRecording(path, args);
   Recording recording;
   recording.file = xtf::ReadXtf(path);
@@ -70,11 +87,11 @@ Recording ReadRecording(const std::filesystem::path& path, const XtfArgs& args) 
   return recording;
 }
 
-Survey SurveyFromRecordings(const std::vector<std::filesystem::path>& paths, const XtfArgs& args,
+Survey SurveyFromRecordings(const std::vector<std::filesystem::path>& paths, const RecordingOptions& args,
                             std::vector<xtf::XtfFileImport>* imports) {
   std::vector<xtf::XtfFile> files;
   for (const std::filesystem::path& path : paths) files.push_back(ReadRecording(path, args).file);
   return xtf::SurveyFromXtfFiles(std::move(files), ResolveXtfOptions(args), imports);
 }
 
-}  // namespace sss::app
+}  // namespace sss::input

@@ -1,4 +1,4 @@
-#include "closures_csv.h"
+#include "sss/slam/loop_closures_csv.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "sss/io/atomic_file.h"
 #include "sss/io/csv.h"
 
-namespace sss::app {
+namespace sss::slam {
 
 void WriteLoopClosuresCsv(const std::filesystem::path& path, const std::vector<slam::LoopClosure>& closures) {
   io::CsvWriter w({"swath_a", "ping_a", "swath_b", "ping_b", "x", "y", "z", "roll", "pitch", "yaw", "sigma_x",
@@ -59,4 +59,4 @@ std::vector<slam::LoopClosure> ReadLoopClosuresCsv(const std::filesystem::path& 
   return out;
 }
 
-}  // namespace sss::app
+}  // namespace sss::slam

@@ -1,5 +1,5 @@
 #pragma once
-// Maps simulator config files (YAML) onto sss::sim::SimulatorOptions, and back. One field table
+// Maps simulator config files (YAML) onto SimulatorOptions, and back. One field table
 // serves reading, writing (--print-config, simulation.yaml) and the documentation.
 
 #include <filesystem>
@@ -7,16 +7,16 @@
 
 #include "sss/sim/options.h"
 
-namespace sss::app {
+namespace sss::sim {
 
 // Applies the keys of the YAML file on top of `options`. Throws sss::InputError naming the file
 // and line for unreadable YAML, unknown keys, wrong types and invalid values.
-void ApplySimulatorConfig(const std::filesystem::path& file, sss::sim::SimulatorOptions& options);
+void ApplySimulatorConfig(const std::filesystem::path& file, SimulatorOptions& options);
 // Same, from YAML text (`source` names it in errors).
 void ApplySimulatorConfigText(const std::string& yaml, const std::string& source,
-                              sss::sim::SimulatorOptions& options);
+                              SimulatorOptions& options);
 
 // Every field as YAML, each with its unit and meaning as a comment.
-std::string SimulatorConfigYaml(const sss::sim::SimulatorOptions& options);
+std::string SimulatorConfigYaml(const SimulatorOptions& options);
 
-}  // namespace sss::app
+}  // namespace sss::sim

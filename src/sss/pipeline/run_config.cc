@@ -1,4 +1,4 @@
-#include "run_config.h"
+#include "sss/pipeline/run_config.h"
 
 #include <fstream>
 #include <sstream>
@@ -10,7 +10,7 @@
 
 #include "sss/core/error.h"
 
-namespace sss::app {
+namespace sss::pipeline {
 namespace {
 
 using Ref = std::variant<double*, int*, bool*, slam::ClosureAcceptance*>;
@@ -170,22 +170,32 @@ void ApplyRunConfig(const std::filesystem::path& file, const RunConfigTargets& t
   ApplyRunConfigText(text.str(), file.string(), targets);
 }
 
-std::string RunConfigYaml(const RunConfigTargets& targets) {
-  std::string out = "# sss-slam run config: every key, its value, unit and meaning.\n";
-  std::string section;
+std::vector<RunConfigKey> RunConfigKeys(const RunConfigTargets& targets) {
+  std::vector<RunConfigKey> out;
   for (const Field& f : Fields(targets)) {
-    if (f.section != section) out += "\n" + (section = f.section) + ":\n";
-    const std::string value = std::visit(
-        [](auto* v) -> std::string {
-          if constexpr (std::is_same_v<std::remove_pointer_t<decltype(v)>, bool>) return *v ? "true" : "false";
-          else if constexpr (std::is_same_v<std::remove_pointer_t<decltype(v)>, slam::ClosureAcceptance>)
-            return AcceptanceName(*v);
-          else return fmt::format("{}", *v);
+    RunConfigKey k{f.section, f.key, "", "", f.doc};
+    std::visit(
+        [&k](auto* v) {
+          using T = std::remove_pointer_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, bool>) k.value = *v ? "true" : "false", k.type = "bool";
+          else if constexpr (std::is_same_v<T, slam::ClosureAcceptance>) k.value = AcceptanceName(*v), k.type = "str";
+          else if constexpr (std::is_same_v<T, int>) k.value = fmt::format("{}", *v), k.type = "int";
+          else k.value = fmt::format("{}", *v), k.type = "float";
         },
         f.ref);
-    out += fmt::format("  {}: {}  # {}\n", f.key, value, f.doc);
+    out.push_back(std::move(k));
   }
   return out;
 }
 
-}  // namespace sss::app
+std::string RunConfigYaml(const RunConfigTargets& targets) {
+  std::string out = "# sss-slam run config: every key, its value, unit and meaning.\n";
+  std::string section;
+  for (const RunConfigKey& k : RunConfigKeys(targets)) {
+    if (k.section != section) out += "\n" + (section = k.section) + ":\n";
+    out += fmt::format("  {}: {}  # {}\n", k.key, k.value, k.doc);
+  }
+  return out;
+}
+
+}  // namespace sss::pipeline

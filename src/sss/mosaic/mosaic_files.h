@@ -7,7 +7,7 @@
 #include "sss/core/survey.h"
 #include "sss/mosaic/mosaic.h"
 
-namespace sss::app {
+namespace sss::mosaic {
 
 struct WrittenMosaic {
   std::string crs_description;  // "local transverse Mercator" or "no CRS"
@@ -15,6 +15,6 @@ struct WrittenMosaic {
 };
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
-WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& mosaic, const Survey& survey);
+WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey);
 
-}  // namespace sss::app
+}  // namespace sss::mosaic

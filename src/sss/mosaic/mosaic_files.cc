@@ -1,15 +1,15 @@
-#include "mosaic_output.h"
+#include "sss/mosaic/mosaic_files.h"
 
 #include <cmath>
 
-#include "survey_input.h"
+#include "sss/io/image_file.h"
 #include "sss/core/error.h"
 #include "sss/geo/local_frame.h"
 #include "sss/io/geotiff.h"
 
-namespace sss::app {
+namespace sss::mosaic {
 
-WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& m, const Survey& survey) {
+WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& m, const Survey& survey) {
   if (m.grid.rows <= 0 || m.grid.cols <= 0 || m.intensity.empty())
     throw InputError(survey.name, "mosaic",
                      "no usable pixel to draw: the masks cover every canonical pixel (see --nadir-mask, --outer-mask)");
@@ -20,12 +20,12 @@ WrittenMosaic WriteMosaicFiles(const std::string& base, const mosaic::Mosaic& m,
   if (survey.origin) georef.crs_wkt = geo::LocalFrame(*survey.origin).CrsWkt();
   io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""));
   io::WriteGeoTiff(base + "_coverage.tif", m.coverage, georef, std::nullopt);
-  WriteImageFile(base + ".png", mosaic::RenderMosaic(m));
-  WriteImageFile(base + "_coverage.png", mosaic::RenderCoverage(m));
+  io::WriteImageFile(base + ".png", RenderMosaic(m));
+  io::WriteImageFile(base + "_coverage.png", RenderCoverage(m));
   WrittenMosaic out;
   out.has_crs = !georef.crs_wkt.empty();
   out.crs_description = out.has_crs ? "local transverse Mercator" : "no CRS";
   return out;
 }
 
-}  // namespace sss::app
+}  // namespace sss::mosaic

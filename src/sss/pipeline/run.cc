@@ -1,0 +1,290 @@
+#include "sss/pipeline/run.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "sss/core/error.h"
+#include "sss/geo/local_frame.h"
+#include "sss/geo/projected_crs.h"
+#include "sss/io/atomic_file.h"
+#include "sss/io/csv.h"
+#include "sss/io/fixes_csv.h"
+#include "sss/mosaic/mosaic_files.h"
+#include "sss/pipeline/run_folder.h"
+
+namespace sss::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<PixelMatch> OracleMatches(const Survey& survey) {
+  std::vector<PixelMatch> out;
+  for (const Correspondence& c : survey.truth->correspondences)
+    out.push_back({c.swath_a, c.ping_a, c.bin_a, c.swath_b, c.ping_b, c.bin_b, 0.0});
+  return out;
+}
+
+// Stage timing and memory, one StageTiming per stage.
+class Stages {
+ public:
+  explicit Stages(const RunCallbacks& callbacks) : callbacks_(callbacks) {}
+  void Progress(const std::string& stage, double fraction) {
+    if (callbacks_.cancel_requested && callbacks_.cancel_requested()) throw Cancelled();
+    if (callbacks_.progress) callbacks_.progress(stage, fraction);
+  }
+  void Done(const std::string& name, const std::string& summary) {
+    const auto now = std::chrono::steady_clock::now();
+    StageTiming t{name, std::chrono::duration<double>(now - last_).count(), PeakRssMib(), summary};
+    last_ = now;
+    if (callbacks_.stage_done) callbacks_.stage_done(t);
+    timings_.push_back(std::move(t));
+  }
+  std::vector<StageTiming> Take() { return std::move(timings_); }
+
+ private:
+  const RunCallbacks& callbacks_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::vector<StageTiming> timings_;
+};
+
+std::string GraphSummary(const GraphStage& g) {
+  if (!g.why_unchanged.empty()) return "skipped: " + g.why_unchanged;
+  const slam::PoseGraphReport& r = g.report;
+  return fmt::format("{} poses, {} odometry and {} loop-closure factors ({} removed by the graph's test), {} position "
+                     "fixes ({} rejected), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale error {:+.3f} % +- {:.3f} %",
+                     r.poses, r.odometry_factors, r.closure_factors, r.rejected_closures.size(), r.fixes_used,
+                     r.fixes_rejected, r.solves, r.initial_cost, r.final_cost, 100.0 * r.speed_scale_error,
+                     100.0 * r.speed_scale_sigma);
+}
+
+}  // namespace
+
+double PeakRssMib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+image::CanonicalOptions ResolveCanonicalOptions(const FrontEndOptions& front_end, const Survey& survey) {
+  image::CanonicalOptions options = front_end.canonical;
+  if (front_end.seabed != "flat" && front_end.seabed != "bathymetry")
+    throw InputError("", "seabed", "expected flat or bathymetry, got '" + front_end.seabed + "'");
+  options.seabed = front_end.seabed == "bathymetry" ? image::SeabedModel::kBathymetry : image::SeabedModel::kFlat;
+  if (options.seabed == image::SeabedModel::kBathymetry && !survey.bathymetry)
+    throw InputError("", "--seabed bathymetry", "the survey has no bathymetry grid");
+  if (const std::string error = options.Check(); !error.empty()) throw InputError("", "", error);
+  return options;
+}
+
+std::string RunOptions::Check() const {
+  if (threads < 0) return "threads: expected 0 (all cores) or more, got " + std::to_string(threads);
+  for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check()})
+    if (!e.empty()) return e;
+  return "";
+}
+
+LoadedFixes LoadFixes(const std::vector<std::string>& files, const Survey& survey, const std::string& crs) {
+  LoadedFixes out;
+  out.files = files;
+  if (files.empty()) return out;
+  std::optional<geo::LocalFrame> frame;
+  if (survey.origin) frame.emplace(*survey.origin);
+  std::unique_ptr<geo::ProjectedToGeodetic> projected;
+  if (!crs.empty()) {
+    try {
+      projected = std::make_unique<geo::ProjectedToGeodetic>(crs);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "--crs", e.what());
+    }
+  }
+  for (const std::string& file : files) {
+    std::vector<PositionFix> f = io::ReadFixesCsv(file, frame ? &*frame : nullptr, projected.get());
+    out.fixes.insert(out.fixes.end(), f.begin(), f.end());
+  }
+  std::stable_sort(out.fixes.begin(), out.fixes.end(),
+                   [](const PositionFix& a, const PositionFix& b) { return a.time_s < b.time_s; });
+  return out;
+}
+
+std::vector<image::CanonicalSwath> CanonicalImages(const Survey& survey, const std::vector<Trajectory>& dr,
+                                                   const image::CanonicalOptions& options) {
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<image::CanonicalSwath> out;
+  for (size_t s = 0; s < survey.swaths.size(); ++s)
+    out.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar,
+                                       image::MakeCanonicalGeoreference(dr[s], survey.sonar, options, bathymetry),
+                                       options));
+  return out;
+}
+
+MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
+  MatchStage out;
+  out.matched = match::MatchSurvey(survey, dr, options.matching);
+  out.matches = options.oracle ? OracleMatches(survey) : out.matched.pixel_matches;
+  return out;
+}
+
+ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
+                              const SonarDescription& sonar, const slam::RelativePoseOptions& options) {
+  ClosureStage out;
+  out.closures = slam::EstimateLoopClosures(matches, dr, sonar, options, &out.report, nullptr, &out.problems);
+  return out;
+}
+
+GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures, const std::vector<PositionFix>& fixes,
+                      const slam::PoseGraphOptions& options) {
+  GraphStage out;
+  out.corrected = dr;
+  if (closures->closures.empty() && fixes.empty()) return out;
+  // The graph places the fixes itself and reports each one's outcome.
+  out.corrected = slam::OptimizePoseGraph(dr, closures->closures, fixes, options, &out.report);
+  // The graph's rejections, marked on the problems (accepted closures keep their order there).
+  std::vector<size_t> accepted_index;
+  for (size_t k = 0; k < closures->problems.size(); ++k)
+    if (closures->problems[k].outcome == slam::ProblemOutcome::kAccepted) accepted_index.push_back(k);
+  for (const int k : out.report.rejected_closures)
+    closures->problems[accepted_index[k]].outcome = slam::ProblemOutcome::kRejectedByGraph;
+  closures->report = slam::ClosureReport::Of(closures->problems);
+  return out;
+}
+
+MosaicStage BuildMosaic(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                        const std::vector<image::CanonicalSwath>& canonical,
+                        const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options) {
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<image::SwathGeoreference> geos;
+  for (size_t s = 0; s < survey.swaths.size(); ++s)
+    geos.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+  MosaicStage out;
+  out.mosaic = mosaic::BuildMosaic(canonical, geos, options);
+  const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(*out.mosaic, {});
+  out.mean_ncc = consistency.mean_ncc;
+  out.pairs = consistency.scored_pairs;
+  out.per_pair = consistency.pairs;
+  return out;
+}
+
+RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult r;
+  r.input = request.source.input;
+  r.options = request.options;
+  RunOptions& options = r.options;
+  options.relative.threads = options.graph.threads = options.matching.threads = options.mosaic.threads =
+      options.threads;
+  if (const std::string e = options.Check(); !e.empty()) throw InputError("", "", e);
+  // The folder is checked (and its temporary sibling made) before any work.
+  std::optional<RunFolder> folder;
+  if (!request.out.empty()) folder.emplace(request.out);
+
+  Stages stages(callbacks);
+  stages.Progress("reading", 0.0);
+  auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(request.source, &r.notes, &r.recorded_every_ping));
+  r.survey = survey_owned;
+  const Survey& survey = *survey_owned;
+  r.dr = input::ChooseTrajectories(survey, request.source, &r.trajectory_label);
+  options.matching.canonical = ResolveCanonicalOptions(options.front_end, survey);
+  if (const std::string e = options.matching.Check(); !e.empty()) throw InputError("", "", e);
+  if (options.oracle && !survey.truth)
+    throw InputError(request.source.input, "--oracle", "the survey has no truth/correspondences.csv");
+  std::vector<std::string> fix_files = request.fix_files;
+  const fs::path folder_fixes = fs::path(request.source.input) / "fixes.csv";
+  if (fix_files.empty() && request.folder_fixes && fs::is_directory(request.source.input) && fs::exists(folder_fixes))
+    fix_files.push_back(folder_fixes.string());
+  r.fixes = LoadFixes(fix_files, survey, request.source.xtf.crs);
+  stages.Done("read", fmt::format("{} swaths, {} pings{}", survey.swaths.size(), survey.NumPings(),
+                                  r.fixes.files.empty() ? "" : fmt::format(", {} position fixes", r.fixes.fixes.size())));
+
+  stages.Progress("canonical images, keypoints, matching", 0.1);
+  if (options.loop_closures)
+    r.match = MatchSwaths(survey, r.dr, options);
+  else if (options.mosaics)  // the canonical images only, for the mosaics
+    r.match.matched.canonical = CanonicalImages(survey, r.dr, options.matching.canonical);
+  stages.Done("match", !options.loop_closures
+                           ? std::string("skipped (--no-loop-closures)")
+                           : fmt::format("{} overlapping pairs, {} {}", r.match.matched.overlapping_pairs.size(),
+                                         r.match.matches.size(), options.oracle ? "oracle correspondences" : "matches"));
+
+  stages.Progress("relative poses", 0.4);
+  r.closures = EstimateClosures(r.match.matches, r.dr, survey.sonar, options.relative);
+  const slam::ClosureReport& cr = r.closures.report;
+  stages.Done("relative poses",
+              fmt::format("{} problems, {} loop closures accepted ({} not converged, {} without covariance, {} too "
+                          "uncertain, {} inconsistent with the DR, {} with their pair, {} not reducing the "
+                          "disagreement)",
+                          cr.problems, cr.accepted, cr.not_converged, cr.no_covariance, cr.too_uncertain,
+                          cr.inconsistent_with_dr, cr.inconsistent_with_pair, cr.disagreement_not_reduced));
+
+  stages.Progress("pose graph", 0.6);
+  r.graph = SolveGraph(r.dr, &r.closures, r.fixes.fixes, options.graph);
+  if (r.graph.report.solves == 0) {  // nothing in the graph: the trajectory is the DR's
+    r.graph.why_unchanged = !options.loop_closures                       ? "--no-loop-closures"
+                            : r.match.matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
+                            : r.match.matches.empty()                   ? "no matches between the overlapping swaths"
+                                                                        : "no relative pose passed the acceptance tests";
+    if (!r.fixes.fixes.empty()) r.graph.why_unchanged += ", and no position fix inside the survey's time span";
+  }
+  stages.Done("pose graph", GraphSummary(r.graph));
+  {  // Fixes the graph could not use.
+    std::map<slam::FixOutcome, int> count;
+    for (const slam::FixOutcome o : r.graph.report.fix_outcomes) ++count[o];
+    if (count[slam::FixOutcome::kOutsideSpan] > 0)
+      r.notes.push_back(fmt::format("{} of {} position fixes are outside the survey's time span ({} .. {} s) and were "
+                                    "ignored",
+                                    count[slam::FixOutcome::kOutsideSpan], r.fixes.fixes.size(),
+                                    io::FormatCsvNumber(survey.swaths.front().nav.front().time_s),
+                                    io::FormatCsvNumber(survey.swaths.back().nav.back().time_s)));
+    if (count[slam::FixOutcome::kInGap] > 0)
+      r.notes.push_back(fmt::format("{} position fixes fall between pings more than {} s apart (turns cut out of the "
+                                    "survey) and were ignored",
+                                    count[slam::FixOutcome::kInGap], io::FormatCsvNumber(options.graph.max_fix_gap_s)));
+  }
+  // The correction carried through the turns to every recorded ping.
+  try {
+    r.every_ping = slam::CorrectedNavigationForEveryPing(r.recorded_every_ping, r.graph.corrected);
+  } catch (const std::invalid_argument& e) {
+    r.notes.push_back(std::string("trajectory_slam_all.csv not written: ") + e.what());
+  }
+  if (survey.truth) {
+    r.ate_dr = slam::AbsoluteTrajectoryError(r.dr, survey.truth->trajectory);
+    r.ate_slam = slam::AbsoluteTrajectoryError(r.graph.corrected, survey.truth->trajectory);
+  }
+
+  stages.Progress("writing", 0.75);
+  if (folder) r.files_written = WriteRunFiles(r, folder->staging());
+  if (options.mosaics) {
+    stages.Progress("mosaics", 0.8);
+    for (const bool slam_side : {false, true}) {
+      MosaicStage m = BuildMosaic(survey, slam_side ? r.graph.corrected : r.dr, r.match.matched.canonical,
+                                  options.matching.canonical, options.mosaic);
+      const std::string base = slam_side ? "mosaic_slam" : "mosaic_dr";
+      if (folder) {
+        mosaic::WriteMosaicFiles((folder->staging() / base).string(), *m.mosaic, survey);
+        for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
+          r.files_written.push_back(base + suffix);
+        if (!request.keep_mosaics) m.mosaic.reset();
+      }
+      (slam_side ? r.mosaic_slam : r.mosaic_dr) = std::move(m);
+    }
+    stages.Done("mosaics", fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc,
+                                       r.mosaic_slam->mean_ncc));
+  }
+  r.stages = stages.Take();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.peak_rss_mib = PeakRssMib();
+  if (folder) {
+    io::WriteFileAtomically(folder->staging() / "run.json", RunJson(r).dump(2) + "\n");
+    r.files_written.push_back("run.json");
+    folder->Commit();
+    r.out = request.out;
+  }
+  return r;
+}
+
+}  // namespace sss::pipeline
