@@ -130,6 +130,10 @@ struct PyStageResult {  // single stages
   std::shared_ptr<const Survey> survey;
   pipeline::MatchStage match;
 };
+struct PyClosures {
+  std::shared_ptr<const Survey> survey;
+  pipeline::ClosureStage closures;
+};
 
 // Run config keys (sections matching, relative_pose, pose_graph) from (section, key, yaml
 // value) triples; errors name the keyword argument.
@@ -375,6 +379,39 @@ PYBIND11_MODULE(_core, m) {
       out->match = pipeline::MatchSwaths(*s.survey, LoggedNavigation(*s.survey), r.options);
     }
     return out;
+  });
+
+  py::class_<PyClosures>(m, "ClosureResult")
+      .def_property_readonly("loop_closures", [](const PyClosures& c) { return ClosureArray(c.closures.problems); })
+      .def_property_readonly("accepted", [](const PyClosures& c) { return c.closures.report.accepted; })
+      .def_property_readonly("problems", [](const PyClosures& c) { return c.closures.report.problems; });
+
+  m.def("relative_poses", [](const PySurvey& s, const PyStageResult& matched, const py::dict& request) {
+    const pipeline::RunRequest r = RequestFromDict(request);
+    auto out = std::make_unique<PyClosures>();
+    out->survey = s.survey;
+    {
+      py::gil_scoped_release release;
+      slam::RelativePoseOptions options = r.options.relative;
+      options.threads = r.options.threads;
+      out->closures = pipeline::EstimateClosures(matched.match.matches, LoggedNavigation(*s.survey), s.survey->sonar,
+                                                 options);
+    }
+    return out;
+  });
+
+  m.def("pose_graph", [](const PySurvey& s, PyClosures& closures, const py::dict& request) {
+    const pipeline::RunRequest r = RequestFromDict(request);
+    pipeline::GraphStage graph;
+    {
+      py::gil_scoped_release release;
+      const std::vector<Trajectory> dr = LoggedNavigation(*s.survey);
+      const pipeline::LoadedFixes fixes = pipeline::LoadFixes(r.fix_files, *s.survey, r.source.xtf.crs);
+      slam::PoseGraphOptions options = r.options.graph;
+      options.threads = r.options.threads;
+      graph = pipeline::SolveGraph(dr, &closures.closures, fixes.fixes, options);
+    }
+    return NavArray(graph.corrected);
   });
 
   m.def("config_keys", [] {

@@ -20,10 +20,11 @@ import os
 from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 
 from . import _core
-from ._core import Cancelled, InputError, MatchResult, RunResult, Survey
+from ._core import Cancelled, ClosureResult, InputError, MatchResult, RunResult, Survey
 
 __all__ = [
     "Cancelled",
+    "ClosureResult",
     "InputError",
     "MatchResult",
     "RunResult",
@@ -31,8 +32,10 @@ __all__ = [
     "config_defaults",
     "evaluate",
     "match",
+    "pose_graph",
     "presets",
     "read_survey",
+    "relative_poses",
     "run",
     "simulate",
 ]
@@ -190,6 +193,27 @@ def match(survey: Survey, *, seabed: str = "flat", ground_bin_m: float = 0.0, na
     request = _request(".", None, None, False, None, False, seabed, ground_bin_m, nadir_mask_bins,
                        outer_mask_bins, 0.25, False, True, False, True, False, threads, source, options)
     return _core.match(survey, request)
+
+
+def _stage_request(threads: int, options: Mapping[str, Any], fixes=None, crs: str = "") -> dict:
+    source = {"input": ".", "trajectory": "", "truth": False, "bins_per_side": 0, "frequency": "low",
+              "navigation": "auto", "altitude": "auto", "split": "turns", "max_turn_deg": 30.0, "crs": crs}
+    return _request(".", None, fixes, False, None, False, "flat", 0.0, 10, 90, 0.25, False, True, False,
+                    True, False, threads, source, options)
+
+
+def relative_poses(survey: Survey, matched: MatchResult, *, threads: int = 0, **options: Any) -> ClosureResult:
+    """The relative-pose stage alone: every two-ping problem of `matched`'s matches, solved and
+    tested (``relative_pose`` config keys), along the survey's logged navigation."""
+    return _core.relative_poses(survey, matched, _stage_request(threads, options))
+
+
+def pose_graph(survey: Survey, closures: ClosureResult, *, fixes=None, crs: str = "", threads: int = 0,
+               **options: Any):
+    """The pose-graph stage alone on the accepted closures (and position fixes, if given); returns
+    the corrected trajectory as a structured array. Marks the closures the graph rejects on
+    `closures`. ``pose_graph`` config keys as keywords."""
+    return _core.pose_graph(survey, closures, _stage_request(threads, options, fixes, crs))
 
 
 def simulate(preset: str = "small", seed: Optional[int] = 1, out: Optional[PathLike] = None, *,

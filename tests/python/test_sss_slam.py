@@ -162,13 +162,19 @@ def test_a_failing_progress_callback_stops_the_run_and_leaves_no_folder(small, t
     assert os.listdir(tmp_path) == []  # neither the folder nor its temporary sibling
 
 
-def test_the_match_stage_alone_gives_the_runs_matches(small, runs):
+def test_the_stages_one_by_one_give_the_runs_results(small, runs):
     folder, _ = small
     *_, result, _ = runs
     survey = sss_slam.read_survey(folder)
     m = sss_slam.match(survey)
     assert len(m.overlapping_pairs) >= 2
     assert np.array_equal(m.matches, result.matches)
+    closures = sss_slam.relative_poses(survey, m)
+    assert closures.problems == len(result.loop_closures) and closures.accepted > 0
+    slam = sss_slam.pose_graph(survey, closures)
+    assert np.array_equal(slam, result.trajectory_slam)
+    # The graph's rejections are marked on the closures, as in the run.
+    assert np.array_equal(closures.loop_closures, result.loop_closures)
 
 
 def test_evaluate_returns_the_metrics_it_writes(runs):
