@@ -260,6 +260,16 @@ expect 0 "" -- "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-loop-closures
 grep -qE "position fixes: [0-9]+ used, 0 rejected" "$work/out" || fail "run --fixes does not report the fixes: $(cat "$work/out")"
 grep -q "loop closures skipped (--no-loop-closures)" "$work/out" || fail "run --no-loop-closures does not say it skipped them"
 grep -q "1 of [0-9]* position fixes are outside the survey's time span" "$work/out" || fail "run --fixes does not note the late fix"
+# With fixes and closures, twice: the same files, and the same run.json but for the timings (the
+# graph's marginal covariance once changed in the last digits from run to run).
+"$bin" run "$work/a" --fixes "$work/fixes.csv" --no-mosaics --out "$work/run_fix_a" > /dev/null 2>&1
+"$bin" run "$work/a" --fixes "$work/fixes.csv" --no-mosaics --out "$work/run_fix_b" > /dev/null 2>&1
+for f in trajectory_slam.csv trajectory_slam_all.csv loop_closures.csv fix_residuals.csv trajectories.geojson run.gpkg; do
+  cmp -s "$work/run_fix_a/$f" "$work/run_fix_b/$f" || fail "run with fixes twice: $f differs"
+done
+strip_timings() { sed -E 's/"(seconds|peak_rss_mib)": [0-9.e+-]+/"\1": 0/; s/_fix_[ab]/_fix_x/g' "$1"; }
+[ "$(strip_timings "$work/run_fix_a/run.json")" = "$(strip_timings "$work/run_fix_b/run.json")" ] \
+  || fail "run with fixes twice: run.json differs beyond the timings"
 [ -s "$work/run_fix/fix_residuals.csv" ] || fail "run --fixes wrote no fix_residuals.csv"
 grep -q ',late,outside_span,' "$work/run_fix/fix_residuals.csv" || fail "fix_residuals.csv does not mark the late fix"
 grep -q '"heading_bias"' "$work/run_fix/run.json" || fail "run.json has no heading bias"

@@ -29,7 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// Degrees from radians, as x * 180 / pi (not x * (180 / pi): run.json keeps its last digits).
+double Deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
 fs::path WithoutTrailingSeparator(const fs::path& path) {
   fs::path p = path.lexically_normal();
@@ -227,8 +228,8 @@ json RunJson(const RunResult& r) {
                             {"residual_m", g.fix_residual_m[k].norm()}});
     f["rejected_fixes"] = rejected;
     if (g.heading_bias_estimated)
-      f["heading_bias"] = {{"deg", g.heading_bias_rad * kDegPerRad}, {"sigma_deg", g.heading_bias_sigma_rad * kDegPerRad}};
-    f["initial_alignment"] = {{"yaw_deg", g.initial_alignment.yaw_rad * kDegPerRad},
+      f["heading_bias"] = {{"deg", Deg(g.heading_bias_rad)}, {"sigma_deg", Deg(g.heading_bias_sigma_rad)}};
+    f["initial_alignment"] = {{"yaw_deg", Deg(g.initial_alignment.yaw_rad)},
                               {"translation_m", {g.initial_alignment.translation_m.x(), g.initial_alignment.translation_m.y()}}};
     j["fixes"] = f;
   }
