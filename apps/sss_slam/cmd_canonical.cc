@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "front_end_args.h"
 #include "survey_input.h"
+#include "sss/io/atomic_file.h"
 #include "sss/io/image_file.h"
 #include "sss/image/canonical.h"
 
@@ -27,7 +28,7 @@ int RunCanonical(const CanonicalArgs& args) {
   std::string label;
   const std::vector<Trajectory> trajectories = ChooseTrajectories(survey, args.input, &label);
   const image::CanonicalOptions options = ResolveCanonicalOptions(args.front_end, survey);
-  fs::create_directories(args.out);
+  io::CreateOutputFolder(args.out);
   int usable_percent_sum = 0;
   for (size_t s = 0; s < survey.swaths.size(); ++s) {
     const image::SwathGeoreference geo = image::MakeCanonicalGeoreference(

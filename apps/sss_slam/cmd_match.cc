@@ -75,10 +75,10 @@ int RunMatch(MatchArgs args) {
   const match::SurveyMatches result = match::MatchSurvey(survey, trajectories, args.options);
 
   progress.Update("writing", 0.9);
-  fs::create_directories(args.out);
+  io::CreateOutputFolder(args.out);
   io::WriteMatchesCsv(fs::path(args.out) / "matches.csv", result.pixel_matches);
   if (args.pictures) {
-    fs::create_directories(fs::path(args.out) / "pairs");
+    io::CreateOutputFolder(fs::path(args.out) / "pairs");
     for (const match::PairMatches& pair : result.pairs)
       io::WriteImageFile((fs::path(args.out) / "pairs" / fmt::format("matches_{}_{}.jpg", pair.swath_a, pair.swath_b)).string(),
                      MatchPicture(result.canonical[pair.swath_a], result.canonical[pair.swath_b], pair));

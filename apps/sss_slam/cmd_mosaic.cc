@@ -74,7 +74,7 @@ int RunMosaic(MosaicArgs args) {
 
   progress.Update("writing", 0.9);
   const std::string base = Base(args.out);
-  if (fs::path(base).has_parent_path()) fs::create_directories(fs::path(base).parent_path());
+  if (fs::path(base).has_parent_path()) io::CreateOutputFolder(fs::path(base).parent_path());
   const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey);
 
   nlohmann::json j;

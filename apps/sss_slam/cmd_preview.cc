@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "sss/input/recording.h"
 #include "survey_input.h"
+#include "sss/io/atomic_file.h"
 #include "sss/io/image_file.h"
 #include "sss/core/error.h"
 #include "sss/io/survey_io.h"
@@ -78,7 +79,7 @@ int RunPreview(const PreviewArgs& args) {
   options.max_width_px = args.max_width_px;
   if (args.inputs.size() == 1 && fs::is_directory(args.inputs[0]) && !args.swath) {
     const Survey survey = io::ReadSurvey(args.inputs[0]);
-    fs::create_directories(args.out);
+    io::CreateOutputFolder(args.out);
     for (const Swath& swath : survey.swaths)
       io::WriteImageFile((fs::path(args.out) / (swath.name + ".png")).string(),
                viz::RenderWaterfallPreview(SelectPings(swath.waterfall, args.pings, swath.name), options));

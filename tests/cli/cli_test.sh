@@ -355,6 +355,9 @@ expect 2 "precious" -- "$bin" simulate --preset small --out "$work/precious"
 echo keep > "$work/a_file"
 expect 2 "a_file: --out: exists and is not a folder" -- "$bin" run "$work/a" --no-mosaics --out "$work/a_file"
 expect 2 "a_file/run: --out: cannot create its parent folder" -- "$bin" run "$work/a" --no-mosaics --out "$work/a_file/run"
+for command in canonical mosaic match preview; do  # every command's --out, not only run's
+  expect 2 "a_file/x(/y)?: --out: cannot create the folder" -- "$bin" "$command" "$work/a" --out "$work/a_file/x/y"
+done
 expect 2 "precious: --out: is a folder that holds no run.json" -- "$bin" run "$work/a" --no-mosaics --out "$work/precious"
 [ "$(cat "$work/precious/file.txt")" = keep ] || fail "run touched a folder that was not a run's"
 mkdir -p "$work/locked" && chmod 555 "$work/locked"

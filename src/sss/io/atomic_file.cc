@@ -63,6 +63,14 @@ void RemoveQuietly(const fs::path& path) {
 
 }  // namespace
 
+void CreateOutputFolder(const fs::path& path, const std::string& where) {
+  std::error_code error;
+  fs::create_directories(path, error);
+  if (error || !fs::is_directory(path))
+    throw InputError(path.string(), where,
+                     "cannot create the folder: " + (error ? error.message() : std::string("a file is in the way")));
+}
+
 fs::path UniqueSiblingPath(const fs::path& path, std::string_view tag) {
   static std::atomic<unsigned> counter{0};
   static const unsigned long long process_salt = [] {

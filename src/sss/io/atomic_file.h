@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <string_view>
 
 namespace sss::io {
@@ -19,6 +20,10 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 void WriteFileAtomicallyWith(
     const std::filesystem::path& path,
     const std::function<bool(const std::filesystem::path& temp_path)>& write);
+
+// Creates `path` and its parents if missing. Throws sss::InputError naming `path` and `where`
+// (e.g. "--out") when it cannot: a file in the way, no permission.
+void CreateOutputFolder(const std::filesystem::path& path, const std::string& where = "--out");
 
 // A path in the same directory as `path` that no other call (in any process) returns, of the form
 // "<dir>/.<filename>.<tag>-<unique><extension>". Nothing is created.
