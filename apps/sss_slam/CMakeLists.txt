@@ -6,3 +6,4 @@ target_link_libraries(sss_slam_cli PRIVATE sss::eval sss::geo sss::image sss::in
                                            yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog
                                            opencv_imgcodecs)
 sss_target_settings(sss_slam_cli)
+install(TARGETS sss_slam_cli RUNTIME DESTINATION bin)

@@ -205,7 +205,9 @@ pipeline::RunCallbacks PythonCallbacks(const py::object& progress) {
     };
   c.cancel_requested = [] {
     py::gil_scoped_acquire gil;
-    return PyErr_CheckSignals() != 0;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyErr_Clear();  // the KeyboardInterrupt becomes Cancelled, raised when Run() unwinds
+    return true;
   };
   return c;
 }

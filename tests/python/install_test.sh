@@ -10,6 +10,7 @@ cmake --install "$build" --prefix "$prefix" > "$prefix/install.log"
 test -f "$prefix/$site/sss_slam/__init__.py"
 test -f "$prefix/$site/sss_slam/__init__.pyi"
 ls "$prefix/$site/sss_slam/"_core*.so > /dev/null
+"$prefix/bin/sss-slam" --version > /dev/null
 xtf="$data/real/opensidescan/scotsman-iver2.xtf"
 cd "$prefix"
 env -i HOME="$prefix" PATH=/usr/bin:/bin PYTHONPATH="$prefix/$site" "$python" - "$xtf" <<'PY'

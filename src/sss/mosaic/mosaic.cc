@@ -108,42 +108,84 @@ float SampleCanonical(const image::CanonicalSwath& c, const cv::Mat_<uchar>& mas
   return mask(pn, cn) ? c.intensity(pn, cn) : kNaN;
 }
 
-void RasteriseSwath(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
-                    const GroundGrid& grid, const MosaicOptions& o, cv::Mat_<float>& value,
-                    cv::Mat_<float>& quality) {
+// A swath's quads: the ground positions of its column-block edges, ping by ping and side by side,
+// and the blocks worth drawing (a usable pixel on either ping).
+struct SwathQuads {
+  std::vector<int> edges;                                    // block edges, bins
+  std::vector<std::vector<Eigen::Vector2d>> position[2];     // [side][ping][edge], world north/east
+  cv::Rect window;                                           // fine-grid cells the quads may touch
+};
+
+bool BlockUsable(const cv::Mat_<uchar>& mask, const RangeAxis& axis, Side side, int p, int b0, int b1) {
+  for (int b = b0; b <= b1; ++b)
+    if (mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side))) return true;
+  return false;
+}
+
+// Cell range of the quad (a, b, c, d) on `grid`, clipped: rows [r0, r1], cols [c0, c1].
+void QuadCells(const GroundGrid& grid, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+               const Eigen::Vector2d& d, int* r0, int* r1, int* c0, int* c1) {
+  const Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(c).cwiseMin(d);
+  const Eigen::Vector2d hi = a.cwiseMax(b).cwiseMax(c).cwiseMax(d);
+  *r0 = std::max(0, static_cast<int>(std::floor((grid.north_max_m - hi.x()) / grid.resolution_m - 0.5)));
+  *r1 = std::min(grid.rows - 1, static_cast<int>(std::ceil((grid.north_max_m - lo.x()) / grid.resolution_m - 0.5)));
+  *c0 = std::max(0, static_cast<int>(std::floor((lo.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
+  *c1 = std::min(grid.cols - 1, static_cast<int>(std::ceil((hi.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
+}
+
+// The quads of a swath and the window of the grid they touch, aligned to `align` cells (so that
+// k x k block means of the window fall on the grid's blocks).
+SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
+                     const GroundGrid& grid, const MosaicOptions& o, int align) {
+  SwathQuads q;
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
   const int bins = axis.bins_per_side;
   const int step = std::max(1, o.columns_per_quad);
-  std::vector<int> edges;
-  for (int b = 0; b < bins - 1; b += step) edges.push_back(b);
-  edges.push_back(bins - 1);
-  const double preferred = o.preferred_range_fraction * bins * axis.bin_size_m;
-  // Horizontal positions of the block edges of ping p, per side.
-  auto edge_positions = [&](int p, Side side) {
-    std::vector<Eigen::Vector2d> out;
-    for (int b : edges) out.push_back(geo.SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
-    return out;
-  };
+  for (int b = 0; b < bins - 1; b += step) q.edges.push_back(b);
+  q.edges.push_back(bins - 1);
+  int r_lo = grid.rows, r_hi = -1, c_lo = grid.cols, c_hi = -1;
   for (Side side : {Side::kPort, Side::kStarboard}) {
-    std::vector<Eigen::Vector2d> current = edge_positions(0, side);
-    for (int p = 0; p + 1 < geo.NumPings(); ++p) {
-      const std::vector<Eigen::Vector2d> next = edge_positions(p + 1, side);
-      for (size_t e = 0; e + 1 < edges.size(); ++e) {
-        const int b0 = edges[e], b1 = edges[e + 1];
-        // Skip blocks without any usable pixel on either ping.
-        bool any = false;
-        for (int b = b0; b <= b1 && !any; ++b)
-          any = mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side));
-        if (!any) continue;
+    std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[side == Side::kPort ? 0 : 1];
+    pos.resize(geo.NumPings());
+    for (int p = 0; p < geo.NumPings(); ++p)
+      for (int b : q.edges) pos[p].push_back(geo.SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
+    for (int p = 0; p + 1 < geo.NumPings(); ++p)
+      for (size_t e = 0; e + 1 < q.edges.size(); ++e) {
+        if (!BlockUsable(mask, axis, side, p, q.edges[e], q.edges[e + 1])) continue;
+        int r0, r1, c0, c1;
+        QuadCells(grid, pos[p][e], pos[p][e + 1], pos[p + 1][e + 1], pos[p + 1][e], &r0, &r1, &c0, &c1);
+        if (r0 > r1 || c0 > c1) continue;
+        r_lo = std::min(r_lo, r0), r_hi = std::max(r_hi, r1), c_lo = std::min(c_lo, c0), c_hi = std::max(c_hi, c1);
+      }
+  }
+  if (r_hi < r_lo || c_hi < c_lo) return q;  // nothing to draw: an empty window
+  r_lo -= r_lo % align, c_lo -= c_lo % align;
+  r_hi = std::min(grid.rows, (r_hi / align + 1) * align), c_hi = std::min(grid.cols, (c_hi / align + 1) * align);
+  q.window = cv::Rect(c_lo, r_lo, c_hi - c_lo, r_hi - r_lo);
+  return q;
+}
+
+// Draws the swath into `value` and `quality`, which cover q.window of `grid`.
+void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q, const GroundGrid& grid,
+                    const MosaicOptions& o, cv::Mat_<float>& value, cv::Mat_<float>& quality) {
+  const RangeAxis& axis = canonical.ground_axis;
+  const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
+  const int bins = axis.bins_per_side;
+  const double preferred = o.preferred_range_fraction * bins * axis.bin_size_m;
+  const int wr = q.window.y, wc = q.window.x;
+  for (Side side : {Side::kPort, Side::kStarboard}) {
+    const std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[side == Side::kPort ? 0 : 1];
+    for (int p = 0; p + 1 < static_cast<int>(pos.size()); ++p) {
+      const std::vector<Eigen::Vector2d>& current = pos[p];
+      const std::vector<Eigen::Vector2d>& next = pos[p + 1];
+      for (size_t e = 0; e + 1 < q.edges.size(); ++e) {
+        const int b0 = q.edges[e], b1 = q.edges[e + 1];
+        if (!BlockUsable(mask, axis, side, p, b0, b1)) continue;  // no usable pixel on either ping
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
         const QuadInverse inverse(a, bq, c, d);
-        const Eigen::Vector2d lo = a.cwiseMin(bq).cwiseMin(c).cwiseMin(d);
-        const Eigen::Vector2d hi = a.cwiseMax(bq).cwiseMax(c).cwiseMax(d);
-        const int row_min = std::max(0, static_cast<int>(std::floor((grid.north_max_m - hi.x()) / grid.resolution_m - 0.5)));
-        const int row_max = std::min(grid.rows - 1, static_cast<int>(std::ceil((grid.north_max_m - lo.x()) / grid.resolution_m - 0.5)));
-        const int col_min = std::max(0, static_cast<int>(std::floor((lo.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
-        const int col_max = std::min(grid.cols - 1, static_cast<int>(std::ceil((hi.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
+        int row_min, row_max, col_min, col_max;
+        QuadCells(grid, a, bq, c, d, &row_min, &row_max, &col_min, &col_max);
         for (int r = row_min; r <= row_max; ++r)
           for (int col = col_min; col <= col_max; ++col) {
             const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
@@ -152,15 +194,15 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const image::SwathGe
             if (!inverse.Invert(x, &s, &t)) continue;
             const double bin = b0 + s * (b1 - b0);
             const double score = std::abs((bin + 0.5) * axis.bin_size_m - preferred);
-            if (score >= quality(r, col)) continue;
+            float& best = quality(r - wr, col - wc);
+            if (score >= best) continue;
             const double column = side == Side::kPort ? bins - 1 - bin : bins + bin;
             const float v = SampleCanonical(canonical, mask, p + t, column);
             if (!std::isfinite(v)) continue;
-            value(r, col) = v;
-            quality(r, col) = static_cast<float>(score);
+            value(r - wr, col - wc) = v;
+            best = static_cast<float>(score);
           }
       }
-      current = next;
     }
   }
 }
@@ -218,40 +260,62 @@ Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
   fine.rows *= k;
   fine.cols *= k;
   const int n = static_cast<int>(canonical.size());
+  // Each swath is drawn into the window of the grid it touches only (a line covers a strip of a
+  // survey: the full grid per swath held n times the memory and blended n times the cells).
   std::vector<cv::Mat_<float>> layers(n), quality(n);
+  std::vector<cv::Rect> windows(n);
   ParallelFor(0, n, [&](int s) {
-    layers[s] = cv::Mat_<float>(fine.rows, fine.cols, kNaN);
-    quality[s] = cv::Mat_<float>(fine.rows, fine.cols, kWorst);
-    RasteriseSwath(canonical[s], geos[s], fine, o, layers[s], quality[s]);
+    const SwathQuads quads = MakeQuads(canonical[s], geos[s], fine, o, k);
+    windows[s] = quads.window;
+    layers[s] = cv::Mat_<float>(quads.window.height, quads.window.width, kNaN);
+    quality[s] = cv::Mat_<float>(quads.window.height, quads.window.width, kWorst);
+    RasteriseSwath(canonical[s], quads, fine, o, layers[s], quality[s]);
   }, o.threads);
 
   cv::Mat_<float> blended(fine.rows, fine.cols, kNaN);
   ParallelFor(0, fine.rows, [&](int r) {
-    for (int c = 0; c < fine.cols; ++c) {
+    // The swaths whose window holds row r, and the columns where each one's starts and ends.
+    std::vector<int> here;
+    for (int s = 0; s < n; ++s)
+      if (r >= windows[s].y && r < windows[s].y + windows[s].height) here.push_back(s);
+    if (here.empty()) return;
+    int c_lo = fine.cols, c_hi = 0;
+    for (const int s : here) c_lo = std::min(c_lo, windows[s].x), c_hi = std::max(c_hi, windows[s].x + windows[s].width);
+    for (int c = c_lo; c < c_hi; ++c) {
       float best = kWorst, chosen = kNaN;
       double sum = 0.0;
       int count = 0;
-      for (int s = 0; s < n; ++s) {
-        const float v = layers[s](r, c);
+      for (const int s : here) {  // in swath order, as the blend's ties are broken
+        const cv::Rect& w = windows[s];
+        if (c < w.x || c >= w.x + w.width) continue;
+        const float v = layers[s](r - w.y, c - w.x);
         if (!std::isfinite(v)) continue;
         ++count;
         sum += v;
-        if (quality[s](r, c) < best) best = quality[s](r, c), chosen = v;
+        const float q = quality[s](r - w.y, c - w.x);
+        if (q < best) best = q, chosen = v;
       }
       if (count > 0) blended(r, c) = o.blend == Blend::kBestRange ? chosen : static_cast<float>(sum / count);
     }
   }, o.threads, 16);
   quality.clear();
   mosaic.intensity = BlockMean(blended, k);
+  blended.release();
   mosaic.layers.resize(n);
-  for (int s = 0; s < n; ++s) mosaic.layers[s] = BlockMean(layers[s], k);
+  mosaic.layer_windows.resize(n);
+  for (int s = 0; s < n; ++s) {
+    mosaic.layers[s] = BlockMean(layers[s], k);
+    layers[s].release();
+    mosaic.layer_windows[s] = cv::Rect(windows[s].x / k, windows[s].y / k, mosaic.layers[s].cols, mosaic.layers[s].rows);
+  }
   mosaic.coverage = cv::Mat_<uchar>(mosaic.grid.rows, mosaic.grid.cols, uchar{0});
-  for (int r = 0; r < mosaic.grid.rows; ++r)
-    for (int c = 0; c < mosaic.grid.cols; ++c) {
-      int count = 0;
-      for (int s = 0; s < n; ++s) count += std::isfinite(mosaic.layers[s](r, c)) ? 1 : 0;
-      mosaic.coverage(r, c) = static_cast<uchar>(std::min(count, 255));
-    }
+  for (int s = 0; s < n; ++s) {
+    const cv::Rect& w = mosaic.layer_windows[s];
+    for (int r = 0; r < w.height; ++r)
+      for (int c = 0; c < w.width; ++c)
+        if (std::isfinite(mosaic.layers[s](r, c)) && mosaic.coverage(w.y + r, w.x + c) < 255)
+          ++mosaic.coverage(w.y + r, w.x + c);
+  }
   return mosaic;
 }
 
@@ -277,15 +341,20 @@ ConsistencyReport MeasureConsistency(const Mosaic& mosaic, const ConsistencyOpti
   const int f = std::max(1, static_cast<int>(std::lround(o.cell_m / g.resolution_m)));
   const int rows = g.rows / f, cols = g.cols / f;
   std::vector<cv::Mat_<float>> coarse;
-  for (const cv::Mat_<float>& layer : mosaic.layers) {
+  for (size_t s = 0; s < mosaic.layers.size(); ++s) {
+    const cv::Mat_<float>& layer = mosaic.layers[s];
+    const cv::Rect w = s < mosaic.layer_windows.size() ? mosaic.layer_windows[s] : cv::Rect(0, 0, g.cols, g.rows);
     cv::Mat_<float> out(rows, cols, kNaN);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) {
+    // Only the coarse cells that meet the layer's window; the rest of the grid is not seen.
+    const int r_begin = w.y / f, r_end = std::min(rows, (w.y + w.height + f - 1) / f);
+    const int c_begin = w.x / f, c_end = std::min(cols, (w.x + w.width + f - 1) / f);
+    for (int r = r_begin; r < r_end; ++r)
+      for (int c = c_begin; c < c_end; ++c) {
         double sum = 0.0;
         int count = 0;
-        for (int rr = r * f; rr < (r + 1) * f; ++rr)
-          for (int cc = c * f; cc < (c + 1) * f; ++cc) {
-            const float v = layer(rr, cc);
+        for (int rr = std::max(r * f, w.y); rr < std::min((r + 1) * f, w.y + w.height); ++rr)
+          for (int cc = std::max(c * f, w.x); cc < std::min((c + 1) * f, w.x + w.width); ++cc) {
+            const float v = layer(rr - w.y, cc - w.x);
             if (std::isfinite(v) && v > 0.0f) sum += std::log(v), ++count;
           }
         if (count >= o.min_cell_fill * f * f) out(r, c) = static_cast<float>(sum / count);

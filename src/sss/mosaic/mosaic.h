@@ -53,7 +53,11 @@ struct Mosaic {
   GroundGrid grid;
   cv::Mat_<float> intensity;           // blended canonical intensity; NaN = no data
   cv::Mat_<uchar> coverage;            // number of swaths seen in each cell
-  std::vector<cv::Mat_<float>> layers;  // per swath: its canonical intensity; NaN = not seen
+  // Per swath: its canonical intensity over layer_windows[s] of the grid (cells: x = column,
+  // y = row), NaN = not seen; outside its window a swath sees nothing. Without layer_windows
+  // every layer covers the whole grid.
+  std::vector<cv::Mat_<float>> layers;
+  std::vector<cv::Rect> layer_windows;
 };
 
 // Renders every swath's usable canonical pixels (mask_with_turns or mask, by options.turns)
