@@ -260,14 +260,17 @@ expect 0 "" -- "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-loop-closures
 grep -qE "position fixes: [0-9]+ used, 0 rejected" "$work/out" || fail "run --fixes does not report the fixes: $(cat "$work/out")"
 grep -q "loop closures skipped (--no-loop-closures)" "$work/out" || fail "run --no-loop-closures does not say it skipped them"
 grep -q "1 of [0-9]* position fixes are outside the survey's time span" "$work/out" || fail "run --fixes does not note the late fix"
-# With fixes and closures, twice: the same files, and the same run.json but for the timings (the
-# graph's marginal covariance once changed in the last digits from run to run).
+# With fixes and closures, twice: the same files, and the same run.json but for the timings and
+# the last digits of the two marginal sigmas (heading bias, speed scale), which Debian's default
+# BLAS (ATLAS, under SuiteSparseQR) changes from run to run; with the reference BLAS they hold.
 "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-mosaics --out "$work/run_fix_a" > /dev/null 2>&1
 "$bin" run "$work/a" --fixes "$work/fixes.csv" --no-mosaics --out "$work/run_fix_b" > /dev/null 2>&1
 for f in trajectory_slam.csv trajectory_slam_all.csv loop_closures.csv fix_residuals.csv trajectories.geojson run.gpkg; do
   cmp -s "$work/run_fix_a/$f" "$work/run_fix_b/$f" || fail "run with fixes twice: $f differs"
 done
-strip_timings() { sed -E 's/"(seconds|peak_rss_mib)": [0-9.e+-]+/"\1": 0/; s/_fix_[ab]/_fix_x/g' "$1"; }
+strip_timings() {
+  sed -E 's/"(seconds|peak_rss_mib)": [0-9.e+-]+/"\1": 0/; s/"(sigma_deg|speed_scale_sigma)": ([0-9]+\.[0-9]{10})[0-9]*/"\1": \2/' "$1"
+}
 [ "$(strip_timings "$work/run_fix_a/run.json")" = "$(strip_timings "$work/run_fix_b/run.json")" ] \
   || fail "run with fixes twice: run.json differs beyond the timings"
 [ -s "$work/run_fix/fix_residuals.csv" ] || fail "run --fixes wrote no fix_residuals.csv"
@@ -343,6 +346,17 @@ expect 2 "no such survey folder" -- "$bin" evaluate "$work/run1" --truth "$work/
 expect 2 "short.csv" -- "$bin" evaluate "$work/run1" --reference "$work/short.csv"
 expect 2 "expected a survey of" -- "$bin" evaluate "$work/run1" --truth "$work/one"
 expect 2 "" -- "$bin" evaluate "$work/run1" --segment 0
+
+# Determinism on a survey with enough closures to show it: the relative poses' covariance came
+# from SuiteSparseQR, whose threads changed the last digits of the closures, and then of the
+# whole trajectory, in about 1 of 3 runs of paper (1e-13 m). Three runs, one file.
+"$bin" simulate --preset paper --seed 2 --no-previews --out "$work/paper2" > /dev/null 2>&1
+for k in 1 2 3; do "$bin" run "$work/paper2" --no-mosaics --out "$work/paper2_run$k" > /dev/null 2>&1; done
+for k in 2 3; do
+  cmp -s "$work/paper2_run1/trajectory_slam.csv" "$work/paper2_run$k/trajectory_slam.csv" \
+    || fail "paper seed 2: run $k gave another trajectory_slam.csv than run 1"
+done
+rm -rf "$work/paper2" "$work"/paper2_run*
 
 # A folder that is not a survey is never overwritten.
 mkdir -p "$work/precious" && echo keep > "$work/precious/file.txt"

@@ -353,8 +353,9 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   r.world_velocity_error_mps = Eigen::Vector2d(world_velocity[0], world_velocity[1]);
   if (calibrate || estimate_heading) {
     ceres::Covariance::Options covariance_options;
-    // One thread: with more, the sigmas' last digits changed from run to run (summation order),
-    // and run.json must not.
+    // The sigmas' last digits still change from run to run with Debian's default BLAS (ATLAS,
+    // under SuiteSparseQR); with the reference BLAS they do not. Eigen's sparse QR, used for the
+    // relative poses, would take minutes on a whole graph.
     covariance_options.num_threads = 1;
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);

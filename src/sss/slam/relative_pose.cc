@@ -153,6 +153,9 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
   }
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = 1;
+  // Eigen's sparse QR, not SuiteSparseQR: SPQR runs on TBB threads whatever num_threads says, and
+  // its sums then change in the last digits from run to run (so did the whole trajectory).
+  covariance_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   ceres::Covariance covariance(covariance_options);
   const std::vector<std::pair<const double*, const double*>> blocks = {{t, t}, {t, omega}, {omega, omega}};
   if (!covariance.Compute(blocks, &problem)) {
