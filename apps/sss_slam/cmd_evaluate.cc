@@ -53,7 +53,7 @@ int RunEvaluate(const EvaluateArgs& args) {
   const eval::RunEvaluation e = eval::EvaluateRun(run_dir, args.options);
   const json& metrics = e.metrics;
   const json& skipped = metrics["skipped"];
-  const json run = metrics;  // run.json's sections are carried in metrics
+  const json& run = metrics;  // run.json's sections are carried in metrics
   io::WriteFileAtomically(run_dir / "metrics.json", metrics.dump(1) + "\n");
   std::string report_note;
   if (args.report) report_note = report::WriteEvaluationReport(run_dir, metrics, e.reference, e.dr, e.slam, args.plotly);

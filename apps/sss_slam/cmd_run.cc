@@ -27,16 +27,9 @@ namespace {
 
 struct RunArgs {
   SurveyInputArgs input;
-  FrontEndArgs front_end;
-  match::SurveyMatchOptions matching;
-  slam::RelativePoseOptions relative;
-  slam::PoseGraphOptions graph;
-  mosaic::MosaicOptions mosaic;
-  bool oracle = false;
+  pipeline::RunOptions options;  // the flags bind to it directly
   bool no_depth_prior = false;
   bool batch = false;
-  bool mosaics = true;
-  int threads = 0;
   std::vector<std::string> fixes;  // fixes files; none = the survey folder's fixes.csv if any
   bool no_fixes = false;
   bool no_loop_closures = false;
@@ -102,14 +95,14 @@ void PrintSummary(const pipeline::RunResult& r) {
 
 int RunRun(RunArgs args) {
   // The config file applies on top of the defaults; flags given on the command line override it.
-  const pipeline::RunConfigTargets targets{&args.matching, &args.relative, &args.graph};
+  const pipeline::RunConfigTargets targets{&args.options.matching, &args.options.relative, &args.options.graph};
   if (!args.config.empty()) {
     RunArgs merged = args;
-    merged.matching.features = {};
-    merged.matching.matching = {};
-    merged.relative = {};
-    merged.graph = {};
-    pipeline::ApplyRunConfig(args.config, {&merged.matching, &merged.relative, &merged.graph});
+    merged.options.matching.features = {};
+    merged.options.matching.matching = {};
+    merged.options.relative = {};
+    merged.options.graph = {};
+    pipeline::ApplyRunConfig(args.config, {&merged.options.matching, &merged.options.relative, &merged.options.graph});
     for (const auto& [given, copy] : args.given_flags)
       if (given->count() > 0) copy(args, merged);
     args = merged;
@@ -118,23 +111,15 @@ int RunRun(RunArgs args) {
     std::printf("%s", pipeline::RunConfigYaml(targets).c_str());
     return 0;
   }
-  if (args.no_depth_prior) args.relative.depth_prior = false;
-  if (args.batch) args.graph.incremental = false;
+  if (args.no_depth_prior) args.options.relative.depth_prior = false;
+  if (args.batch) args.options.graph.incremental = false;
   pipeline::RunRequest request;
   request.source = args.input;
   request.fix_files = args.no_fixes ? std::vector<std::string>{} : args.fixes;
   request.folder_fixes = !args.no_fixes;
   request.out = args.out;
-  pipeline::RunOptions& o = request.options;
-  o.front_end = args.front_end;
-  o.matching = args.matching;
-  o.relative = args.relative;
-  o.graph = args.graph;
-  o.mosaic = args.mosaic;
-  o.oracle = args.oracle;
-  o.loop_closures = !args.no_loop_closures;
-  o.mosaics = args.mosaics;
-  o.threads = args.threads;
+  request.options = args.options;
+  request.options.loop_closures = !args.no_loop_closures;
 
   Progress progress;
   pipeline::RunCallbacks callbacks;
@@ -153,10 +138,10 @@ int RunRun(RunArgs args) {
 CommandRunner RegisterRun(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   AddSurveyInputOptions(app, args->input);
-  AddFrontEndOptions(app, args->front_end);
-  slam::RelativePoseOptions& r = args->relative;
-  slam::PoseGraphOptions& g = args->graph;
-  app.add_flag("--oracle", args->oracle,
+  AddFrontEndOptions(app, args->options.front_end);
+  slam::RelativePoseOptions& r = args->options.relative;
+  slam::PoseGraphOptions& g = args->options.graph;
+  app.add_flag("--oracle", args->options.oracle,
                "use the survey's oracle correspondences (truth/correspondences.csv) instead of detected matches");
   auto track = [args](CLI::Option* option, std::function<void(const RunArgs&, RunArgs&)> copy) {
     args->given_flags.emplace_back(option, std::move(copy));
@@ -167,36 +152,36 @@ CommandRunner RegisterRun(CLI::App& app) {
                        "matches grouped into one relative-pose problem per this much of swath a, m; 0 = one per match "
                        "(the paper); default 20")
             ->check(NonNegativeNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.relative.group_window_m = f.relative.group_window_m; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.group_window_m = f.options.relative.group_window_m; });
   track(app.add_option("--max-matches", r.max_matches_per_problem, "matches per relative-pose problem, at most; default 40")
             ->check(PositiveNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.relative.max_matches_per_problem = f.relative.max_matches_per_problem; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.max_matches_per_problem = f.options.relative.max_matches_per_problem; });
   track(app.add_option("--acceptance", r.acceptance,
                        "how relative poses become loop closures: consistency (tests against the DR and the pair's "
                        "other closures) or disagreement_reduction (the reference's 2x rule); default consistency")
             ->transform(CLI::CheckedTransformer(std::map<std::string, slam::ClosureAcceptance>{
                 {"consistency", slam::ClosureAcceptance::kConsistency},
                 {"disagreement_reduction", slam::ClosureAcceptance::kDisagreementReduction}})),
-        [](const RunArgs& f, RunArgs& m) { m.relative.acceptance = f.relative.acceptance; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.acceptance = f.options.relative.acceptance; });
   track(app.add_option("--min-reduction", r.min_disagreement_reduction,
                        "with --acceptance disagreement_reduction: a loop closure must shrink the landmark disagreement by more "
                        "than this factor; default 2")
             ->check(CLI::Range(1.0, 1e9)),
-        [](const RunArgs& f, RunArgs& m) { m.relative.min_disagreement_reduction = f.relative.min_disagreement_reduction; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.min_disagreement_reduction = f.options.relative.min_disagreement_reduction; });
   track(app.add_option("--accept-disagreement", r.accept_disagreement_m,
                        "... or leave it below this, m (0 = the reduction rule alone, as the reference); default 0.25")
             ->check(NonNegativeNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.relative.accept_disagreement_m = f.relative.accept_disagreement_m; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.accept_disagreement_m = f.options.relative.accept_disagreement_m; });
   track(app.add_option("--sigma-range", r.sigma_range_m, "keypoint slant range sigma, m; default 0.1")->check(PositiveNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.relative.sigma_range_m = f.relative.sigma_range_m; });
+        [](const RunArgs& f, RunArgs& m) { m.options.relative.sigma_range_m = f.options.relative.sigma_range_m; });
   track(app.add_option("--odometry-fraction", g.odometry_translation_fraction,
                        "pose graph odometry translation sigma per step, fraction of the step; default 0.02")
             ->check(PositiveNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.graph.odometry_translation_fraction = f.graph.odometry_translation_fraction; });
+        [](const RunArgs& f, RunArgs& m) { m.options.graph.odometry_translation_fraction = f.options.graph.odometry_translation_fraction; });
   track(app.add_option("--closure-loss", g.closure_loss_scale,
                        "Cauchy loss scale on loop closures, sigmas (0 = no robust loss); default 2")
             ->check(NonNegativeNumber()),
-        [](const RunArgs& f, RunArgs& m) { m.graph.closure_loss_scale = f.graph.closure_loss_scale; });
+        [](const RunArgs& f, RunArgs& m) { m.options.graph.closure_loss_scale = f.options.graph.closure_loss_scale; });
   app.add_option("--fixes", args->fixes,
                  "absolute position fixes (CSV time,latitude,longitude,sigma_m or time,easting,northing,sigma_m with "
                  "--crs; docs/formats.md), repeatable; default: the survey folder's fixes.csv if there is one")
@@ -205,9 +190,9 @@ CommandRunner RegisterRun(CLI::App& app) {
   app.add_flag("--no-loop-closures", args->no_loop_closures,
                "no matching and no loop closures: the graph holds the odometry and the fixes only");
   app.add_flag("--batch", args->batch, "solve the pose graph once with everything, not swath by swath");
-  app.add_option("--resolution", args->mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
-  app.add_flag("!--no-mosaics", args->mosaics, "do not write the DR and SLAM mosaics");
-  app.add_option("--threads", args->threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
+  app.add_option("--resolution", args->options.mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
+  app.add_flag("!--no-mosaics", args->options.mosaics, "do not write the DR and SLAM mosaics");
+  app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
   app.add_option("--config", args->config, "YAML file of back-end options (sections matching, relative_pose, pose_graph; see --print-config)")
       ->check(CLI::ExistingFile);
   app.add_flag("--print-config", args->print_config, "print every config key with its value, unit and meaning, and exit");

@@ -122,6 +122,7 @@ py::object JsonToPython(const nlohmann::json& j) {
 // The survey and the run result, shared with the Python objects that view into them.
 struct PySurvey {
   std::shared_ptr<const Survey> survey;
+  std::vector<std::string> notes;  // of the conversion (read_survey)
 };
 struct PyRun {
   pipeline::RunResult result;
@@ -238,6 +239,7 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<PySurvey>(m, "Survey")
       .def_property_readonly("name", [](const PySurvey& s) { return s.survey->name; })
+      .def_property_readonly("notes", [](const PySurvey& s) { return s.notes; })
       .def_property_readonly("num_swaths", [](const PySurvey& s) { return s.survey->swaths.size(); })
       .def_property_readonly("num_pings", [](const PySurvey& s) { return s.survey->NumPings(); })
       .def_property_readonly("bins_per_side", [](const PySurvey& s) { return s.survey->sonar.bins_per_side; })
@@ -267,7 +269,7 @@ PYBIND11_MODULE(_core, m) {
       });
 
   py::class_<PyRun>(m, "RunResult")
-      .def_property_readonly("survey", [](const PyRun& r) { return PySurvey{r.result.survey}; })
+      .def_property_readonly("survey", [](const PyRun& r) { return PySurvey{r.result.survey, r.result.notes}; })
       .def_property_readonly("trajectory_dr", [](const PyRun& r) { return NavArray(r.result.dr); })
       .def_property_readonly("trajectory_slam", [](const PyRun& r) { return NavArray(r.result.corrected()); })
       .def_property_readonly("trajectory_slam_all",
@@ -354,7 +356,7 @@ PYBIND11_MODULE(_core, m) {
       py::gil_scoped_release release;
       survey = std::make_shared<const Survey>(input::LoadSurvey(s, &notes));
     }
-    return py::make_tuple(PySurvey{survey}, notes);
+    return PySurvey{survey, notes};
   });
 
   m.def("run", [](const py::dict& request, const py::object& progress) {
@@ -441,7 +443,7 @@ PYBIND11_MODULE(_core, m) {
       if (!out.empty()) pipeline::WriteSimulationFolder(result, options, out, {previews, 1600});
       survey = std::make_shared<Survey>(std::move(result.survey));
     }
-    return PySurvey{survey};
+    return PySurvey{survey, {}};
   });
 
   m.def("evaluate", [](const std::string& run_dir, const py::dict& o, bool write, bool report) {

@@ -112,21 +112,15 @@ def read_survey(input: PathLike, *, bins_per_side: int = 1301, frequency: str = 
     """Reads a survey folder, or an XTF or JSF recording converted on the fly (one swath per line).
 
     ``bins_per_side``: pings with more bins per side are averaged down to this many (0 = keep).
-    The other options are those of ``sss-slam import`` (``--frequency`` ...). Conversion notes are
-    in ``survey_notes``.
+    The other options are those of ``sss-slam import`` (``--frequency`` ...). Conversion notes
+    (dropped pings, defaults used) are in the survey's ``notes``.
     """
-    survey, notes = _core.read_survey(_source(input, bins_per_side=bins_per_side, frequency=frequency,
-                                              navigation=navigation, altitude=altitude, split=split,
-                                              max_turn_deg=max_turn_deg, crs=crs))
-    survey_notes.clear()
-    survey_notes.extend(notes)
-    return survey
+    return _core.read_survey(_source(input, bins_per_side=bins_per_side, frequency=frequency,
+                                     navigation=navigation, altitude=altitude, split=split,
+                                     max_turn_deg=max_turn_deg, crs=crs))
 
 
-survey_notes: list = []  # notes of the last read_survey (dropped pings, defaults used)
-
-
-def _request(input: PathLike, out: Optional[PathLike], fixes, use_folder_fixes: bool, config,
+def _request(out: Optional[PathLike], fixes, use_folder_fixes: bool, config,
              keep_mosaics: bool, seabed: str, ground_bin_m: float, nadir_mask_bins: int,
              outer_mask_bins: int, resolution_m: float, mosaics: bool, loop_closures: bool,
              oracle: bool, depth_prior: bool, batch: bool, threads: int, source: dict,
@@ -178,28 +172,28 @@ def run(input: PathLike, out: Optional[PathLike] = None, *,
                      max_turn_deg=max_turn_deg, crs=crs)
     if keep_mosaics is None:
         keep_mosaics = out is None
-    request = _request(input, out, fixes, use_folder_fixes, config, keep_mosaics, seabed, ground_bin_m,
+    request = _request(out, fixes, use_folder_fixes, config, keep_mosaics, seabed, ground_bin_m,
                        nadir_mask_bins, outer_mask_bins, resolution_m, mosaics, loop_closures, oracle,
                        depth_prior, batch, threads, source, options)
     return _core.run(request, progress)
+
+
+def _stage_request(threads: int, options: Mapping[str, Any], fixes=None, crs: str = "", seabed: str = "flat",
+                   ground_bin_m: float = 0.0, nadir_mask_bins: int = 10, outer_mask_bins: int = 90) -> dict:
+    """The request of a single stage on a survey already read (its source is not used)."""
+    source = {"input": ".", "trajectory": "", "truth": False, "bins_per_side": 0, "frequency": "low",
+              "navigation": "auto", "altitude": "auto", "split": "turns", "max_turn_deg": 30.0, "crs": crs}
+    return _request(None, fixes, False, None, False, seabed, ground_bin_m, nadir_mask_bins, outer_mask_bins,
+                    0.25, False, True, False, True, False, threads, source, options)
 
 
 def match(survey: Survey, *, seabed: str = "flat", ground_bin_m: float = 0.0, nadir_mask_bins: int = 10,
           outer_mask_bins: int = 90, threads: int = 0, **options: Any) -> MatchResult:
     """The match stage alone (canonical images, keypoints, matches) along the survey's logged
     navigation. Keywords: the front-end options and the ``matching`` config keys."""
-    source = {"input": ".", "trajectory": "", "truth": False, "bins_per_side": 0, "frequency": "low",
-              "navigation": "auto", "altitude": "auto", "split": "turns", "max_turn_deg": 30.0, "crs": ""}
-    request = _request(".", None, None, False, None, False, seabed, ground_bin_m, nadir_mask_bins,
-                       outer_mask_bins, 0.25, False, True, False, True, False, threads, source, options)
+    request = _stage_request(threads, options, seabed=seabed, ground_bin_m=ground_bin_m,
+                             nadir_mask_bins=nadir_mask_bins, outer_mask_bins=outer_mask_bins)
     return _core.match(survey, request)
-
-
-def _stage_request(threads: int, options: Mapping[str, Any], fixes=None, crs: str = "") -> dict:
-    source = {"input": ".", "trajectory": "", "truth": False, "bins_per_side": 0, "frequency": "low",
-              "navigation": "auto", "altitude": "auto", "split": "turns", "max_turn_deg": 30.0, "crs": crs}
-    return _request(".", None, fixes, False, None, False, "flat", 0.0, 10, 90, 0.25, False, True, False,
-                    True, False, threads, source, options)
 
 
 def relative_poses(survey: Survey, matched: MatchResult, *, threads: int = 0, **options: Any) -> ClosureResult:

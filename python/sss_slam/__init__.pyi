@@ -7,7 +7,6 @@ import numpy.typing as npt
 
 PathLike = Union[str, os.PathLike[str]]
 __version__: str
-survey_notes: list[str]
 
 class InputError(ValueError):
     """Bad input: the library's one-line message naming the file, line or option."""
@@ -26,6 +25,9 @@ class Survey:
     def bins_per_side(self) -> int: ...
     @property
     def swath_names(self) -> list[str]: ...
+    @property
+    def notes(self) -> list[str]:
+        """Conversion notes of read_survey (dropped pings, defaults used)."""
     def waterfall(self, swath: int) -> npt.NDArray[np.float32]:
         """Raw waterfall of `swath` (pings x 2*bins_per_side, port then starboard), read-only view."""
     @property
