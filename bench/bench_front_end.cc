@@ -18,6 +18,7 @@
 #include "sss/image/canonical.h"
 #include "sss/io/survey_io.h"
 #include "sss/mosaic/mosaic.h"
+#include "sss/mosaic/mosaic_files.h"
 
 namespace {
 
@@ -64,6 +65,17 @@ int main(int argc, char** argv) {
   start = std::chrono::steady_clock::now();
   const sss::mosaic::ConsistencyReport report = sss::mosaic::MeasureConsistency(m, {});
   std::printf("  consistency score (%d pairs):                %6.2f s\n", report.scored_pairs, Seconds(start));
+  {  // As `run` makes them: DR and a second trajectory (the truth here) in one pass, and the files.
+    std::vector<sss::image::SwathGeoreference> truth_geos;
+    for (size_t s = 0; s < survey.swaths.size(); ++s)
+      truth_geos.push_back(sss::image::MakeCanonicalGeoreference(survey.truth->trajectory[s], survey.sonar, options));
+    start = std::chrono::steady_clock::now();
+    const std::vector<sss::mosaic::Mosaic> both = sss::mosaic::BuildMosaics(canonical, {geos, truth_geos}, {});
+    std::printf("  both mosaics (DR, truth) in one pass:         %6.2f s\n", Seconds(start));
+    start = std::chrono::steady_clock::now();
+    sss::mosaic::WriteMosaicFiles((dir / "written").string(), both[0], survey);
+    std::printf("  one mosaic's files (2 GeoTIFF, 2 PNG):        %6.2f s\n", Seconds(start));
+  }
 
   std::printf("  whole 'sss-slam mosaic' job (read survey, canonical, mosaic, GeoTIFF + PNG):\n");
   std::printf("    %-8s %10s %15s %16s\n", "along", "wall [s]", "peak RSS [MiB]", "consistency NCC");

@@ -12,7 +12,7 @@ function(sss_add_test name)
 endfunction()
 
 sss_add_test(core_test
-  SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc
+  SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc core/statistics_test.cc
   DEPS sss::core)
 
 sss_add_test(xtf_test

@@ -85,7 +85,7 @@ int RunMosaic(MosaicArgs args) {
                {"east_min_m", m.grid.east_min_m}};
   j["crs"] = written.has_crs ? "local transverse Mercator at the survey origin" : "none (the survey has no geodetic origin)";
   j["consistency"]["mean_ncc"] = consistency.mean_ncc;
-  j["consistency"]["cell_m"] = args.consistency.cell_m;
+  j["consistency"]["cell_m"] = args.mosaic.consistency_cell_m;
   for (const mosaic::PairConsistency& p : consistency.pairs)
     j["consistency"]["pairs"].push_back({{"swath_a", p.swath_a}, {"swath_b", p.swath_b},
                                          {"ncc", p.ncc}, {"shared_area_m2", p.shared_area_m2}});
@@ -102,7 +102,7 @@ int RunMosaic(MosaicArgs args) {
   std::printf("  wrote %s.png, %s.tif (GeoTIFF, %s), %s_coverage.tif/.png, %s.json\n", base.c_str(),
               base.c_str(), written.crs_description.c_str(), base.c_str(),
               base.c_str());
-  std::printf("  consistency (NCC of overlapping swaths at %.1f m): %.3f over %d pairs\n", args.consistency.cell_m,
+  std::printf("  consistency (NCC of overlapping swaths at %.1f m): %.3f over %d pairs\n", args.mosaic.consistency_cell_m,
               consistency.mean_ncc, consistency.scored_pairs);
   for (const mosaic::PairConsistency& p : consistency.pairs)
     std::printf("    %d-%d: NCC %.3f over %.0f m2\n", p.swath_a, p.swath_b, p.ncc, p.shared_area_m2);
@@ -132,7 +132,7 @@ CommandRunner RegisterMosaic(CLI::App& app) {
   app.add_option("--min-overlap", args->footprint.min_overlap_fraction,
                  "swath pairs sharing at least this share of the smaller footprint overlap; default 0.05")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--consistency-cell", args->consistency.cell_m,
+  app.add_option("--consistency-cell", args->mosaic.consistency_cell_m,
                  "cell for the consistency score, m; default 1")
       ->check(PositiveNumber());
   app.add_option("--threads", args->mosaic.threads, "worker threads, 0 = all cores; default 0")

@@ -57,16 +57,71 @@ TEST(MosaicTest, PixelLandsWhereItIsGeoreferenced) {
 TEST(MosaicTest, ConsistencyOfIdenticalAndIndependentLayers) {
   Mosaic m;
   m.grid = {100.0, 0.0, 0.25, 200, 200};
-  cv::Mat_<float> texture(200, 200), noise(200, 200);
+  m.layer_factor = 4;  // 1 m consistency cells: 50 x 50
+  m.layer_rows = m.layer_cols = 50;
+  cv::Mat_<float> texture(50, 50), noise(50, 50);
   cv::randu(texture, 0.5, 2.0);
   cv::randu(noise, 0.5, 2.0);
-  m.layers = {texture.clone(), texture.clone(), noise};
-  m.layers[1].colRange(100, 200).setTo(std::nan(""));  // swath 1 sees half
+  auto layer = [](const cv::Mat_<float>& log_mean) {
+    return SwathLayer{cv::Rect(0, 0, 50, 50), log_mean.clone(), cv::Mat_<uint16_t>(50, 50, uint16_t{16})};
+  };
+  m.layers = {layer(texture), layer(texture), layer(noise)};
+  m.layers[1].log_mean.colRange(25, 50).setTo(std::nan(""));  // swath 1 sees half
+  m.layers[1].seen.colRange(25, 50).setTo(0);
+  m.layers[2].seen(0, 0) = 7;  // under half of the cell seen: not scored
   const ConsistencyReport report = MeasureConsistency(m, ConsistencyOptions{});
   ASSERT_EQ(report.pairs.size(), 3u);
   EXPECT_NEAR(report.pairs[0].ncc, 1.0, 1e-6);                     // 0-1: the same seabed
   EXPECT_NEAR(report.pairs[0].shared_area_m2, 50.0 * 25.0, 1e-6);  // half of 50 m x 50 m
   EXPECT_LT(std::abs(report.pairs[1].ncc), 0.15);                  // 0-2: independent
+  EXPECT_EQ(report.pairs[1].shared_cells, 2500 - 1);
+}
+
+// A large mosaic's PNG is an overview: one pixel per f x f cells, the mean log intensity of the
+// cells with data; a small one is drawn cell for cell.
+TEST(MosaicTest, OverviewOfALargeMosaic) {
+  Mosaic m;
+  m.grid = {0.0, 0.0, 0.25, 1001, 300};
+  m.intensity = cv::Mat_<float>(1001, 300, 1.0f);
+  m.coverage = cv::Mat_<uchar>(1001, 300, uchar{1});
+  m.intensity(cv::Rect(0, 0, 300, 500)).setTo(100.0f);  // the northern half is bright
+  m.intensity.rowRange(999, 1001).setTo(std::nan(""));  // the last overview row has no data
+  m.coverage.rowRange(999, 1001).setTo(0);
+  EXPECT_EQ(OverviewFactor(m.grid, 500), 3);
+  EXPECT_EQ(OverviewSize(m.grid, 500), cv::Size(100, 334));
+  const cv::Mat picture = RenderMosaic(m, 500);
+  ASSERT_EQ(picture.size(), cv::Size(100, 334));
+  EXPECT_GT(picture.at<uchar>(10, 50), picture.at<uchar>(300, 50) + 30);  // bright north, dark south
+  EXPECT_EQ(picture.at<uchar>(333, 50), 0);                                 // no data: black
+  const cv::Mat coverage = RenderCoverage(m, 500);
+  ASSERT_EQ(coverage.size(), cv::Size(100, 334));
+  EXPECT_EQ(coverage.at<cv::Vec3b>(333, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_NE(coverage.at<cv::Vec3b>(332, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(RenderMosaic(m, 2000).size(), cv::Size(300, 1001));  // fits: every cell
+}
+
+TEST(MosaicTest, OnePassOverBothTrajectoriesEqualsTwoMosaics) {
+  const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
+  const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
+  const Front dr = MakeFront(r.survey, Logged(r.survey));
+  for (const Blend blend : {Blend::kBestRange, Blend::kAverage}) {
+    MosaicOptions o;
+    o.blend = blend;
+    o.resolution_m = 0.5;  // two sub-cells per cell side
+    const std::vector<Mosaic> both = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+    ASSERT_EQ(both.size(), 2u);
+    for (int k = 0; k < 2; ++k) {
+      const Mosaic one = BuildMosaic(dr.canonical, k == 0 ? dr.geos : truth.geos, o);
+      EXPECT_EQ(one.grid.rows, both[k].grid.rows);
+      EXPECT_EQ(cv::norm(one.coverage, both[k].coverage, cv::NORM_INF), 0.0);
+      cv::Mat_<float> a = one.intensity.clone(), b = both[k].intensity.clone();
+      EXPECT_EQ(cv::countNonZero(a == a), cv::countNonZero(b == b));
+      a.setTo(0, a != a);
+      b.setTo(0, b != b);
+      EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+      EXPECT_GT(cv::countNonZero(one.coverage >= 2), 1000);  // the swaths overlap
+    }
+  }
 }
 
 TEST(MosaicTest, TruthIsMoreConsistentThanDeadReckoningOnSmall) {

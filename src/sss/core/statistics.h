@@ -38,8 +38,25 @@ struct RobustLevels {
 template <class T>
 RobustLevels RobustLevelsOf(const std::vector<T>& values, double min_spread = 1e-6) {
   RobustLevels out;
-  out.median = Percentile(values, 50.0);
-  out.spread = std::max((Percentile(values, 75.0) - Percentile(values, 25.0)) / 1.349, min_spread);
+  if (values.empty()) {
+    out.spread = min_spread;
+    return out;
+  }
+  // One copy, three selections (Percentile's ranks): after the median's, the quartiles lie in
+  // the halves on either side of it, so each is selected there, exactly.
+  std::vector<T> v = values;
+  const auto rank = [&](double p) {
+    return std::min(v.size() - 1, static_cast<size_t>(p / 100.0 * static_cast<double>(v.size() - 1)));
+  };
+  const size_t k25 = rank(25.0), k50 = rank(50.0), k75 = rank(75.0);
+  const auto at = [&](size_t k) { return v.begin() + static_cast<long>(k); };
+  std::nth_element(v.begin(), at(k50), v.end());
+  out.median = static_cast<double>(v[k50]);
+  std::nth_element(v.begin(), at(k25), at(k50));
+  const double q25 = static_cast<double>(v[k25]);
+  if (k75 > k50) std::nth_element(at(k50 + 1), at(k75), v.end());
+  const double q75 = static_cast<double>(v[k75]);
+  out.spread = std::max((q75 - q25) / 1.349, min_spread);
   return out;
 }
 

@@ -1,6 +1,8 @@
 #include "sss/io/gdal_util.h"
 
+#include <cpl_conv.h>
 #include <cpl_error.h>
+#include <gdal.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -8,9 +10,19 @@
 
 namespace sss::io {
 
+namespace {
+constexpr GIntBig kGdalCacheBytes = GIntBig{64} << 20;  // 64 MiB
+}  // namespace
+
 void RegisterGdalOnce() {
   static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
+  std::call_once(once, [] {
+    GDALAllRegister();
+    // GDAL's block cache defaults to 5 % of the RAM and holds every block written until the file
+    // is closed, i.e. a whole mosaic per GeoTIFF; our rasters are read and written in one
+    // RasterIO each, so a small cache is as fast. GDAL_CACHEMAX, when set, still decides.
+    if (CPLGetConfigOption("GDAL_CACHEMAX", nullptr) == nullptr) GDALSetCacheMax64(kGdalCacheBytes);
+  });
 }
 
 ScopedGdalErrors::ScopedGdalErrors() {

@@ -51,43 +51,78 @@ GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
   return grid;
 }
 
-// Inverts the bilinear map X(s, t) = (1-t)((1-s)A + sB) + t((1-s)D + sC): the affine inverse of
-// the parallelogram at A rejects cells far outside at once; Newton's method refines the rest.
+// Inverts the bilinear map X(s, t) = A + s AB + t AD + s t W (W = C - D - AB, the twist) over
+// the cells of a grid row. The affine inverse M of the parallelogram at A gives
+// M (X - A) = (s, t) + s t M W, so it is off by at most |M W| (per component) inside the quad:
+// that bounds the columns worth trying along a row, and when it is negligible (neighbouring
+// pings barely turn) it is the answer; otherwise Newton's method refines it.
 class QuadInverse {
  public:
   QuadInverse(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
               const Eigen::Vector2d& d)
       : a_(a), ab_(b - a), ad_(d - a), twist_(c - d - (b - a)) {
-    Eigen::Matrix2d j;
-    j.col(0) = ab_;
-    j.col(1) = ad_;
-    valid_ = std::abs(j.determinant()) > 1e-12;
-    if (valid_) affine_inverse_ = j.inverse();
+    const double det = ab_.x() * ad_.y() - ad_.x() * ab_.y();
+    valid_ = std::abs(det) > 1e-12;
+    if (valid_) {
+      inverse_ << ad_.y() / det, -ad_.x() / det, -ab_.y() / det, ab_.x() / det;
+      margin_ = (inverse_ * twist_).cwiseAbs().maxCoeff() + kEps;
+    }
+  }
+  bool valid() const { return valid_; }
+
+  // The columns [*c0, *c1] of grid row `row` (clipped to [col_min, col_max]) whose centres may
+  // lie in the quad; false when there are none.
+  bool RowSpan(const GroundGrid& g, int row, int col_min, int col_max, int* c0, int* c1) const {
+    const Eigen::Vector2d x0(g.north_max_m - (row + 0.5) * g.resolution_m, g.east_min_m + 0.5 * g.resolution_m);
+    const Eigen::Vector2d st0 = inverse_ * (x0 - a_);               // at column 0
+    const Eigen::Vector2d step = inverse_.col(1) * g.resolution_m;  // per column (east)
+    double lo = col_min, hi = col_max;
+    for (int k = 0; k < 2; ++k) {  // -margin <= st0[k] + col * step[k] <= 1 + margin
+      if (std::abs(step[k]) < 1e-15) {
+        if (st0[k] < -margin_ || st0[k] > 1.0 + margin_) return false;
+        continue;
+      }
+      const double u = (-margin_ - st0[k]) / step[k], v = (1.0 + margin_ - st0[k]) / step[k];
+      lo = std::max(lo, std::min(u, v));
+      hi = std::min(hi, std::max(u, v));
+    }
+    *c0 = static_cast<int>(std::ceil(lo - 1e-9));
+    *c1 = static_cast<int>(std::floor(hi + 1e-9));
+    return *c0 <= *c1;
   }
 
   bool Invert(const Eigen::Vector2d& x, double* s_out, double* t_out) const {
-    if (!valid_) return false;
-    Eigen::Vector2d st = affine_inverse_ * (x - a_);
-    constexpr double kReject = 0.25, kEps = 1e-6;
-    if (st.x() < -kReject || st.x() > 1 + kReject || st.y() < -kReject || st.y() > 1 + kReject) return false;
-    for (int it = 0; it < 3; ++it) {
-      const double s = st.x(), t = st.y();
-      const Eigen::Vector2d f = a_ + s * ab_ + t * ad_ + s * t * twist_ - x;
-      Eigen::Matrix2d j;
-      j.col(0) = ab_ + t * twist_;
-      j.col(1) = ad_ + s * twist_;
-      const double det = j.determinant();
+    const Eigen::Vector2d st0 = inverse_ * (x - a_);
+    double s = st0.x(), t = st0.y();
+    if (s < -margin_ || s > 1 + margin_ || t < -margin_ || t > 1 + margin_) return false;
+    // Newton from an affine guess off by e <= margin lands within ~e^2: one step is enough when
+    // the margin is small (then e^2 < 1e-4 of the quad, i.e. below 0.1 mm on a metre-wide quad).
+    const int iterations = margin_ <= kNegligible ? 0 : margin_ < kOneStep ? 1 : 3;
+    for (int it = 0; it < iterations; ++it) {
+      const double fx = a_.x() + s * ab_.x() + t * ad_.x() + s * t * twist_.x() - x.x();
+      const double fy = a_.y() + s * ab_.y() + t * ad_.y() + s * t * twist_.y() - x.y();
+      const double j00 = ab_.x() + t * twist_.x(), j10 = ab_.y() + t * twist_.y();
+      const double j01 = ad_.x() + s * twist_.x(), j11 = ad_.y() + s * twist_.y();
+      const double det = j00 * j11 - j01 * j10;
       if (std::abs(det) < 1e-12) return false;
-      st -= j.inverse() * f;
+      const double inv_det = 1.0 / det;
+      const double ds = (j11 * fx - j01 * fy) * inv_det, dt = (j00 * fy - j10 * fx) * inv_det;
+      s -= ds;
+      t -= dt;
+      if (std::abs(ds) + std::abs(dt) < 1e-12) break;  // converged (quadratically, from the affine guess)
     }
-    *s_out = st.x();
-    *t_out = st.y();
-    return st.x() >= -kEps && st.x() <= 1.0 + kEps && st.y() >= -kEps && st.y() <= 1.0 + kEps;
+    *s_out = s;
+    *t_out = t;
+    return s >= -kEps && s <= 1.0 + kEps && t >= -kEps && t <= 1.0 + kEps;
   }
 
  private:
+  static constexpr double kEps = 1e-6;         // a cell centre on an edge belongs to both quads
+  static constexpr double kNegligible = 2e-6;  // margin (in quad fractions) left to the affine guess
+  static constexpr double kOneStep = 1e-2;     // margin below which one Newton step is taken
   Eigen::Vector2d a_, ab_, ad_, twist_;
-  Eigen::Matrix2d affine_inverse_;
+  Eigen::Matrix2d inverse_;
+  double margin_ = 0.0;
   bool valid_ = false;
 };
 
@@ -184,10 +219,13 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
         if (!BlockUsable(mask, axis, side, p, b0, b1)) continue;  // no usable pixel on either ping
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
         const QuadInverse inverse(a, bq, c, d);
+        if (!inverse.valid()) continue;
         int row_min, row_max, col_min, col_max;
         QuadCells(grid, a, bq, c, d, &row_min, &row_max, &col_min, &col_max);
-        for (int r = row_min; r <= row_max; ++r)
-          for (int col = col_min; col <= col_max; ++col) {
+        for (int r = row_min; r <= row_max; ++r) {
+          int span_begin = 0, span_end = -1;
+          if (!inverse.RowSpan(grid, r, col_min, col_max, &span_begin, &span_end)) continue;
+          for (int col = span_begin; col <= span_end; ++col) {
             const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
                                     grid.east_min_m + (col + 0.5) * grid.resolution_m);
             double s = 0.0, t = 0.0;
@@ -202,6 +240,7 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
             value(r - wr, col - wc) = v;
             best = static_cast<float>(score);
           }
+        }
       }
     }
   }
@@ -216,12 +255,13 @@ std::string MosaicOptions::Check() const {
   if (columns_per_quad < 1) return "columns_per_quad: expected an integer >= 1";
   if (!(margin_m >= 0.0)) return "margin_m: expected a number >= 0";
   if (!(max_sample_spacing_m > 0.0)) return "max_sample_spacing_m: expected a number > 0";
+  if (!(consistency_cell_m > 0.0) || !std::isfinite(consistency_cell_m))
+    return "consistency_cell_m: expected a number > 0";
   if (threads < 0) return "threads: expected an integer >= 0";
   return "";
 }
 
 std::string ConsistencyOptions::Check() const {
-  if (!(cell_m > 0.0)) return "cell_m: expected a number > 0";
   if (!(min_cell_fill > 0.0 && min_cell_fill <= 1.0)) return "min_cell_fill: expected a number in (0, 1]";
   if (min_shared_cells < 1) return "min_shared_cells: expected an integer >= 1";
   return "";
@@ -245,132 +285,225 @@ cv::Mat_<float> BlockMean(const cv::Mat_<float>& fine, int k) {
   return out;
 }
 
+// One mosaic while it is built: the grid, its fine (sub-cell) twin and the blend's accumulators.
+struct MosaicBuilder {
+  Mosaic mosaic;
+  GroundGrid fine;
+  int k = 1;                   // fine cells per mosaic cell side
+  cv::Mat_<float> value;       // fine: best-range sample so far, or (average) unused
+  cv::Mat_<float> quality;     // fine: its range score (lower is better)
+  cv::Mat_<double> sum;        // fine, average blend: sum of the samples
+  cv::Mat_<uint16_t> count;    // fine, average blend: number of samples
+};
+
+// A swath rasterised for one mosaic: its window of the fine grid.
+struct SwathRaster {
+  cv::Rect window;  // fine cells
+  cv::Mat_<float> value, quality;
+};
+
+// Merges a swath into its mosaic: the blend, the coverage count and the consistency layer.
+// Swaths must come in swath order (the best-range blend keeps the first of equal scores).
+void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder& b, SwathLayer& layer) {
+  const cv::Rect& w = raster.window;
+  for (int r = 0; r < w.height; ++r)
+    for (int c = 0; c < w.width; ++c) {
+      const float v = raster.value(r, c);
+      if (!std::isfinite(v)) continue;
+      if (o.blend == Blend::kBestRange) {
+        float& best = b.quality(w.y + r, w.x + c);
+        if (raster.quality(r, c) < best) best = raster.quality(r, c), b.value(w.y + r, w.x + c) = v;
+      } else {
+        b.sum(w.y + r, w.x + c) += v;
+        ++b.count(w.y + r, w.x + c);
+      }
+    }
+  // The swath on mosaic cells (its window is aligned to k), then on consistency cells.
+  const cv::Mat_<float> cells = BlockMean(raster.value, b.k);
+  const cv::Rect mw(w.x / b.k, w.y / b.k, cells.cols, cells.rows);
+  Mosaic& m = b.mosaic;
+  for (int r = 0; r < mw.height; ++r)
+    for (int c = 0; c < mw.width; ++c)
+      if (std::isfinite(cells(r, c)) && m.coverage(mw.y + r, mw.x + c) < 255) ++m.coverage(mw.y + r, mw.x + c);
+  const int f = m.layer_factor;
+  const int r_begin = mw.y / f, r_end = std::min(m.layer_rows, (mw.y + mw.height + f - 1) / f);
+  const int c_begin = mw.x / f, c_end = std::min(m.layer_cols, (mw.x + mw.width + f - 1) / f);
+  layer.cells = cv::Rect(c_begin, r_begin, std::max(0, c_end - c_begin), std::max(0, r_end - r_begin));
+  layer.log_mean = cv::Mat_<float>(layer.cells.height, layer.cells.width, kNaN);
+  layer.seen = cv::Mat_<uint16_t>(layer.cells.height, layer.cells.width, uint16_t{0});
+  for (int r = r_begin; r < r_end; ++r)
+    for (int c = c_begin; c < c_end; ++c) {
+      double sum = 0.0;
+      int n = 0;
+      for (int rr = std::max(r * f, mw.y); rr < std::min((r + 1) * f, mw.y + mw.height); ++rr)
+        for (int cc = std::max(c * f, mw.x); cc < std::min((c + 1) * f, mw.x + mw.width); ++cc) {
+          const float v = cells(rr - mw.y, cc - mw.x);
+          if (std::isfinite(v) && v > 0.0f) sum += std::log(v), ++n;
+        }
+      if (n > 0) layer.log_mean(r - r_begin, c - c_begin) = static_cast<float>(sum / n);
+      layer.seen(r - r_begin, c - c_begin) = static_cast<uint16_t>(n);
+    }
+}
+
+MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
+                          const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
+  MosaicBuilder b;
+  Mosaic& m = b.mosaic;
+  m.grid = GridAround(canonical, geos, o);
+  // Rasterise on sub-cells of at most max_sample_spacing_m, then average them into the cells.
+  b.k = std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
+  b.fine = m.grid;
+  b.fine.resolution_m = m.grid.resolution_m / b.k;
+  b.fine.rows *= b.k;
+  b.fine.cols *= b.k;
+  if (o.blend == Blend::kBestRange) {
+    b.value = cv::Mat_<float>(b.fine.rows, b.fine.cols, kNaN);
+    b.quality = cv::Mat_<float>(b.fine.rows, b.fine.cols, kWorst);
+  } else {
+    b.sum = cv::Mat_<double>(b.fine.rows, b.fine.cols, 0.0);
+    b.count = cv::Mat_<uint16_t>(b.fine.rows, b.fine.cols, uint16_t{0});
+  }
+  m.coverage = cv::Mat_<uchar>(m.grid.rows, m.grid.cols, uchar{0});
+  m.layer_factor = std::max(1, static_cast<int>(std::lround(o.consistency_cell_m / m.grid.resolution_m)));
+  m.layer_rows = m.grid.rows / m.layer_factor;
+  m.layer_cols = m.grid.cols / m.layer_factor;
+  m.layers.resize(canonical.size());
+  return b;
+}
+
+Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
+  if (o.blend == Blend::kBestRange) {
+    b.quality.release();
+    b.mosaic.intensity = BlockMean(b.value, b.k);
+  } else {
+    cv::Mat_<float> blended(b.fine.rows, b.fine.cols, kNaN);
+    for (int r = 0; r < blended.rows; ++r)
+      for (int c = 0; c < blended.cols; ++c)
+        if (b.count(r, c) > 0) blended(r, c) = static_cast<float>(b.sum(r, c) / b.count(r, c));
+    b.sum.release();
+    b.count.release();
+    b.mosaic.intensity = BlockMean(blended, b.k);
+  }
+  b.value.release();
+  return std::move(b.mosaic);
+}
+
 }  // namespace
+
+std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
+                                 const std::vector<std::vector<image::SwathGeoreference>>& geos,
+                                 const MosaicOptions& o) {
+  for (const std::vector<image::SwathGeoreference>& g : geos)
+    if (g.size() != canonical.size()) throw std::invalid_argument("BuildMosaics: one georeference per swath");
+  std::vector<Mosaic> out(geos.size());
+  if (canonical.empty()) return out;
+  std::vector<MosaicBuilder> builders;
+  for (const std::vector<image::SwathGeoreference>& g : geos) builders.push_back(StartMosaic(canonical, g, o));
+  // Jobs swath-major (every mosaic of swath 0, then of swath 1, ...), `threads` at a time;
+  // each batch is merged in job order, which is swath order within each mosaic.
+  const int mosaics = static_cast<int>(geos.size());
+  const int jobs = static_cast<int>(canonical.size()) * mosaics;
+  const int batch = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
+  std::vector<SwathRaster> rasters(batch);
+  for (int first = 0; first < jobs; first += batch) {
+    const int last = std::min(jobs, first + batch);
+    ParallelFor(first, last, [&](int job) {
+      const int s = job / mosaics, m = job % mosaics;
+      const MosaicBuilder& b = builders[m];
+      const SwathQuads quads = MakeQuads(canonical[s], geos[m][s], b.fine, o, b.k);
+      SwathRaster& raster = rasters[job - first];
+      raster.window = quads.window;
+      raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, kNaN);
+      raster.quality = cv::Mat_<float>(quads.window.height, quads.window.width, kWorst);
+      RasteriseSwath(canonical[s], quads, b.fine, o, raster.value, raster.quality);
+    }, o.threads);
+    // Merges of different mosaics touch different memory: one thread per mosaic.
+    ParallelFor(0, mosaics, [&](int m) {
+      for (int job = first; job < last; ++job)
+        if (job % mosaics == m) MergeSwath(rasters[job - first], o, builders[m], builders[m].mosaic.layers[job / mosaics]);
+    }, o.threads);
+  }
+  for (int m = 0; m < mosaics; ++m) out[m] = FinishMosaic(builders[m], o);
+  return out;
+}
 
 Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
                    const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
   if (canonical.size() != geos.size()) throw std::invalid_argument("BuildMosaic: one georeference per swath");
-  Mosaic mosaic;
-  if (canonical.empty()) return mosaic;
-  mosaic.grid = GridAround(canonical, geos, o);
-  // Rasterise on sub-cells of at most max_sample_spacing_m, then average them into the cells.
-  const int k = std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
-  GroundGrid fine = mosaic.grid;
-  fine.resolution_m = mosaic.grid.resolution_m / k;
-  fine.rows *= k;
-  fine.cols *= k;
-  const int n = static_cast<int>(canonical.size());
-  // Each swath is drawn into the window of the grid it touches only (a line covers a strip of a
-  // survey: the full grid per swath held n times the memory and blended n times the cells).
-  std::vector<cv::Mat_<float>> layers(n), quality(n);
-  std::vector<cv::Rect> windows(n);
-  ParallelFor(0, n, [&](int s) {
-    const SwathQuads quads = MakeQuads(canonical[s], geos[s], fine, o, k);
-    windows[s] = quads.window;
-    layers[s] = cv::Mat_<float>(quads.window.height, quads.window.width, kNaN);
-    quality[s] = cv::Mat_<float>(quads.window.height, quads.window.width, kWorst);
-    RasteriseSwath(canonical[s], quads, fine, o, layers[s], quality[s]);
-  }, o.threads);
-
-  cv::Mat_<float> blended(fine.rows, fine.cols, kNaN);
-  ParallelFor(0, fine.rows, [&](int r) {
-    // The swaths whose window holds row r, and the columns where each one's starts and ends.
-    std::vector<int> here;
-    for (int s = 0; s < n; ++s)
-      if (r >= windows[s].y && r < windows[s].y + windows[s].height) here.push_back(s);
-    if (here.empty()) return;
-    int c_lo = fine.cols, c_hi = 0;
-    for (const int s : here) c_lo = std::min(c_lo, windows[s].x), c_hi = std::max(c_hi, windows[s].x + windows[s].width);
-    for (int c = c_lo; c < c_hi; ++c) {
-      float best = kWorst, chosen = kNaN;
-      double sum = 0.0;
-      int count = 0;
-      for (const int s : here) {  // in swath order, as the blend's ties are broken
-        const cv::Rect& w = windows[s];
-        if (c < w.x || c >= w.x + w.width) continue;
-        const float v = layers[s](r - w.y, c - w.x);
-        if (!std::isfinite(v)) continue;
-        ++count;
-        sum += v;
-        const float q = quality[s](r - w.y, c - w.x);
-        if (q < best) best = q, chosen = v;
-      }
-      if (count > 0) blended(r, c) = o.blend == Blend::kBestRange ? chosen : static_cast<float>(sum / count);
-    }
-  }, o.threads, 16);
-  quality.clear();
-  mosaic.intensity = BlockMean(blended, k);
-  blended.release();
-  mosaic.layers.resize(n);
-  mosaic.layer_windows.resize(n);
-  for (int s = 0; s < n; ++s) {
-    mosaic.layers[s] = BlockMean(layers[s], k);
-    layers[s].release();
-    mosaic.layer_windows[s] = cv::Rect(windows[s].x / k, windows[s].y / k, mosaic.layers[s].cols, mosaic.layers[s].rows);
-  }
-  mosaic.coverage = cv::Mat_<uchar>(mosaic.grid.rows, mosaic.grid.cols, uchar{0});
-  for (int s = 0; s < n; ++s) {
-    const cv::Rect& w = mosaic.layer_windows[s];
-    for (int r = 0; r < w.height; ++r)
-      for (int c = 0; c < w.width; ++c)
-        if (std::isfinite(mosaic.layers[s](r, c)) && mosaic.coverage(w.y + r, w.x + c) < 255)
-          ++mosaic.coverage(w.y + r, w.x + c);
-  }
-  return mosaic;
+  return std::move(BuildMosaics(canonical, {geos}, o)[0]);
 }
 
-cv::Mat RenderMosaic(const Mosaic& mosaic) {
+int OverviewFactor(const GroundGrid& grid, int max_size_px) {
+  const int longer = std::max({grid.rows, grid.cols, 1});
+  return (longer + std::max(max_size_px, 1) - 1) / std::max(max_size_px, 1);
+}
+
+cv::Size OverviewSize(const GroundGrid& grid, int max_size_px) {
+  const int f = OverviewFactor(grid, max_size_px);
+  return {(grid.cols + f - 1) / f, (grid.rows + f - 1) / f};
+}
+
+cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px) {
   viz::WaterfallPreviewOptions options;
-  options.max_width_px = std::max(mosaic.intensity.cols, 1);
-  return viz::RenderWaterfallPreview(mosaic.intensity, options);
+  const int f = OverviewFactor(mosaic.grid, max_size_px);
+  if (mosaic.intensity.empty() || f == 1) {
+    options.max_width_px = std::max(mosaic.intensity.cols, 1);
+    return viz::RenderWaterfallPreview(mosaic.intensity, options);
+  }
+  // The overview: each pixel is the mean log intensity of the cells with data among its f x f
+  // (the preview's stretch is then taken from the overview: a robust statistic of the same data).
+  const cv::Size size = OverviewSize(mosaic.grid, max_size_px);
+  cv::Mat_<float> overview(size, kNaN);
+  ParallelFor(0, size.height, [&](int r) {
+    std::vector<double> sum(size.width, 0.0);
+    std::vector<int> count(size.width, 0);
+    for (int rr = r * f; rr < std::min((r + 1) * f, mosaic.intensity.rows); ++rr)
+      for (int c = 0; c < mosaic.intensity.cols; ++c) {
+        const float v = mosaic.intensity(rr, c);
+        if (std::isfinite(v) && v > 0.0f) sum[c / f] += std::log(v), ++count[c / f];
+      }
+    for (int c = 0; c < size.width; ++c)
+      if (count[c] > 0) overview(r, c) = static_cast<float>(std::exp(sum[c] / count[c]));
+  }, 0, 16);
+  options.max_width_px = size.width;
+  return viz::RenderWaterfallPreview(overview, options);
 }
 
-cv::Mat RenderCoverage(const Mosaic& mosaic) {
+cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px) {
   static const cv::Vec3b kColours[] = {{0, 0, 0},     {110, 110, 110}, {200, 160, 60},
                                        {60, 200, 60}, {40, 200, 230},  {40, 100, 240}, {200, 60, 200}};
-  cv::Mat out(mosaic.coverage.size(), CV_8UC3);
+  // Overview pixel (r, c) shows the most swaths seen in its f x f cells.
+  const int f = OverviewFactor(mosaic.grid, max_size_px);
+  const cv::Size size = mosaic.coverage.empty() ? cv::Size() : OverviewSize(mosaic.grid, max_size_px);
+  cv::Mat_<uchar> most(size, uchar{0});
+  for (int r = 0; r < mosaic.coverage.rows; ++r)
+    for (int c = 0; c < mosaic.coverage.cols; ++c) most(r / f, c / f) = std::max(most(r / f, c / f), mosaic.coverage(r, c));
+  cv::Mat out(size, CV_8UC3);
   for (int r = 0; r < out.rows; ++r)
     for (int c = 0; c < out.cols; ++c)
-      out.at<cv::Vec3b>(r, c) = kColours[std::min<int>(mosaic.coverage(r, c), 6)];
+      out.at<cv::Vec3b>(r, c) = kColours[std::min<int>(most(r, c), 6)];
   return out;
 }
 
 ConsistencyReport MeasureConsistency(const Mosaic& mosaic, const ConsistencyOptions& o) {
   ConsistencyReport report;
   const GroundGrid& g = mosaic.grid;
-  const int f = std::max(1, static_cast<int>(std::lround(o.cell_m / g.resolution_m)));
-  const int rows = g.rows / f, cols = g.cols / f;
-  std::vector<cv::Mat_<float>> coarse;
-  for (size_t s = 0; s < mosaic.layers.size(); ++s) {
-    const cv::Mat_<float>& layer = mosaic.layers[s];
-    const cv::Rect w = s < mosaic.layer_windows.size() ? mosaic.layer_windows[s] : cv::Rect(0, 0, g.cols, g.rows);
-    cv::Mat_<float> out(rows, cols, kNaN);
-    // Only the coarse cells that meet the layer's window; the rest of the grid is not seen.
-    const int r_begin = w.y / f, r_end = std::min(rows, (w.y + w.height + f - 1) / f);
-    const int c_begin = w.x / f, c_end = std::min(cols, (w.x + w.width + f - 1) / f);
-    for (int r = r_begin; r < r_end; ++r)
-      for (int c = c_begin; c < c_end; ++c) {
-        double sum = 0.0;
-        int count = 0;
-        for (int rr = std::max(r * f, w.y); rr < std::min((r + 1) * f, w.y + w.height); ++rr)
-          for (int cc = std::max(c * f, w.x); cc < std::min((c + 1) * f, w.x + w.width); ++cc) {
-            const float v = layer(rr - w.y, cc - w.x);
-            if (std::isfinite(v) && v > 0.0f) sum += std::log(v), ++count;
-          }
-        if (count >= o.min_cell_fill * f * f) out(r, c) = static_cast<float>(sum / count);
-      }
-    coarse.push_back(out);
-  }
+  const int f = mosaic.layer_factor;
+  const double min_seen = o.min_cell_fill * f * f;
   double weighted = 0.0;
   int weight = 0;
-  for (size_t a = 0; a < coarse.size(); ++a)
-    for (size_t b = a + 1; b < coarse.size(); ++b) {
+  for (size_t a = 0; a < mosaic.layers.size(); ++a)
+    for (size_t b = a + 1; b < mosaic.layers.size(); ++b) {
+      const SwathLayer& la = mosaic.layers[a];
+      const SwathLayer& lb = mosaic.layers[b];
+      const cv::Rect both = la.cells & lb.cells;  // outside its cells a swath sees nothing
       double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
       int n = 0;
-      for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < cols; ++c) {
-          const double x = coarse[a](r, c), y = coarse[b](r, c);
-          if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      for (int r = both.y; r < both.y + both.height; ++r)
+        for (int c = both.x; c < both.x + both.width; ++c) {
+          const int ra = r - la.cells.y, ca = c - la.cells.x, rb = r - lb.cells.y, cb = c - lb.cells.x;
+          if (la.seen(ra, ca) < min_seen || lb.seen(rb, cb) < min_seen) continue;
+          const double x = la.log_mean(ra, ca), y = lb.log_mean(rb, cb);
           sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y, ++n;
         }
       if (n < o.min_shared_cells) continue;

@@ -35,7 +35,11 @@ struct MosaicOptions {
   // averages the data in each cell instead of sampling it at one point, m.
   double max_sample_spacing_m = 0.25;
   double margin_m = 2.0;     // grid margin around the footprints, m
+  // Each swath is also kept as the mean log intensity of its mosaic cells on coarser cells of
+  // this size (speckle averaged), for MeasureConsistency; rounded to whole mosaic cells, m.
+  double consistency_cell_m = 1.0;
   int threads = 0;           // 0 = all cores
+
 
   std::string Check() const;
 };
@@ -49,15 +53,22 @@ struct GroundGrid {
   int rows = 0, cols = 0;
 };
 
+// One swath on the consistency cells: cell (r, c) of `log_mean` is consistency cell
+// (cells.y + r, cells.x + c), made of the mosaic cells [row * factor, (row + 1) * factor) x
+// [col * factor, ...). Outside `cells` the swath sees nothing.
+struct SwathLayer {
+  cv::Rect cells;
+  cv::Mat_<float> log_mean;  // mean log intensity of the mosaic cells the swath sees; NaN = none
+  cv::Mat_<uint16_t> seen;   // how many of the cell's factor x factor mosaic cells it sees
+};
+
 struct Mosaic {
   GroundGrid grid;
   cv::Mat_<float> intensity;           // blended canonical intensity; NaN = no data
   cv::Mat_<uchar> coverage;            // number of swaths seen in each cell
-  // Per swath: its canonical intensity over layer_windows[s] of the grid (cells: x = column,
-  // y = row), NaN = not seen; outside its window a swath sees nothing. Without layer_windows
-  // every layer covers the whole grid.
-  std::vector<cv::Mat_<float>> layers;
-  std::vector<cv::Rect> layer_windows;
+  int layer_factor = 1;                // mosaic cells per consistency cell side
+  int layer_rows = 0, layer_cols = 0;  // size of the consistency grid (grid rows / factor, ...)
+  std::vector<SwathLayer> layers;      // per swath
 };
 
 // Renders every swath's usable canonical pixels (mask_with_turns or mask, by options.turns)
@@ -67,14 +78,29 @@ Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
                    const std::vector<image::SwathGeoreference>& georeferences,
                    const MosaicOptions& options);
 
-// 8-bit picture of the blended mosaic (log intensity, robust stretch; no data = black).
-cv::Mat RenderMosaic(const Mosaic& mosaic);
-// Colour picture of the coverage count (0 = black, 1 = grey, 2, 3, ... = warmer colours).
-cv::Mat RenderCoverage(const Mosaic& mosaic);
+// The same canonical images along several trajectories (e.g. DR and SLAM) in one pass: each
+// swath is rasterised for every mosaic while its canonical image is in cache, `threads` swaths
+// at a time, and merged into its mosaic in swath order (so each mosaic equals BuildMosaic's).
+// Memory: the mosaics plus one swath window per thread; no per-swath full-resolution layer.
+std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
+                                 const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
+                                 const MosaicOptions& options);
 
+// The pictures below are overviews: a grid larger than max_size_px on its longer side is drawn
+// with one pixel per f x f cells, f = OverviewFactor, the smallest integer that fits it (the
+// GeoTIFFs keep every cell). Pixel (0, 0) starts at the grid's corner; OverviewSize is the
+// picture's (width, height), ceil(cols / f) x ceil(rows / f).
+constexpr int kOverviewMaxSizePx = 4096;
+int OverviewFactor(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
+cv::Size OverviewSize(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
+// 8-bit picture of the blended mosaic (log intensity, robust stretch; no data = black).
+cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx);
+// Colour picture of the coverage count (0 = black, 1 = grey, 2, 3, ... = warmer colours).
+cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx);
+
+// (The cell size is MosaicOptions::consistency_cell_m: the layers are kept on those cells.)
 struct ConsistencyOptions {
-  double cell_m = 1.0;         // layers are averaged onto cells of this size first (speckle), m
-  double min_cell_fill = 0.5;  // share of fine cells a coarse cell needs, 0..1
+  double min_cell_fill = 0.5;  // share of mosaic cells a consistency cell needs, 0..1
   int min_shared_cells = 50;   // pairs sharing fewer coarse cells are not scored
 
   std::string Check() const;

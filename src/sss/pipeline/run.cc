@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "sss/core/error.h"
+#include "sss/core/parallel.h"
 #include "sss/geo/local_frame.h"
 #include "sss/geo/projected_crs.h"
 #include "sss/io/atomic_file.h"
@@ -154,20 +155,31 @@ GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures,
   return out;
 }
 
+std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
+                                      const std::vector<image::CanonicalSwath>& canonical,
+                                      const image::CanonicalOptions& canonical_options,
+                                      const mosaic::MosaicOptions& options) {
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<std::vector<image::SwathGeoreference>> geos(trajectories.size());
+  for (size_t t = 0; t < trajectories.size(); ++t)
+    for (size_t s = 0; s < survey.swaths.size(); ++s)
+      geos[t].push_back(image::MakeCanonicalGeoreference((*trajectories[t])[s], survey.sonar, canonical_options, bathymetry));
+  std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(canonical, geos, options);
+  std::vector<MosaicStage> out(mosaics.size());
+  for (size_t t = 0; t < mosaics.size(); ++t) {
+    const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(mosaics[t], {});
+    out[t].mean_ncc = consistency.mean_ncc;
+    out[t].pairs = consistency.scored_pairs;
+    out[t].per_pair = consistency.pairs;
+    out[t].mosaic = std::move(mosaics[t]);
+  }
+  return out;
+}
+
 MosaicStage BuildMosaic(const Survey& survey, const std::vector<Trajectory>& trajectories,
                         const std::vector<image::CanonicalSwath>& canonical,
                         const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options) {
-  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
-  std::vector<image::SwathGeoreference> geos;
-  for (size_t s = 0; s < survey.swaths.size(); ++s)
-    geos.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
-  MosaicStage out;
-  out.mosaic = mosaic::BuildMosaic(canonical, geos, options);
-  const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(*out.mosaic, {});
-  out.mean_ncc = consistency.mean_ncc;
-  out.pairs = consistency.scored_pairs;
-  out.per_pair = consistency.pairs;
-  return out;
+  return std::move(BuildMosaics(survey, {&trajectories}, canonical, canonical_options, options)[0]);
 }
 
 RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
@@ -206,6 +218,10 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.match = MatchSwaths(survey, r.dr, options);
   else if (options.mosaics)  // the canonical images only, for the mosaics
     r.match.matched.canonical = CanonicalImages(survey, r.dr, options.matching.canonical);
+  if (!request.keep_features) {  // the matches are taken: keypoints and descriptors are not needed again
+    r.match.matched.features = {};
+    r.match.matched.pairs = {};
+  }
   stages.Done("match", !options.loop_closures
                            ? std::string("skipped (--no-loop-closures)")
                            : fmt::format("{} overlapping pairs, {} {}", r.match.matched.overlapping_pairs.size(),
@@ -257,21 +273,27 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   }
 
   stages.Progress("writing", 0.75);
-  if (folder) r.files_written = WriteRunFiles(r, folder->staging());
+  if (folder) {
+    r.files_written = WriteRunFiles(r, folder->staging());
+    stages.Done("write", fmt::format("{} files", r.files_written.size()));
+  }
   if (options.mosaics) {
     stages.Progress("mosaics", 0.8);
-    for (const bool slam_side : {false, true}) {
-      MosaicStage m = BuildMosaic(survey, slam_side ? r.graph.corrected : r.dr, r.match.matched.canonical,
-                                  options.matching.canonical, options.mosaic);
-      const std::string base = slam_side ? "mosaic_slam" : "mosaic_dr";
-      if (folder) {
-        mosaic::WriteMosaicFiles((folder->staging() / base).string(), *m.mosaic, survey);
+    std::vector<MosaicStage> m = BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical,
+                                              options.matching.canonical, options.mosaic);
+    if (folder) {  // the two mosaics' files are independent: one thread each
+      const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
+      ParallelFor(0, 2, [&](int k) {
+        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey);
+      }, options.threads);
+      for (const char* base : bases)
         for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
-          r.files_written.push_back(base + suffix);
-        if (!request.keep_mosaics) m.mosaic.reset();
-      }
-      (slam_side ? r.mosaic_slam : r.mosaic_dr) = std::move(m);
+          r.files_written.push_back(std::string(base) + suffix);
+      if (!request.keep_mosaics)
+        for (MosaicStage& stage : m) stage.mosaic.reset();
     }
+    r.mosaic_dr = std::move(m[0]);
+    r.mosaic_slam = std::move(m[1]);
     stages.Done("mosaics", fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc,
                                        r.mosaic_slam->mean_ncc));
   }

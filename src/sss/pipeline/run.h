@@ -64,6 +64,9 @@ struct RunRequest {
   RunOptions options;
   std::string out;                     // run folder to write; "" = keep the results in memory only
   bool keep_mosaics = false;           // with `out`: also keep the mosaics in RunResult (memory)
+  // Keep the keypoints, descriptors and per-pair match details (MatchStage::matched.features and
+  // .pairs) after matching; by default they are released once the matches are taken (memory).
+  bool keep_features = false;
 };
 
 // Progress and cancellation. All members may be empty.
@@ -96,7 +99,7 @@ LoadedFixes LoadFixes(const std::vector<std::string>& files, const Survey& surve
 
 // Stage results.
 struct MatchStage {
-  match::SurveyMatches matched;      // canonical images, features, overlapping pairs, matches
+  match::SurveyMatches matched;      // canonical images, overlapping pairs, matches (features: see RunRequest)
   std::vector<PixelMatch> matches;   // used by the relative poses (detected, or the oracle's)
 };
 struct ClosureStage {
@@ -130,6 +133,12 @@ GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures,
 MosaicStage BuildMosaic(const Survey& survey, const std::vector<Trajectory>& trajectories,
                         const std::vector<image::CanonicalSwath>& canonical,
                         const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options);
+// The mosaics along several trajectories (e.g. DR and SLAM) in one pass over the canonical
+// images (mosaic::BuildMosaics); each equals BuildMosaic's.
+std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
+                                      const std::vector<image::CanonicalSwath>& canonical,
+                                      const image::CanonicalOptions& canonical_options,
+                                      const mosaic::MosaicOptions& options);
 
 struct RunResult {
   std::shared_ptr<const Survey> survey;

@@ -224,7 +224,7 @@ struct SeamCropOptions {
 };
 
 // Where the DR and SLAM mosaics differ most: among the accepted closures' anchor positions (the
-// overlaps), the places whose two crops (size_m across, from the full-resolution PNGs placed by
+// overlaps), the places whose two crops (size_m across, from the PNG overviews placed by
 // their GeoTIFFs) differ most in mean |DR - SLAM| (8-bit grey over the pixels both cover); each
 // as DR and SLAM JPEG crops side by side. Empty when a mosaic or the closures are missing.
 std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& dr_grid,
@@ -243,7 +243,15 @@ std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& 
     Layer l;
     l.image = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
     l.g = (*grid)->g;
-    if (l.image.empty() || l.image.size() != (*grid)->size) return "";
+    if (l.image.empty()) return "";
+    // The PNG is the GeoTIFF's overview: one pixel per f x f cells (mosaic::OverviewFactor).
+    const cv::Size cells = (*grid)->size;
+    int f = 1;
+    while (f <= std::max(cells.width, cells.height) &&
+           ((cells.width + f - 1) / f != l.image.cols || (cells.height + f - 1) / f != l.image.rows))
+      ++f;
+    if (f > std::max(cells.width, cells.height)) return "";
+    l.g.cell_size_m *= f;
     layers.push_back(std::move(l));
   }
   // The crop of one layer around (north, east), resampled to `pixels` square; empty when outside.
