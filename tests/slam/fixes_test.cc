@@ -123,6 +123,23 @@ TEST(PoseGraphFixesTest, EstimatesTheHeadingBiasFromUsblFixes) {
   EXPECT_EQ(report.fixes_rejected, 0);
 }
 
+// The same with key poses every 5 m: the pings around each fix are key poses, so the fixes act as
+// in the per-ping graph.
+TEST(PoseGraphFixesTest, KeyPosesFindTheHeadingBiasToo) {
+  const std::vector<Trajectory> truth = Lawnmower(5, 600.0, 40.0);
+  const double bias = 0.3 * kDeg;
+  const std::vector<Trajectory> dr = InsDr(truth, bias, 0.002);
+  const std::vector<PositionFix> fixes = TrueFixes(truth, 10, 0.5, 1);
+  PoseGraphOptions keyed;
+  keyed.key_pose_spacing_m = 5.0;
+  PoseGraphReport report;
+  const std::vector<Trajectory> out = OptimizePoseGraph(dr, {}, fixes, keyed, &report);
+  EXPECT_LT(report.poses, report.pings / 2);
+  EXPECT_NEAR(report.heading_bias_rad, bias, 0.02 * kDeg);
+  EXPECT_LT(AbsoluteTrajectoryError(out, truth).horizontal_rmse_m, 0.15);
+  EXPECT_EQ(report.fixes_used, static_cast<int>(fixes.size()));
+}
+
 // A fix 40 m off with a 2 m sigma: rejected, and the trajectory moves by less than 0.1 m.
 TEST(PoseGraphFixesTest, AnOutlierFixIsRejectedAndDoesNotMoveTheTrajectory) {
   const std::vector<Trajectory> truth = Lawnmower(3, 400.0, 40.0);

@@ -290,6 +290,38 @@ TEST(PoseGraphTest, WrongTightLoopClosureDoesNotMakeItWorseThanDeadReckoning) {
   EXPECT_EQ(report.rejected_closures.back(), static_cast<int>(injected.size()) - 1);
 }
 
+// Key poses every 2 m instead of one pose per ping: a fraction of the poses, every ping still
+// corrected (blended between its key poses, without jumps), and close to the per-ping answer.
+TEST(PoseGraphTest, KeyPosesGiveAboutThePerPingAnswerWithFewerPoses) {
+  for (uint64_t seed : {1, 2}) {
+    const SmallSlam s = SmallClosures(seed);
+    PoseGraphReport per_ping_report, key_report;
+    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, {}, &per_ping_report);
+    PoseGraphOptions keyed;
+    keyed.key_pose_spacing_m = 2.0;
+    const std::vector<Trajectory> key = OptimizePoseGraph(s.dr, s.closures, keyed, &key_report);
+    EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);
+    EXPECT_EQ(key_report.pings, per_ping_report.pings);
+    EXPECT_LT(key_report.poses, per_ping_report.pings / 2) << "seed " << seed;
+    const double ate_ping = AbsoluteTrajectoryError(per_ping, s.survey.truth->trajectory).rmse_m;
+    const double ate_key = AbsoluteTrajectoryError(key, s.survey.truth->trajectory).rmse_m;
+    EXPECT_NEAR(ate_key, ate_ping, 0.1 * ate_ping) << "seed " << seed;
+    ASSERT_EQ(key.size(), s.dr.size());
+    double max_jump = 0.0, moved = 0.0;
+    for (size_t w = 0; w < key.size(); ++w) {
+      ASSERT_EQ(key[w].size(), s.dr[w].size());
+      for (size_t p = 1; p < key[w].size(); ++p) {
+        const double step = (key[w][p].position_m - key[w][p - 1].position_m).norm();
+        const double dr_step = (s.dr[w][p].position_m - s.dr[w][p - 1].position_m).norm();
+        max_jump = std::max(max_jump, std::abs(step - dr_step));
+        moved = std::max(moved, (key[w][p].position_m - s.dr[w][p].position_m).norm());
+      }
+    }
+    EXPECT_LT(max_jump, 0.02) << "seed " << seed;  // corrections change smoothly from ping to ping
+    EXPECT_GT(moved, 0.1) << "seed " << seed;      // and they are corrections
+  }
+}
+
 TEST(PoseGraphTest, NoClosuresLeavesDeadReckoningUnchanged) {
   const SmallSlam s = SmallClosures(1);
   const std::vector<Trajectory> out = OptimizePoseGraph(s.dr, {}, {});

@@ -97,6 +97,7 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"pose_graph", "fixes_world_velocity_prior_sigma_mps", &g.fixes_world_velocity_prior_sigma_mps, "with fixes: the world-velocity error's prior sigma per axis, m/s"},
       {"pose_graph", "prior_sigma_m", &g.prior_sigma_m, "first-pose prior sigma, m (with fixes: depth only)"},
       {"pose_graph", "prior_sigma_rad", &g.prior_sigma_rad, "first-pose prior sigma, rad (with fixes: roll and pitch only)"},
+      {"pose_graph", "key_pose_spacing_m", &g.key_pose_spacing_m, "one graph pose per this much DR track (the pings between follow their corrections), m; 0 = one per ping"},
       {"pose_graph", "incremental", &g.incremental, "solve swath by swath, true/false"},
       {"pose_graph", "incremental_iterations", &g.incremental_iterations, "iterations per incremental solve"},
       {"pose_graph", "final_iterations", &g.final_iterations, "iterations of the final solve"},

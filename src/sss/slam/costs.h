@@ -176,6 +176,40 @@ struct RelativePoseCost {
   Eigen::Matrix<double, 6, 6> sqrt_information_;
 };
 
+// RelativePoseCost between two pings that are not graph poses: ping i sits at a fixed offset
+// O_i (its DR motion from the graph pose it hangs on, a), so T_i = T_a O_i, and likewise j on b.
+struct OffsetRelativePoseCost {
+  OffsetRelativePoseCost(const Eigen::Isometry3d& a_from_i, const Eigen::Isometry3d& b_from_j,
+                         const Eigen::Isometry3d& measured_i_from_j, const Eigen::Matrix<double, 6, 6>& sqrt_information)
+      : t_ai_(a_from_i.translation()),
+        q_ai_(Eigen::Quaterniond(a_from_i.linear()).normalized()),
+        t_bj_(b_from_j.translation()),
+        q_bj_(Eigen::Quaterniond(b_from_j.linear()).normalized()),
+        t_meas_(measured_i_from_j.translation()),
+        q_meas_(Eigen::Quaterniond(measured_i_from_j.linear()).normalized()),
+        sqrt_information_(sqrt_information) {}
+
+  template <class T>
+  bool operator()(const T* ta, const T* qa, const T* tb, const T* qb, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_a(ta), t_b(tb);
+    const Eigen::Map<const Eigen::Quaternion<T>> q_a(qa), q_b(qb);
+    const Eigen::Matrix<T, 3, 1> t_i = t_a + q_a * t_ai_.cast<T>(), t_j = t_b + q_b * t_bj_.cast<T>();
+    const Eigen::Quaternion<T> q_i = q_a * q_ai_.cast<T>(), q_j = q_b * q_bj_.cast<T>();
+    WhitenedRelativePoseError(t_i.data(), q_i.coeffs().data(), t_j.data(), q_j.coeffs().data(),
+                              Eigen::Matrix<T, 3, 1>(t_meas_.cast<T>()), q_meas_, sqrt_information_, residual);
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d t_ai_;
+  Eigen::Quaterniond q_ai_;
+  Eigen::Vector3d t_bj_;
+  Eigen::Quaterniond q_bj_;
+  Eigen::Vector3d t_meas_;
+  Eigen::Quaterniond q_meas_;
+  Eigen::Matrix<double, 6, 6> sqrt_information_;
+};
+
 // The odometry between two consecutive pings with the DR's calibration errors as variables: the
 // DR's horizontal motion is the truth's x (1 + k) (a body-frame speed-scale error, the DVL's)
 // plus a world-frame velocity error v_w (north, east, m/s) x the time step dt (a slowly varying

@@ -56,6 +56,8 @@ std::string PoseGraphOptions::Check() const {
   if (!(closure_loss_scale >= 0.0)) return "closure_loss_scale: expected a number >= 0 (0 = no robust loss)";
   if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
   if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
+  if (!(key_pose_spacing_m >= 0.0) || !std::isfinite(key_pose_spacing_m))
+    return "key_pose_spacing_m: expected a number >= 0 (0 = one pose per ping)";
   if (!(speed_scale_prior_sigma > 0.0)) return "speed_scale_prior_sigma: expected a number > 0";
   if (!(world_velocity_prior_sigma_mps > 0.0) || !(fixes_world_velocity_prior_sigma_mps > 0.0))
     return "world_velocity_prior_sigma_mps, fixes_world_velocity_prior_sigma_mps: expected numbers > 0";
@@ -93,8 +95,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       dr_pose[first[s] + p] = BodyPose(dr[s][p]);
       time_s[first[s] + p] = dr[s][p].time_s;
     }
-  std::vector<PoseBlock> blocks(n);
-  r.poses = n;
+  r.pings = n;
   const Eigen::Vector2d not_placed = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   r.fix_residual_m.assign(fixes.size(), not_placed);
   r.fix_residual_dr_m.assign(fixes.size(), not_placed);
@@ -117,6 +118,35 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     r.fix_residual_dr_m[k] = PositionAt(pings, placement[k]) - fixes[k].position_m;
   }
   const bool with_fixes = !placed.empty();
+
+  // The key poses (graph poses): ping indices in survey order; per ping, its key pose's index
+  // (the nearest one in its swath) and whether it is one.
+  std::vector<bool> forced(n, false);
+  for (const int k : placed) forced[placement[k].ping] = forced[std::min(placement[k].ping + 1, n - 1)] = true;
+  std::vector<int> keys, key_of(n, -1), key_index(n, -1);
+  std::vector<int> first_key(dr.size() + 1, 0);
+  for (size_t s = 0; s < dr.size(); ++s) {
+    first_key[s] = static_cast<int>(keys.size());
+    double travelled = 0.0;
+    for (int i = first[s]; i < first[s + 1]; ++i) {
+      if (i > first[s]) travelled += (dr_pose[i].translation() - dr_pose[i - 1].translation()).norm();
+      if (i == first[s] || i + 1 == first[s + 1] || forced[i] || travelled >= o.key_pose_spacing_m) {
+        key_index[i] = static_cast<int>(keys.size());
+        keys.push_back(i);
+        travelled = 0.0;
+      }
+    }
+  }
+  first_key[dr.size()] = static_cast<int>(keys.size());
+  for (size_t s = 0; s < dr.size(); ++s)
+    for (int k = first_key[s]; k < first_key[s + 1]; ++k) {
+      const int from = k == first_key[s] ? first[s] : (keys[k - 1] + keys[k]) / 2 + 1;
+      const int to = k + 1 == first_key[s + 1] ? first[s + 1] : (keys[k] + keys[k + 1]) / 2 + 1;
+      for (int i = from; i < to; ++i) key_of[i] = k;
+    }
+  const int m = static_cast<int>(keys.size());
+  std::vector<PoseBlock> blocks(m);  // per key pose
+  r.poses = m;
   const bool calibrate = o.estimate_speed_scale || (with_fixes && o.calibrate_speed_scale_with_fixes);
   const bool estimate_heading = with_fixes && o.estimate_heading_bias;
   Eigen::Isometry3d aligned_from_dr = Eigen::Isometry3d::Identity();
@@ -160,21 +190,28 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                              nullptr, world_velocity);
     if (!o.estimate_world_velocity_error) problem.SetParameterBlockConstant(world_velocity);
   }
-  auto add_odometry = [&](int i) {  // between block i and i + 1
-    const Eigen::Isometry3d measured = dr_pose[i].inverse() * dr_pose[i + 1];
-    const double step = std::max(measured.translation().norm(), 0.01);
-    const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+  auto add_odometry = [&](int k) {  // between key poses k and k + 1
+    const int a = keys[k], b = keys[k + 1];
+    const Eigen::Isometry3d measured = dr_pose[a].inverse() * dr_pose[b];
+    // Each ping step's errors are independent: their variances add up along the DR from a to b.
+    double translation_variance = 0.0, length_m = 0.0;
+    for (int i = a; i < b; ++i) {
+      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
+      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+      translation_variance += st * st;
+      length_m += step;
+    }
     Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int k = 0; k < 3; ++k) sqrt_info(k, k) = 1.0 / st;
-    sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(step));
-    sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(step));
+    for (int axis = 0; axis < 3; ++axis) sqrt_info(axis, axis) = 1.0 / std::sqrt(translation_variance);
+    sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(length_m));
+    sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(length_m));
     if (calibrate)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibratedOdometryCost, 6, 3, 4, 3, 4, 1, 2>(
-                                   new CalibratedOdometryCost(measured, time_s[i + 1] - time_s[i], sqrt_info)),
-                               nullptr, blocks[i].t, blocks[i].q, blocks[i + 1].t, blocks[i + 1].q, &scale_error,
+                                   new CalibratedOdometryCost(measured, time_s[b] - time_s[a], sqrt_info)),
+                               nullptr, blocks[k].t, blocks[k].q, blocks[k + 1].t, blocks[k + 1].q, &scale_error,
                                world_velocity);
     else
-      add_relative(i, i + 1, measured, sqrt_info, nullptr);
+      add_relative(k, k + 1, measured, sqrt_info, nullptr);
     ++r.odometry_factors;
   };
   // The closure factors in the problem: index into `closures`, residual block.
@@ -187,16 +224,55 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     gate_floor(k, k) = o.closure_gate_min_sigma_m * o.closure_gate_min_sigma_m;
     gate_floor(3 + k, 3 + k) = o.closure_gate_min_sigma_rad * o.closure_gate_min_sigma_rad;
   }
+  // The odometry's covariance (tangent space of the later pose: translation, rotation) of the DR
+  // motion between pings a and b of a swath, the variances of its steps added up.
+  auto odometry_covariance = [&](int a, int b) {
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int i = std::min(a, b); i < std::max(a, b); ++i) {
+      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
+      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+      for (int axis = 0; axis < 3; ++axis) cov(axis, axis) += st * st;
+      cov(3, 3) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
+      cov(4, 4) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
+      cov(5, 5) += o.odometry_yaw_rad_per_sqrt_m * o.odometry_yaw_rad_per_sqrt_m * step;
+    }
+    return cov;
+  };
   auto add_closure = [&](const LoopClosure& c) {
     const int i = first[c.swath_a] + c.ping_a, j = first[c.swath_b] + c.ping_b;
-    const Eigen::Matrix<double, 6, 6> information = (o.closure_covariance_scale * c.covariance).inverse();
+    const int ka = key_of[i], kb = key_of[j];
+    // A closure at pings between key poses holds them through the DR from their key poses, which
+    // the per-ping graph would let bend: the closure's covariance takes the DR's between them
+    // (exactly the per-ping graph's marginal, to first order). With the error e of
+    // WhitenedRelativePoseError and pose perturbations d_i, d_j (right, tangent: translation,
+    // rotation): e ~ e0 + A d_i + B d_j, A = [-I, [t_ij]x; 0, -I], B = diag(R_ij, R_ij).
+    Eigen::Matrix<double, 6, 6> covariance = o.closure_covariance_scale * c.covariance;
+    if (keys[ka] != i || keys[kb] != j) {
+      const Eigen::Vector3d d = c.a_from_b.translation();
+      Eigen::Matrix3d cross;
+      cross << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0;
+      Eigen::Matrix<double, 6, 6> a_jac = -Eigen::Matrix<double, 6, 6>::Identity(), b_jac = Eigen::Matrix<double, 6, 6>::Zero();
+      a_jac.block<3, 3>(0, 3) = cross;
+      b_jac.block<3, 3>(0, 0) = b_jac.block<3, 3>(3, 3) = c.a_from_b.linear();
+      covariance += a_jac * odometry_covariance(keys[ka], i) * a_jac.transpose() +
+                    b_jac * odometry_covariance(keys[kb], j) * b_jac.transpose();
+    }
+    const Eigen::Matrix<double, 6, 6> information = covariance.inverse();
     const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(0.5 * (information + information.transpose()));
     if (llt.info() != Eigen::Success) return;
     const Eigen::Matrix<double, 6, 6> sqrt_info = llt.matrixU();  // U^T U = information
-    closure_blocks.emplace_back(static_cast<int>(&c - closures.data()),
-                                add_relative(i, j, c.a_from_b, sqrt_info,
-                                             o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr));
-    closure_tests.emplace_back(sqrt_info, (o.closure_covariance_scale * c.covariance + gate_floor).inverse());
+    ceres::LossFunction* loss = o.closure_loss_scale > 0.0 ? new ceres::CauchyLoss(o.closure_loss_scale) : nullptr;
+    ceres::ResidualBlockId block;
+    if (keys[ka] == i && keys[kb] == j) {
+      block = add_relative(ka, kb, c.a_from_b, sqrt_info, loss);
+    } else {  // through the DR motion from each ping's key pose
+      block = problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<OffsetRelativePoseCost, 6, 3, 4, 3, 4>(new OffsetRelativePoseCost(
+              dr_pose[keys[ka]].inverse() * dr_pose[i], dr_pose[keys[kb]].inverse() * dr_pose[j], c.a_from_b, sqrt_info)),
+          loss, blocks[ka].t, blocks[ka].q, blocks[kb].t, blocks[kb].q);
+    }
+    closure_blocks.emplace_back(static_cast<int>(&c - closures.data()), block);
+    closure_tests.emplace_back(sqrt_info, (covariance + gate_floor).inverse());
     ++r.closure_factors;
   };
   ceres::Solver::Options solver;
@@ -235,14 +311,14 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                                  new ZeroMeanPriorCost<1>(o.heading_bias_prior_sigma_rad)),
                              nullptr, &heading_bias);
   }
-  auto add_heading = [&](int i) {
+  auto add_heading = [&](int k) {  // for key pose k, standing for the track since the previous one
     if (!estimate_heading) return;
-    const int other = i > 0 ? i - 1 : std::min(1, n - 1);
+    const int i = keys[k], other = k > 0 ? keys[k - 1] : keys[std::min(1, m - 1)];
     const double step = std::max((dr_pose[i].translation() - dr_pose[other].translation()).head<2>().norm(), 0.01);
     const double sigma = o.heading_sigma_rad * std::sqrt(o.heading_correlation_m / step);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HeadingCost, 1, 4, 1>(
                                  new HeadingCost(pings[i]->rpy_rad.z(), sigma)),
-                             nullptr, blocks[i].q, &heading_bias);
+                             nullptr, blocks[k].q, &heading_bias);
   };
   // The fix factors, added with the later of their two pings (the factor refers to both, also at
   // alpha 0: a fix at the last ping of a swath waits for the next one); (fix index, residual block).
@@ -260,7 +336,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                                    new ceres::AutoDiffCostFunction<PositionFixCost, 2, 3, 3>(
                                        new PositionFixCost(fixes[k].position_m, p.alpha, fixes[k].sigma_m)),
                                    o.fix_loss_scale > 0.0 ? new ceres::CauchyLoss(o.fix_loss_scale) : nullptr,
-                                   blocks[p.ping].t, blocks[j].t));
+                                   blocks[key_index[p.ping]].t, blocks[key_index[j]].t));
   };
 
   blocks[0] = FromIsometry(aligned_from_dr * dr_pose[0]);
@@ -278,21 +354,27 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   add_heading(0);
   for (size_t s = 0; s < dr.size(); ++s) {
     // New poses continue from the last solved one along the DR motion.
-    for (int i = std::max(first[s], 1); i < first[s + 1]; ++i) {
-      Eigen::Isometry3d step = dr_pose[i - 1].inverse() * dr_pose[i];
-      const Eigen::Vector3d drift(world_velocity[0] * (time_s[i] - time_s[i - 1]),
-                                  world_velocity[1] * (time_s[i] - time_s[i - 1]), 0.0);
-      const Eigen::Vector3d drift_in_body = ToIsometry(blocks[i - 1]).linear().transpose() * drift;
+    for (int k = std::max(first_key[s], 1); k < first_key[s + 1]; ++k) {
+      const int a = keys[k - 1], b = keys[k];
+      Eigen::Isometry3d step = dr_pose[a].inverse() * dr_pose[b];
+      const Eigen::Vector3d drift(world_velocity[0] * (time_s[b] - time_s[a]), world_velocity[1] * (time_s[b] - time_s[a]),
+                                  0.0);
+      const Eigen::Vector3d drift_in_body = ToIsometry(blocks[k - 1]).linear().transpose() * drift;
       step.translation().head<2>() = (step.translation().head<2>() - drift_in_body.head<2>()) / (1.0 + scale_error);
-      blocks[i] = FromIsometry(ToIsometry(blocks[i - 1]) * step);
-      add_block(i);
-      add_odometry(i - 1);
-      add_heading(i);
+      blocks[k] = FromIsometry(ToIsometry(blocks[k - 1]) * step);
+      add_block(k);
+      add_odometry(k - 1);
+      add_heading(k);
     }
     for (const LoopClosure* c : closures_of[s]) add_closure(*c);
     for (const int k : fixes_of[s]) add_fix(k);
-    if (o.incremental && (!closures_of[s].empty() || !fixes_of[s].empty()) && s + 1 < dr.size())
+    if (o.incremental && (!closures_of[s].empty() || !fixes_of[s].empty()) && s + 1 < dr.size()) {
+      // The new swath is placed against the solved ones, held: the cost is the new swath's, not
+      // the survey's (the final solve frees them all).
+      for (int k = 0; k < first_key[s]; ++k) problem.SetParameterBlockConstant(blocks[k].t), problem.SetParameterBlockConstant(blocks[k].q);
       solve(o.incremental_iterations);
+      for (int k = 0; k < first_key[s]; ++k) problem.SetParameterBlockVariable(blocks[k].t), problem.SetParameterBlockVariable(blocks[k].q);
+    }
   }
   if (r.closure_factors == 0 && fix_blocks.empty()) {  // nothing to correct: DR exactly as it came
     if (report) *report = r;
@@ -384,19 +466,35 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   r.heading_bias_rad = estimate_heading ? heading_bias : 0.0;
   for (const int k : placed) {
     const FixPlacement& p = placement[k];
-    const int j = std::min(p.ping + 1, n - 1);
-    const Eigen::Vector2d a(blocks[p.ping].t[0], blocks[p.ping].t[1]), b(blocks[j].t[0], blocks[j].t[1]);
+    const int j = key_index[std::min(p.ping + 1, n - 1)], i = key_index[p.ping];
+    const Eigen::Vector2d a(blocks[i].t[0], blocks[i].t[1]), b(blocks[j].t[0], blocks[j].t[1]);
     r.fix_residual_m[k] = (1.0 - p.alpha) * a + p.alpha * b - fixes[k].position_m;
     if (r.fix_outcomes[k] == FixOutcome::kUsed) ++r.fixes_used;
     else ++r.fixes_rejected;
   }
 
+  // Key poses as solved; the pings between two take their corrections (world_from_corrected x
+  // dr^-1), blended in time.
   std::vector<Trajectory> out = dr;
   for (size_t s = 0; s < dr.size(); ++s)
-    for (size_t p = 0; p < dr[s].size(); ++p) {
-      const Eigen::Isometry3d pose = ToIsometry(blocks[first[s] + p]);
-      out[s][p].position_m = pose.translation();
-      out[s][p].rpy_rad = RollPitchYawFromRotation(pose.linear());
+    for (int k = first_key[s]; k < first_key[s + 1]; ++k) {
+      const int a = keys[k], b = k + 1 < first_key[s + 1] ? keys[k + 1] : a;
+      const Eigen::Isometry3d correction_a = ToIsometry(blocks[k]) * dr_pose[a].inverse();
+      const Eigen::Isometry3d correction_b = b == a ? correction_a : ToIsometry(blocks[k + 1]) * dr_pose[b].inverse();
+      const Eigen::Quaterniond qa(correction_a.linear()), qb(correction_b.linear());
+      for (int i = a; i < std::max(b, a + 1); ++i) {
+        Eigen::Isometry3d pose = ToIsometry(blocks[k]);
+        if (i != a) {
+          const double span = time_s[b] - time_s[a];
+          const double w = span > 0.0 ? (time_s[i] - time_s[a]) / span : static_cast<double>(i - a) / (b - a);
+          Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+          correction.linear() = qa.slerp(w, qb).toRotationMatrix();
+          correction.translation() = (1.0 - w) * correction_a.translation() + w * correction_b.translation();
+          pose = correction * dr_pose[i];
+        }
+        out[s][i - first[s]].position_m = pose.translation();
+        out[s][i - first[s]].rpy_rad = RollPitchYawFromRotation(pose.linear());
+      }
     }
   if (report) *report = r;
   return out;

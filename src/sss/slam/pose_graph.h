@@ -98,6 +98,16 @@ struct PoseGraphOptions {
   // Prior on the first pose (with fixes: on its depth, roll and pitch only).
   double prior_sigma_m = 0.001;
   double prior_sigma_rad = 0.0001;
+  // Graph poses ("key poses"): one per key_pose_spacing_m of DR track in each swath, plus each
+  // swath's first and last ping and the two pings around each position fix. A closure at a ping
+  // between key poses acts on the nearest one through the DR motion from it to the ping (fixed);
+  // in the result, those pings take the corrections of the key poses on either side, blended
+  // in time. The DR between key poses is held rigid, and a closure's covariance takes the DR's
+  // between its pings and their key poses (so it is the per-ping graph's marginal to first
+  // order). 0 = one pose per ping, the default: measured (docs/results.md), 1 m solves the graph
+  // 3x faster on paper with the observable error within +-3 %, but moves the survey's rotation
+  // about its first ping (which closures cannot observe), raw ATE -1 .. +11 %.
+  double key_pose_spacing_m = 0.0;  // m
   bool incremental = true;
   int incremental_iterations = 10;  // per swath
   int final_iterations = 50;
@@ -107,7 +117,8 @@ struct PoseGraphOptions {
 };
 
 struct PoseGraphReport {
-  int poses = 0, odometry_factors = 0, closure_factors = 0, solves = 0;
+  int pings = 0;  // input pings
+  int poses = 0, odometry_factors = 0, closure_factors = 0, solves = 0;  // graph (key) poses, factors
   double initial_cost = 0.0, final_cost = 0.0;
   bool converged = false;
   std::vector<double> solve_s;  // wall time per solve, s
