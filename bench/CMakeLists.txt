@@ -20,7 +20,7 @@ target_link_libraries(bench_slam PRIVATE nlohmann_json::nlohmann_json)
 sss_target_settings(bench_slam)
 
 add_executable(bench_xtf_read bench_xtf_read.cc)
-target_link_libraries(bench_xtf_read PRIVATE sss::xtf sss::sim)
+target_link_libraries(bench_xtf_read PRIVATE sss::xtf sss::sim sss::input)
 sss_target_settings(bench_xtf_read)
 
 add_executable(bench_closures bench_closures.cc)

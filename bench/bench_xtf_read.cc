@@ -3,6 +3,10 @@
 // then times sss::xtf::ReadXtf on it, best of 3, from the page cache (the file was just written),
 // so the number is the reader's own speed, an upper bound of what a disk would allow.
 //
+// Then the read stage of `sss-slam run` (sss::input::LoadSurvey: decode, resample to 1301 bins
+// per side, split into lines) on an 8000-ping recording of 2 x 2200 samples (5 lines of 1600
+// pings), as the independent test surveys of issue 13 have; best of 3, from the page cache.
+//
 // Usage: bench_xtf_read [SAMPLES_PER_CHANNEL] [PINGS_PER_LINE]
 
 #include <unistd.h>
@@ -12,20 +16,17 @@
 #include <filesystem>
 #include <string>
 
+#include "sss/input/survey_source.h"
 #include "sss/sim/random.h"
 #include "sss/xtf/xtf_reader.h"
 #include "sss/xtf/xtf_writer.h"
 
-int main(int argc, char** argv) {
-  const int samples = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const int pings = argc > 2 ? std::atoi(argv[2]) : 800;
-  if (samples < 1 || pings < 2) {
-    std::fprintf(stderr, "usage: %s [SAMPLES_PER_CHANNEL >= 1] [PINGS_PER_LINE >= 2]\n", argv[0]);
-    return 2;
-  }
-  namespace fs = std::filesystem;
-  const fs::path path = fs::temp_directory_path() / ("sss-bench-xtf-" + std::to_string(getpid()) + ".xtf");
+namespace {
 
+// 5 lines of `pings` pings, 2 x `samples` uniform random float samples per ping, written as XTF.
+std::filesystem::path WriteRecording(int samples, int pings, const std::string& tag) {
+  namespace fs = std::filesystem;
+  const fs::path path = fs::temp_directory_path() / ("sss-bench-xtf-" + std::to_string(getpid()) + tag + ".xtf");
   sss::Survey survey;
   survey.name = "bench";
   survey.origin = sss::GeodeticOrigin{58.25, 11.45, 0.0};
@@ -50,20 +51,55 @@ int main(int argc, char** argv) {
     survey.swaths.push_back(std::move(swath));
   }
   sss::xtf::WriteXtf(survey, path);
-  survey.swaths.clear();
-  const double mb = static_cast<double>(fs::file_size(path)) / 1e6;
+  return path;
+}
 
-  double best_s = 1e30;
-  int read_pings = 0;
-  for (int run = 0; run < 3; ++run) {
-    const auto start = std::chrono::steady_clock::now();
-    const sss::xtf::XtfFile file = sss::xtf::ReadXtf(path);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    read_pings = static_cast<int>(file.pings.size());
-    best_s = std::min(best_s, s);
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int samples = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const int pings = argc > 2 ? std::atoi(argv[2]) : 800;
+  if (samples < 1 || pings < 2) {
+    std::fprintf(stderr, "usage: %s [SAMPLES_PER_CHANNEL >= 1] [PINGS_PER_LINE >= 2]\n", argv[0]);
+    return 2;
   }
-  fs::remove(path);
-  std::printf("XTF read: %.0f MB, %d pings of 2 x %d float samples, best of 3: %.2f s = %.0f MB/s (target >= 300 MB/s)\n",
-              mb, read_pings, samples, best_s, mb / best_s);
+  namespace fs = std::filesystem;
+  {
+    const fs::path path = WriteRecording(samples, pings, "a");
+    const double mb = static_cast<double>(fs::file_size(path)) / 1e6;
+    double best_s = 1e30;
+    int read_pings = 0;
+    for (int run = 0; run < 3; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      const sss::xtf::XtfFile file = sss::xtf::ReadXtf(path);
+      read_pings = static_cast<int>(file.pings.size());
+      best_s = std::min(best_s, Seconds(start));
+    }
+    fs::remove(path);
+    std::printf("XTF read: %.0f MB, %d pings of 2 x %d float samples, best of 3: %.2f s = %.0f MB/s (target >= 300 MB/s)\n",
+                mb, read_pings, samples, best_s, mb / best_s);
+  }
+  {
+    const fs::path path = WriteRecording(2200, 1600, "b");
+    const double mb = static_cast<double>(fs::file_size(path)) / 1e6;
+    double best_s = 1e30;
+    sss::Survey survey;
+    for (int run = 0; run < 3; ++run) {
+      sss::input::SurveySource source;
+      source.input = path.string();
+      std::vector<std::string> notes;
+      const auto start = std::chrono::steady_clock::now();
+      survey = sss::input::LoadSurvey(source, &notes);
+      best_s = std::min(best_s, Seconds(start));
+    }
+    fs::remove(path);
+    std::printf("run's read stage (LoadSurvey): %.0f MB, %d pings of 2 x 2200 float samples -> %zu swaths x %d bins per "
+                "side, best of 3: %.2f s (target <= 1 s)\n",
+                mb, survey.NumPings(), survey.swaths.size(), survey.sonar.bins_per_side, best_s);
+  }
   return 0;
 }

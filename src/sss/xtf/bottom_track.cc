@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sss/core/parallel.h"
+
 namespace sss::xtf {
 namespace {
 
@@ -62,9 +64,9 @@ std::vector<std::optional<double>> BottomTrack(const cv::Mat_<float>& waterfall,
   const int first_bin = static_cast<int>(std::ceil(options.blanking_range_m / bin_size_m));
   const int half_box = static_cast<int>(std::round(0.5 * options.range_smoothing_m / bin_size_m));
   std::vector<std::optional<int>> detected(waterfall.rows);
-  for (int r = 0; r < waterfall.rows; ++r) {
+  ParallelFor(0, waterfall.rows, [&](int r) {  // rows are independent
     detected[r] = FirstReturnBin(waterfall, r, first_bin, half_box, options.threshold_of_median);
-  }
+  }, 0, 64);
   // The inner edge of the first-return bin is its slant range.
   const int half_window = options.along_track_window_pings / 2;
   std::vector<std::optional<double>> altitude(waterfall.rows);

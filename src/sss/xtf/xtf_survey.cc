@@ -425,14 +425,23 @@ std::vector<AltitudeOrigin> ChooseAltitude(const cv::Mat_<float>& waterfall, dou
     report->pings_altitude_from_file = static_cast<int>(nav->size());
     return origin;
   }
+  // Automatic: the file's altitude where it is plausible, so no tracking when it is everywhere.
+  const auto plausible_at = [&](std::size_t i) {
+    const double a = (*nav)[i].altitude_m;
+    return std::isfinite(a) && a > 0.0 && a < max_range_m;
+  };
+  bool all_plausible = true;
+  for (std::size_t i = 0; i < nav->size() && all_plausible; ++i) all_plausible = plausible_at(i);
+  if (options.altitude_source == XtfAltitudeSource::kAuto && all_plausible) {
+    report->pings_altitude_from_file = static_cast<int>(nav->size());
+    return origin;
+  }
   const std::vector<std::optional<double>> tracked =
       BottomTrack(waterfall, bin_size_m, options.bottom_track);
   std::vector<int> implausible_untracked;
   std::vector<int> replaced;
   for (std::size_t i = 0; i < nav->size(); ++i) {
-    const double file_altitude = (*nav)[i].altitude_m;
-    const bool plausible =
-        std::isfinite(file_altitude) && file_altitude > 0.0 && file_altitude < max_range_m;
+    const bool plausible = plausible_at(i);
     const bool use_track = options.altitude_source == XtfAltitudeSource::kBottomTrack || !plausible;
     if (use_track && tracked[i]) {
       (*nav)[i].altitude_m = *tracked[i];
@@ -493,7 +502,7 @@ void SplitIntoSwaths(const XtfFile& file, const XtfWaterfallSummary& summary,
     Swath swath;
     swath.name = split.lines.size() == 1 ? stem : fmt::format("{}_{:02d}", stem, l + 1);
     swath.nav.assign(nav.begin() + line.begin, nav.begin() + line.end);
-    waterfall.rowRange(line.begin, line.end).copyTo(swath.waterfall);
+    swath.waterfall = waterfall.rowRange(line.begin, line.end);  // shares the rows, no copy
     XtfLineReport line_report;
     line_report.name = swath.name;
     line_report.first_ping = summary.ping_of_row[rows[line.begin]];
@@ -599,13 +608,16 @@ Survey SurveyFromXtf(const XtfFile& file, const XtfSurveyOptions& options,
   std::vector<const XtfSonarPing*> pings;
   std::vector<RawNav> raw;
   std::vector<bool> navigated;
-  cv::Mat_<float> waterfall(static_cast<int>(rows.size()), image.cols);
+  // Every row kept, in order (the usual case): the image is the waterfall, no copy.
+  bool every_row = static_cast<int>(rows.size()) == image.rows;
+  for (std::size_t i = 0; i < rows.size() && every_row; ++i) every_row = rows[i] == static_cast<int>(i);
+  cv::Mat_<float> waterfall = every_row ? image : cv::Mat_<float>(static_cast<int>(rows.size()), image.cols);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     pings.push_back(&file.pings[summary.ping_of_row[rows[i]]]);
     raw.push_back(row_nav.raw[rows[i]]);
     navigated.push_back(row_nav.navigated[rows[i]]);
     out->pings_navigation_from_packets += row_nav.from_packets[rows[i]] ? 1 : 0;
-    image.row(rows[i]).copyTo(waterfall.row(static_cast<int>(i)));
+    if (!every_row) image.row(rows[i]).copyTo(waterfall.row(static_cast<int>(i)));
   }
   if (out->pings_navigation_from_packets > 0) {
     out->notes.push_back(fmt::format(

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "sss/core/error.h"
+#include "sss/core/parallel.h"
 
 namespace sss::xtf {
 namespace {
@@ -47,30 +48,29 @@ bool HasUsableRange(const XtfPingChannel* channel) {
 }
 
 // Averages `channel`'s samples, each spread over its slant-range interval, into `bins`
-// bins of `bin_size_m`, near range first; bins no sample reaches get `fill_value`.
-std::vector<float> ResampleToBins(const XtfPingChannel& channel, const XtfSonarPing& ping, int bins,
-                                  double bin_size_m, float fill_value) {
-  std::vector<double> sum(bins, 0.0);
-  std::vector<double> weight(bins, 0.0);
+// bins of `bin_size_m`, near range first, written to out[0], out[step], ... (step -1: right to
+// left); bins no sample reaches get `fill_value`. `sum` and `weight` are scratch space.
+void ResampleToBins(const XtfPingChannel& channel, const XtfSonarPing& ping, int bins, double bin_size_m,
+                    float fill_value, float* out, int step, std::vector<double>& sum, std::vector<double>& weight) {
+  sum.assign(bins, 0.0);
+  weight.assign(bins, 0.0);
   const double first_range = FirstSampleRange(channel, ping);
   const double sample_size =
       (channel.slant_range_m - first_range) / static_cast<double>(channel.samples.size());
+  // Samples and bins are both in range order: one walk over the two (no division per sample).
+  int first_bin = 0;  // the first bin that ends after the current sample begins
   for (std::size_t i = 0; i < channel.samples.size(); ++i) {
     const double begin = first_range + i * sample_size;
     const double end = begin + sample_size;
-    const int last_bin = std::min(bins - 1, static_cast<int>(end / bin_size_m));
-    for (int b = static_cast<int>(begin / bin_size_m); b <= last_bin; ++b) {
+    while (first_bin < bins && (first_bin + 1) * bin_size_m <= begin) ++first_bin;
+    for (int b = first_bin; b < bins && b * bin_size_m < end; ++b) {
       const double overlap = std::min(end, (b + 1) * bin_size_m) - std::max(begin, b * bin_size_m);
       if (overlap <= 0.0) continue;
       sum[b] += overlap * channel.samples[i];
       weight[b] += overlap;
     }
   }
-  std::vector<float> out(bins, fill_value);
-  for (int b = 0; b < bins; ++b) {
-    if (weight[b] > 0.0) out[b] = static_cast<float>(sum[b] / weight[b]);
-  }
-  return out;
+  for (int b = 0; b < bins; ++b) out[b * step] = weight[b] > 0.0 ? static_cast<float>(sum[b] / weight[b]) : fill_value;
 }
 
 }  // namespace
@@ -123,19 +123,15 @@ cv::Mat_<float> XtfWaterfall(const XtfFile& file, const XtfWaterfallOptions& opt
 
   const int n = options.bins_per_side;
   const double bin_size_m = result.max_range_m / n;
-  cv::Mat_<float> image(static_cast<int>(rows.size()), 2 * n, options.fill_value);
-  for (int r = 0; r < image.rows; ++r) {
+  cv::Mat_<float> image(static_cast<int>(rows.size()), 2 * n);
+  ParallelFor(0, image.rows, [&](int r) {  // rows are independent: any thread count, same image
+    thread_local std::vector<double> sum, weight;
     const XtfSonarPing& ping = file.pings[rows[r].ping];
-    const std::vector<float> port =
-        ResampleToBins(*rows[r].port, ping, n, bin_size_m, options.fill_value);
-    const std::vector<float> starboard =
-        ResampleToBins(*rows[r].starboard, ping, n, bin_size_m, options.fill_value);
-    for (int b = 0; b < n; ++b) {
-      image(r, n - 1 - b) = port[b];
-      image(r, n + b) = starboard[b];
-    }
-    result.ping_of_row.push_back(rows[r].ping);
-  }
+    float* row = image[r];
+    ResampleToBins(*rows[r].port, ping, n, bin_size_m, options.fill_value, row + n - 1, -1, sum, weight);
+    ResampleToBins(*rows[r].starboard, ping, n, bin_size_m, options.fill_value, row + n, 1, sum, weight);
+  }, options.threads, 64);
+  for (const Row& row : rows) result.ping_of_row.push_back(row.ping);
   if (summary != nullptr) *summary = std::move(result);
   return image;
 }

@@ -25,6 +25,7 @@ struct XtfWaterfallOptions {
   // channels over all pings.
   double max_range_m = 0.0;
   float fill_value = 0.0f;  // value of bins no sample reaches (beyond a ping's slant range)
+  int threads = 0;          // resampling threads, 0 = all cores (the image is the same for any)
 
   // Empty when valid, else a description of the first invalid field.
   std::string Check() const;
