@@ -125,7 +125,10 @@ int RunRun(RunArgs args) {
   pipeline::RunCallbacks callbacks;
   callbacks.progress = [&progress](const std::string& stage, double fraction) { progress.Update(stage, fraction); };
   callbacks.stage_done = [](const pipeline::StageTiming& t) {
-    spdlog::info("{}: {} ({:.1f} s, peak memory {:.0f} MiB)", t.name, t.summary, t.seconds, t.peak_rss_mib);
+    std::string parts;
+    for (const auto& [part, seconds] : t.parts) parts += fmt::format("{}{} {:.1f} s", parts.empty() ? "" : ", ", part, seconds);
+    spdlog::info("{}: {} ({:.1f} s{}, peak memory {:.0f} MiB)", t.name, t.summary, t.seconds,
+                 parts.empty() ? "" : ": " + parts, t.peak_rss_mib);
   };
   const pipeline::RunResult result = pipeline::Run(request, callbacks);
   progress.Done();

@@ -41,6 +41,7 @@ def without_timings(run_json):
     for s in j["stages"]:
         s.pop("seconds")
         s.pop("peak_rss_mib")
+        s.pop("parts_s", None)
     return j
 
 

@@ -1,8 +1,9 @@
 #include "sss/match/survey_matcher.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "sss/core/parallel.h"
 
@@ -31,19 +32,33 @@ std::string SurveyMatchOptions::Check() const {
 
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
                           const SurveyMatchOptions& o) {
-  SurveyMatches out;
   const int n = static_cast<int>(survey.swaths.size());
-  auto t = std::chrono::steady_clock::now();
+  const auto t = std::chrono::steady_clock::now();
   image::CanonicalOptions canonical_options = o.canonical;
   canonical_options.threads = o.threads;
   const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<image::SwathGeoreference> georeferences;
+  std::vector<image::CanonicalSwath> canonical;
   for (int s = 0; s < n; ++s) {
-    out.georeferences.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
-    out.canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences.back(), canonical_options));
+    georeferences.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+    canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, georeferences.back(), canonical_options));
   }
-  out.canonical_s = SecondsSince(t);
+  const double canonical_s = SecondsSince(t);
+  SurveyMatches out = MatchCanonicalSwaths(std::move(georeferences), std::move(canonical), trajectories, o);
+  out.canonical_s = canonical_s;
+  return out;
+}
 
-  t = std::chrono::steady_clock::now();
+SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
+                                   std::vector<image::CanonicalSwath> canonical,
+                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
+  if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
+    throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
+  SurveyMatches out;
+  const int n = static_cast<int>(canonical.size());
+  out.georeferences = std::move(georeferences);
+  out.canonical = std::move(canonical);
+  auto t = std::chrono::steady_clock::now();
   out.features.resize(n);
   ParallelFor(0, n, [&](int s) { out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features); }, o.threads);
   out.features_s = SecondsSince(t);

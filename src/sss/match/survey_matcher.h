@@ -38,4 +38,11 @@ struct SurveyMatches {
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
                           const SurveyMatchOptions& options);
 
+// The same from canonical images made already (along `trajectories`, with options.canonical),
+// which it keeps in the result: the survey's waterfalls are not read (the caller may have
+// released them). canonical_s is 0.
+SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
+                                   std::vector<image::CanonicalSwath> canonical,
+                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& options);
+
 }  // namespace sss::match

@@ -39,9 +39,10 @@ class Stages {
     if (callbacks_.cancel_requested && callbacks_.cancel_requested()) throw Cancelled();
     if (callbacks_.progress) callbacks_.progress(stage, fraction);
   }
-  void Done(const std::string& name, const std::string& summary) {
+  void Done(const std::string& name, const std::string& summary,
+            std::vector<std::pair<std::string, double>> parts = {}) {
     const auto now = std::chrono::steady_clock::now();
-    StageTiming t{name, std::chrono::duration<double>(now - last_).count(), PeakRssMib(), summary};
+    StageTiming t{name, std::chrono::duration<double>(now - last_).count(), PeakRssMib(), summary, std::move(parts)};
     last_ = now;
     if (callbacks_.stage_done) callbacks_.stage_done(t);
     timings_.push_back(std::move(t));
@@ -131,6 +132,27 @@ MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, 
   return out;
 }
 
+MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  image::CanonicalOptions canonical_options = options.matching.canonical;
+  canonical_options.threads = options.matching.threads;
+  const BathymetryGrid* bathymetry = survey->bathymetry ? &*survey->bathymetry : nullptr;
+  std::vector<image::SwathGeoreference> georeferences;
+  std::vector<image::CanonicalSwath> canonical;
+  for (size_t s = 0; s < survey->swaths.size(); ++s) {
+    georeferences.push_back(image::MakeCanonicalGeoreference(dr[s], survey->sonar, canonical_options, bathymetry));
+    canonical.push_back(image::MakeCanonical(survey->swaths[s], survey->sonar, georeferences.back(), canonical_options));
+    survey->swaths[s].waterfall.release();
+  }
+  if (canonical_options.seabed == image::SeabedModel::kFlat) survey->bathymetry.reset();
+  const double canonical_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  MatchStage out;
+  out.matched = match::MatchCanonicalSwaths(std::move(georeferences), std::move(canonical), dr, options.matching);
+  out.matched.canonical_s = canonical_s;
+  out.matches = options.oracle ? OracleMatches(*survey) : out.matched.pixel_matches;
+  return out;
+}
+
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
                               const SonarDescription& sonar, const slam::RelativePoseOptions& options) {
   ClosureStage out;
@@ -215,7 +237,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
 
   stages.Progress("canonical images, keypoints, matching", 0.1);
   if (options.loop_closures)
-    r.match = MatchSwaths(survey, r.dr, options);
+    r.match = request.keep_waterfalls ? MatchSwaths(survey, r.dr, options)
+                                      : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options);
   else if (options.mosaics)  // the canonical images only, for the mosaics
     r.match.matched.canonical = CanonicalImages(survey, r.dr, options.matching.canonical);
   if (!request.keep_features) {  // the matches are taken: keypoints and descriptors are not needed again
@@ -225,7 +248,10 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   stages.Done("match", !options.loop_closures
                            ? std::string("skipped (--no-loop-closures)")
                            : fmt::format("{} overlapping pairs, {} {}", r.match.matched.overlapping_pairs.size(),
-                                         r.match.matches.size(), options.oracle ? "oracle correspondences" : "matches"));
+                                         r.match.matches.size(), options.oracle ? "oracle correspondences" : "matches"),
+              {{"canonical images", r.match.matched.canonical_s},
+               {"keypoints", r.match.matched.features_s},
+               {"matching", r.match.matched.matching_s}});
 
   stages.Progress("relative poses", 0.4);
   r.closures = EstimateClosures(r.match.matches, r.dr, survey.sonar, options.relative);

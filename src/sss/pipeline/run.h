@@ -67,6 +67,10 @@ struct RunRequest {
   // Keep the keypoints, descriptors and per-pair match details (MatchStage::matched.features and
   // .pairs) after matching; by default they are released once the matches are taken (memory).
   bool keep_features = false;
+  // Keep the survey's waterfalls (and a bathymetry grid the flat-seabed run does not use) in
+  // RunResult::survey; by default each swath's waterfall is released once its canonical image is
+  // made, as nothing after reads it (memory).
+  bool keep_waterfalls = false;
 };
 
 // Progress and cancellation. All members may be empty.
@@ -86,6 +90,7 @@ struct StageTiming {
   double seconds = 0.0;       // wall time of the stage, s
   double peak_rss_mib = 0.0;  // the process's peak resident memory at its end, MiB
   std::string summary;        // one line
+  std::vector<std::pair<std::string, double>> parts;  // its steps' wall times, s (match: canonical images, ...)
 };
 
 struct LoadedFixes {
@@ -123,6 +128,9 @@ struct MosaicStage {
 std::vector<image::CanonicalSwath> CanonicalImages(const Survey& survey, const std::vector<Trajectory>& dr,
                                                    const image::CanonicalOptions& options);
 MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options);
+// The same, releasing each swath's waterfall once its canonical image is made (and the
+// bathymetry grid when the canonical images assume a flat seabed).
+MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options);
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
                               const SonarDescription& sonar, const slam::RelativePoseOptions& options);
 // Marks the closures the graph's test rejects on `closures` (problems and report).

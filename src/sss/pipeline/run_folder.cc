@@ -250,8 +250,14 @@ json RunJson(const RunResult& r) {
                        {"max_step_recorded_m", slam::MaxHorizontalStep(r.recorded_every_ping)},
                        {"max_step_corrected_m", slam::MaxHorizontalStep(r.every_ping->nav)}};
   json stages = json::array();
-  for (const StageTiming& s : r.stages)
-    stages.push_back({{"stage", s.name}, {"seconds", s.seconds}, {"peak_rss_mib", s.peak_rss_mib}, {"summary", s.summary}});
+  for (const StageTiming& s : r.stages) {
+    json stage = {{"stage", s.name}, {"seconds", s.seconds}, {"peak_rss_mib", s.peak_rss_mib}, {"summary", s.summary}};
+    if (!s.parts.empty()) {
+      stage["parts_s"] = json::object();
+      for (const auto& [part, seconds] : s.parts) stage["parts_s"][part] = seconds;
+    }
+    stages.push_back(stage);
+  }
   j["stages"] = stages;
   if (r.mosaic_dr && r.mosaic_slam) {
     j["mosaic_consistency"] = {{"dr", r.mosaic_dr->mean_ncc}, {"slam", r.mosaic_slam->mean_ncc}, {"pairs", r.mosaic_slam->pairs}};
