@@ -25,16 +25,15 @@ float SampleRow(const float* row, int columns, double column) {
 
 // Median of each column over usable rows, smoothed by a moving average, normalised to median 1.
 std::vector<double> GainCurve(const cv::Mat_<float>& corrected, const cv::Mat_<uchar>& mask,
-                              int smoothing_bins) {
+                              int smoothing_bins, int threads) {
   const int cols = corrected.cols;
   std::vector<double> raw(cols, std::numeric_limits<double>::quiet_NaN());
-  std::vector<float> column_values;
-  for (int c = 0; c < cols; ++c) {
-    column_values.clear();
+  ParallelFor(0, cols, [&](int c) {  // columns are independent
+    std::vector<float> column_values;
     for (int r = 0; r < corrected.rows; ++r)
       if (mask(r, c) && std::isfinite(corrected(r, c))) column_values.push_back(corrected(r, c));
-    if (column_values.size() >= 8) raw[c] = Median(column_values);
-  }
+    if (column_values.size() >= 8) raw[c] = Median(std::move(column_values));
+  }, threads, 16);
   // Smooth log(gain) with a local quadratic least-squares fit over +-smoothing_bins columns on
   // the same side: unlike a moving average it does not flatten the steep, curved gain near nadir.
   std::vector<double> smooth(cols, std::numeric_limits<double>::quiet_NaN());
@@ -145,9 +144,10 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
 
   out.gain.assign(cols, 1.0);
   if (o.correction == IntensityCorrection::kLambertianAndGain) {
-    out.gain = GainCurve(out.intensity, out.mask, o.gain_smoothing_bins);
-    for (int p = 0; p < rows; ++p)
+    out.gain = GainCurve(out.intensity, out.mask, o.gain_smoothing_bins, o.threads);
+    ParallelFor(0, rows, [&](int p) {
       for (int c = 0; c < cols; ++c) out.intensity(p, c) = static_cast<float>(out.intensity(p, c) / out.gain[c]);
+    }, o.threads, 64);
   }
 
   // 8-bit image: log intensity, robust stretch from the usable pixels.
@@ -159,12 +159,13 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   const RobustLevels levels = RobustLevelsOf(logs);
   const double lo = levels.median - o.black_spreads * levels.spread, hi = levels.median + o.white_spreads * levels.spread;
   out.image8.create(rows, cols);
-  for (int p = 0; p < rows; ++p)
+  ParallelFor(0, rows, [&](int p) {
     for (int c = 0; c < cols; ++c) {
       const float v = out.intensity(p, c);
       const double level = std::isfinite(v) ? (std::log(std::max(v, 1e-12f)) - lo) / (hi - lo) : 0.0;
       out.image8(p, c) = static_cast<uchar>(std::clamp(level, 0.0, 1.0) * 255.0 + 0.5);
     }
+  }, o.threads, 64);
   return out;
 }
 

@@ -236,6 +236,12 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
     for (int k = 0; k < n; ++k)
       if (residual(k, m) < threshold) m.inliers.push_back(k);
   };
+  // A hypothesis is only counted; the inliers are listed for the ones that beat the best.
+  auto count = [&](const SlidingFit& m) {
+    int c = 0;
+    for (int k = 0; k < n; ++k) c += residual(k, m) < threshold ? 1 : 0;
+    return c;
+  };
   for (int it = 0; it < o.ransac_iterations; ++it) {
     const int i = rng.uniform(0, n);
     int j = rng.uniform(0, n - 1);
@@ -245,8 +251,9 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
       model.row_offset = 0.5 * (rows[i] + rows[j]);
     else
       model.geo = FitGeoModel({i, j}, along, delta, mean_along, o.min_slope_baseline_m);
+    if (count(model) <= static_cast<int>(best.inliers.size())) continue;
     consensus(model);
-    if (model.inliers.size() > best.inliers.size()) best = std::move(model);
+    best = std::move(model);
   }
   if (best.inliers.size() >= 2) {
     SlidingFit refit;
