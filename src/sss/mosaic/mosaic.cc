@@ -405,16 +405,24 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
   const int jobs = static_cast<int>(canonical.size()) * mosaics;
   const int batch = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
   std::vector<SwathRaster> rasters(batch);
+  // Each batch slot's window buffers are kept from batch to batch (fresh ones cost a page fault
+  // per 4 KiB, measured: a tenth of the mosaics' time).
+  std::vector<std::vector<float>> slot_value(batch), slot_quality(batch);
   for (int first = 0; first < jobs; first += batch) {
     const int last = std::min(jobs, first + batch);
     ParallelFor(first, last, [&](int job) {
       const int s = job / mosaics, m = job % mosaics;
       const MosaicBuilder& b = builders[m];
       const SwathQuads quads = MakeQuads(canonical[s], geos[m][s], b.fine, o, b.k);
-      SwathRaster& raster = rasters[job - first];
+      const int slot = job - first;
+      SwathRaster& raster = rasters[slot];
       raster.window = quads.window;
-      raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, kNaN);
-      raster.quality = cv::Mat_<float>(quads.window.height, quads.window.width, kWorst);
+      const size_t cells = static_cast<size_t>(quads.window.area());
+      if (slot_value[slot].size() < cells) slot_value[slot].resize(cells), slot_quality[slot].resize(cells);
+      std::fill_n(slot_value[slot].begin(), cells, kNaN);
+      std::fill_n(slot_quality[slot].begin(), cells, kWorst);
+      raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, slot_value[slot].data());
+      raster.quality = cv::Mat_<float>(quads.window.height, quads.window.width, slot_quality[slot].data());
       RasteriseSwath(canonical[s], quads, b.fine, o, raster.value, raster.quality);
     }, o.threads);
     // Merges of different mosaics touch different memory: one thread per mosaic.
