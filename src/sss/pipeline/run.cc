@@ -1,6 +1,9 @@
 #include "sss/pipeline/run.h"
 
 #include <sys/resource.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -66,6 +69,13 @@ std::string GraphSummary(const GraphStage& g) {
 }
 
 }  // namespace
+
+void ReturnFreedMemory() {
+#ifdef __GLIBC__
+  // Freed blocks below glibc's mmap threshold stay in the heap, counted in the RSS, until trimmed.
+  malloc_trim(0);
+#endif
+}
 
 double PeakRssMib() {
   rusage usage{};
@@ -145,6 +155,7 @@ MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Traj
     survey->swaths[s].waterfall.release();
   }
   if (canonical_options.seabed == image::SeabedModel::kFlat) survey->bathymetry.reset();
+  ReturnFreedMemory();
   const double canonical_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   MatchStage out;
   out.matched = match::MatchCanonicalSwaths(std::move(georeferences), std::move(canonical), dr, options.matching);
@@ -244,6 +255,11 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   if (!request.keep_features) {  // the matches are taken: keypoints and descriptors are not needed again
     r.match.matched.features = {};
     r.match.matched.pairs = {};
+    for (image::CanonicalSwath& c : r.match.matched.canonical) {  // nor the images they came from
+      c.image8.release();
+      if (options.mosaic.turns == mosaic::TurnPings::kInclude) c.mask.release();  // the mosaics use mask_with_turns
+    }
+    ReturnFreedMemory();
   }
   stages.Done("match", !options.loop_closures
                            ? std::string("skipped (--no-loop-closures)")

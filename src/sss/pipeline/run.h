@@ -65,7 +65,9 @@ struct RunRequest {
   std::string out;                     // run folder to write; "" = keep the results in memory only
   bool keep_mosaics = false;           // with `out`: also keep the mosaics in RunResult (memory)
   // Keep the keypoints, descriptors and per-pair match details (MatchStage::matched.features and
-  // .pairs) after matching; by default they are released once the matches are taken (memory).
+  // .pairs), and the canonical images' 8-bit image and matching mask (also released when the
+  // mosaics draw turn pings, which use mask_with_turns) after matching; by default they are
+  // released once the matches are taken (memory).
   bool keep_features = false;
   // Keep the survey's waterfalls (and a bathymetry grid the flat-seabed run does not use) in
   // RunResult::survey; by default each swath's waterfall is released once its canonical image is
@@ -176,5 +178,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks = {});
 
 // The process's peak resident memory, MiB.
 double PeakRssMib();
+// Hands memory freed by released stage data back to the system (glibc keeps freed blocks below
+// its mmap threshold in the heap); a no-op elsewhere.
+void ReturnFreedMemory();
 
 }  // namespace sss::pipeline
