@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -14,7 +15,15 @@ namespace sss::mosaic {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr float kWorst = std::numeric_limits<float>::infinity();
+// The blend's score (|ground range - preferred range|, lower is better) is kept in steps of
+// kScoreStep_m as 16 bits (half the memory of a float for the grids and windows; scores within
+// a step count as equal: the earlier swath keeps the cell). kWorst = no sample yet.
+using Score = uint16_t;
+constexpr double kScoreStep_m = 0.004;
+constexpr Score kWorst = std::numeric_limits<Score>::max();
+Score ScoreOf(double distance_m) {
+  return static_cast<Score>(std::min<double>(kWorst - 1, std::lround(distance_m / kScoreStep_m)));
+}
 
 // The grid around every usable canonical pixel (turns and other masked pings do not count).
 GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
@@ -203,7 +212,7 @@ SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathG
 
 // Draws the swath into `value` and `quality`, which cover q.window of `grid`.
 void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q, const GroundGrid& grid,
-                    const MosaicOptions& o, cv::Mat_<float>& value, cv::Mat_<float>& quality) {
+                    const MosaicOptions& o, cv::Mat_<float>& value, cv::Mat_<Score>& quality) {
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
   const int bins = axis.bins_per_side;
@@ -231,14 +240,14 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
             double s = 0.0, t = 0.0;
             if (!inverse.Invert(x, &s, &t)) continue;
             const double bin = b0 + s * (b1 - b0);
-            const double score = std::abs((bin + 0.5) * axis.bin_size_m - preferred);
-            float& best = quality(r - wr, col - wc);
+            const Score score = ScoreOf(std::abs((bin + 0.5) * axis.bin_size_m - preferred));
+            Score& best = quality(r - wr, col - wc);
             if (score >= best) continue;
             const double column = side == Side::kPort ? bins - 1 - bin : bins + bin;
             const float v = SampleCanonical(canonical, mask, p + t, column);
             if (!std::isfinite(v)) continue;
             value(r - wr, col - wc) = v;
-            best = static_cast<float>(score);
+            best = score;
           }
         }
       }
@@ -291,7 +300,7 @@ struct MosaicBuilder {
   GroundGrid fine;
   int k = 1;                   // fine cells per mosaic cell side
   cv::Mat_<float> value;       // fine: best-range sample so far, or (average) unused
-  cv::Mat_<float> quality;     // fine: its range score (lower is better)
+  cv::Mat_<Score> quality;     // fine: its range score (lower is better)
   cv::Mat_<double> sum;        // fine, average blend: sum of the samples
   cv::Mat_<uint16_t> count;    // fine, average blend: number of samples
 };
@@ -299,7 +308,8 @@ struct MosaicBuilder {
 // A swath rasterised for one mosaic: its window of the fine grid.
 struct SwathRaster {
   cv::Rect window;  // fine cells
-  cv::Mat_<float> value, quality;
+  cv::Mat_<float> value;
+  cv::Mat_<Score> quality;
 };
 
 // Merges a swath into its mosaic: the blend, the coverage count and the consistency layer.
@@ -311,7 +321,7 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
       const float v = raster.value(r, c);
       if (!std::isfinite(v)) continue;
       if (o.blend == Blend::kBestRange) {
-        float& best = b.quality(w.y + r, w.x + c);
+        Score& best = b.quality(w.y + r, w.x + c);
         if (raster.quality(r, c) < best) best = raster.quality(r, c), b.value(w.y + r, w.x + c) = v;
       } else {
         b.sum(w.y + r, w.x + c) += v;
@@ -358,7 +368,7 @@ MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
   b.fine.cols *= b.k;
   if (o.blend == Blend::kBestRange) {
     b.value = cv::Mat_<float>(b.fine.rows, b.fine.cols, kNaN);
-    b.quality = cv::Mat_<float>(b.fine.rows, b.fine.cols, kWorst);
+    b.quality = cv::Mat_<Score>(b.fine.rows, b.fine.cols, kWorst);
   } else {
     b.sum = cv::Mat_<double>(b.fine.rows, b.fine.cols, 0.0);
     b.count = cv::Mat_<uint16_t>(b.fine.rows, b.fine.cols, uint16_t{0});
@@ -407,7 +417,8 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
   std::vector<SwathRaster> rasters(batch);
   // Each batch slot's window buffers are kept from batch to batch (fresh ones cost a page fault
   // per 4 KiB, measured: a tenth of the mosaics' time).
-  std::vector<std::vector<float>> slot_value(batch), slot_quality(batch);
+  std::vector<std::vector<float>> slot_value(batch);
+  std::vector<std::vector<Score>> slot_quality(batch);
   for (int first = 0; first < jobs; first += batch) {
     const int last = std::min(jobs, first + batch);
     ParallelFor(first, last, [&](int job) {
@@ -422,7 +433,7 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
       std::fill_n(slot_value[slot].begin(), cells, kNaN);
       std::fill_n(slot_quality[slot].begin(), cells, kWorst);
       raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, slot_value[slot].data());
-      raster.quality = cv::Mat_<float>(quads.window.height, quads.window.width, slot_quality[slot].data());
+      raster.quality = cv::Mat_<Score>(quads.window.height, quads.window.width, slot_quality[slot].data());
       RasteriseSwath(canonical[s], quads, b.fine, o, raster.value, raster.quality);
     }, o.threads);
     // Merges of different mosaics touch different memory: one thread per mosaic.
