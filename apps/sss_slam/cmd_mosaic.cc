@@ -75,7 +75,7 @@ int RunMosaic(MosaicArgs args) {
   progress.Update("writing", 0.9);
   const std::string base = Base(args.out);
   if (fs::path(base).has_parent_path()) io::CreateOutputFolder(fs::path(base).parent_path());
-  const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey);
+  const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey, args.mosaic.threads);
 
   nlohmann::json j;
   j["input"] = args.input.input;

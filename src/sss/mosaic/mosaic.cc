@@ -462,7 +462,7 @@ cv::Size OverviewSize(const GroundGrid& grid, int max_size_px) {
   return {(grid.cols + f - 1) / f, (grid.rows + f - 1) / f};
 }
 
-cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px) {
+cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px, int threads) {
   viz::WaterfallPreviewOptions options;
   const int f = OverviewFactor(mosaic.grid, max_size_px);
   if (mosaic.intensity.empty() || f == 1) {
@@ -483,7 +483,7 @@ cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px) {
       }
     for (int c = 0; c < size.width; ++c)
       if (count[c] > 0) overview(r, c) = static_cast<float>(std::exp(sum[c] / count[c]));
-  }, 0, 16);
+  }, threads, 16);
   options.max_width_px = size.width;
   return viz::RenderWaterfallPreview(overview, options);
 }

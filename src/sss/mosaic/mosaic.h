@@ -94,7 +94,8 @@ constexpr int kOverviewMaxSizePx = 4096;
 int OverviewFactor(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
 cv::Size OverviewSize(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
 // 8-bit picture of the blended mosaic (log intensity, robust stretch; no data = black).
-cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx);
+// `threads`: 0 = all cores (the picture is the same for any).
+cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx, int threads = 0);
 // Colour picture of the coverage count (0 = black, 1 = grey, 2, 3, ... = warmer colours).
 cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx);
 

@@ -9,7 +9,7 @@
 
 namespace sss::mosaic {
 
-WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& m, const Survey& survey) {
+WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& m, const Survey& survey, int threads) {
   if (m.grid.rows <= 0 || m.grid.cols <= 0 || m.intensity.empty())
     throw InputError(survey.name, "mosaic",
                      "no usable pixel to draw: the masks cover every canonical pixel (see --nadir-mask, --outer-mask)");
@@ -20,7 +20,7 @@ WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& m, const S
   if (survey.origin) georef.crs_wkt = geo::LocalFrame(*survey.origin).CrsWkt();
   io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""));
   io::WriteGeoTiff(base + "_coverage.tif", m.coverage, georef, std::nullopt);
-  io::WriteImageFile(base + ".png", RenderMosaic(m));
+  io::WriteImageFile(base + ".png", RenderMosaic(m, kOverviewMaxSizePx, threads));
   io::WriteImageFile(base + "_coverage.png", RenderCoverage(m));
   WrittenMosaic out;
   out.has_crs = !georef.crs_wkt.empty();

@@ -15,6 +15,7 @@ struct WrittenMosaic {
 };
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
-WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey);
+// `threads`: for the PNG overview, 0 = all cores.
+WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey, int threads = 0);
 
 }  // namespace sss::mosaic

@@ -230,7 +230,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
 
   Stages stages(callbacks);
   stages.Progress("reading", 0.0);
-  auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(request.source, &r.notes, &r.recorded_every_ping));
+  input::SurveySource source = request.source;  // the recording's conversion on `threads` too
+  source.xtf.options.waterfall.threads = source.xtf.options.bottom_track.threads = options.threads;
+  auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(source, &r.notes, &r.recorded_every_ping));
   r.survey = survey_owned;
   const Survey& survey = *survey_owned;
   r.dr = input::ChooseTrajectories(survey, request.source, &r.trajectory_label);
@@ -326,7 +328,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     if (folder) {  // the two mosaics' files are independent: one thread each
       const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
       ParallelFor(0, 2, [&](int k) {
-        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey);
+        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, /*threads=*/1);
       }, options.threads);
       for (const char* base : bases)
         for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})

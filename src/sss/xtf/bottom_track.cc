@@ -50,6 +50,7 @@ std::string BottomTrackOptions::Check() const {
   if (along_track_window_pings < 1 || along_track_window_pings % 2 == 0) {
     return "along_track_window_pings must be odd and >= 1";
   }
+  if (threads < 0) return "threads must be >= 0 (0 = all cores)";
   return "";
 }
 
@@ -66,7 +67,7 @@ std::vector<std::optional<double>> BottomTrack(const cv::Mat_<float>& waterfall,
   std::vector<std::optional<int>> detected(waterfall.rows);
   ParallelFor(0, waterfall.rows, [&](int r) {  // rows are independent
     detected[r] = FirstReturnBin(waterfall, r, first_bin, half_box, options.threshold_of_median);
-  }, 0, 64);
+  }, options.threads, 64);
   // The inner edge of the first-return bin is its slant range.
   const int half_window = options.along_track_window_pings / 2;
   std::vector<std::optional<double>> altitude(waterfall.rows);

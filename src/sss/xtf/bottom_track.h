@@ -20,6 +20,7 @@ struct BottomTrackOptions {
   double range_smoothing_m = 0.1;    // box filter along range before detection, m
   double threshold_of_median = 0.3;  // first return: smoothed value > this x the row's median
   int along_track_window_pings = 9;  // running median over this many rows (odd, >= 1)
+  int threads = 0;                   // detection threads, 0 = all cores (same result for any)
 
   // Empty when valid, else a description of the first invalid field.
   std::string Check() const;

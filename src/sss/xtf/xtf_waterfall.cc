@@ -80,6 +80,7 @@ std::string XtfWaterfallOptions::Check() const {
   if (!std::isfinite(max_range_m) || max_range_m < 0.0) {
     return "max_range_m must be >= 0 (0 = largest slant range)";
   }
+  if (threads < 0) return "threads must be >= 0 (0 = all cores)";
   return "";
 }
 
