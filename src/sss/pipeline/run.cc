@@ -61,9 +61,11 @@ class Stages {
 std::string GraphSummary(const GraphStage& g) {
   if (!g.why_unchanged.empty()) return "skipped: " + g.why_unchanged;
   const slam::PoseGraphReport& r = g.report;
-  return fmt::format("{} key poses of {} pings, {} odometry and {} loop-closure factors ({} removed by the graph's test), {} position "
+  const std::string poses =
+      r.poses == r.pings ? fmt::format("{} poses", r.poses) : fmt::format("{} key poses of {} pings", r.poses, r.pings);
+  return fmt::format("{}, {} odometry and {} loop-closure factors ({} removed by the graph's test), {} position "
                      "fixes ({} rejected), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale error {:+.3f} % +- {:.3f} %",
-                     r.poses, r.pings, r.odometry_factors, r.closure_factors, r.rejected_closures.size(), r.fixes_used,
+                     poses, r.odometry_factors, r.closure_factors, r.rejected_closures.size(), r.fixes_used,
                      r.fixes_rejected, r.solves, r.initial_cost, r.final_cost, 100.0 * r.speed_scale_error,
                      100.0 * r.speed_scale_sigma);
 }
