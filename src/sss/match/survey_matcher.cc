@@ -30,22 +30,29 @@ std::string SurveyMatchOptions::Check() const {
   return threads >= 0 ? "" : "threads: expected an integer >= 0";
 }
 
-SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
-                          const SurveyMatchOptions& o) {
-  const int n = static_cast<int>(survey.swaths.size());
+CanonicalSwaths MakeCanonicalSwaths(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                                    const SurveyMatchOptions& o, const std::function<void(int swath)>& swath_done) {
+  CanonicalSwaths out;
   const auto t = std::chrono::steady_clock::now();
   image::CanonicalOptions canonical_options = o.canonical;
   canonical_options.threads = o.threads;
   const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
-  std::vector<image::SwathGeoreference> georeferences;
-  std::vector<image::CanonicalSwath> canonical;
-  for (int s = 0; s < n; ++s) {
-    georeferences.push_back(image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
-    canonical.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar, georeferences.back(), canonical_options));
+  for (size_t s = 0; s < survey.swaths.size(); ++s) {
+    out.georeferences.push_back(
+        image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+    out.canonical.push_back(
+        image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences.back(), canonical_options));
+    if (swath_done) swath_done(static_cast<int>(s));
   }
-  const double canonical_s = SecondsSince(t);
-  SurveyMatches out = MatchCanonicalSwaths(std::move(georeferences), std::move(canonical), trajectories, o);
-  out.canonical_s = canonical_s;
+  out.seconds = SecondsSince(t);
+  return out;
+}
+
+SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                          const SurveyMatchOptions& o) {
+  CanonicalSwaths made = MakeCanonicalSwaths(survey, trajectories, o);
+  SurveyMatches out = MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), trajectories, o);
+  out.canonical_s = made.seconds;
   return out;
 }
 

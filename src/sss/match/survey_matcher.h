@@ -3,6 +3,7 @@
 // overlapping pair matched. The front half of the pipeline, shared by `sss-slam match` and later
 // `sss-slam run`.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,18 @@ struct SurveyMatches {
 
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
                           const SurveyMatchOptions& options);
+
+// The geo-references and canonical images of every swath along `trajectories` (with
+// options.canonical on options.threads), in swath order; `swath_done(s)`, when given, is called
+// as soon as swath s's image is made (its waterfall is not read again, so it may be released).
+struct CanonicalSwaths {
+  std::vector<image::SwathGeoreference> georeferences;
+  std::vector<image::CanonicalSwath> canonical;
+  double seconds = 0.0;  // wall time
+};
+CanonicalSwaths MakeCanonicalSwaths(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                                    const SurveyMatchOptions& options,
+                                    const std::function<void(int swath)>& swath_done = {});
 
 // The same from canonical images made already (along `trajectories`, with options.canonical),
 // which it keeps in the result: the survey's waterfalls are not read (the caller may have

@@ -128,42 +128,37 @@ LoadedFixes LoadFixes(const std::vector<std::string>& files, const Survey& surve
 
 std::vector<image::CanonicalSwath> CanonicalImages(const Survey& survey, const std::vector<Trajectory>& dr,
                                                    const image::CanonicalOptions& options) {
-  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
-  std::vector<image::CanonicalSwath> out;
-  for (size_t s = 0; s < survey.swaths.size(); ++s)
-    out.push_back(image::MakeCanonical(survey.swaths[s], survey.sonar,
-                                       image::MakeCanonicalGeoreference(dr[s], survey.sonar, options, bathymetry),
-                                       options));
-  return out;
+  match::SurveyMatchOptions o;
+  o.canonical = options;
+  o.threads = options.threads;
+  return match::MakeCanonicalSwaths(survey, dr, o).canonical;
 }
 
-MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
+namespace {
+
+// The match stage; `release` (the same survey, writable), when given, loses each swath's
+// waterfall as soon as its canonical image is made, and a bathymetry grid a flat seabed ignores.
+MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options, Survey* release) {
+  std::function<void(int)> swath_done;
+  if (release) swath_done = [release](int s) { release->swaths[s].waterfall.release(); };
+  match::CanonicalSwaths made = match::MakeCanonicalSwaths(survey, dr, options.matching, swath_done);
+  if (release && options.matching.canonical.seabed == image::SeabedModel::kFlat) release->bathymetry.reset();
+  if (release) ReturnFreedMemory();
   MatchStage out;
-  out.matched = match::MatchSurvey(survey, dr, options.matching);
+  out.matched = match::MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), dr, options.matching);
+  out.matched.canonical_s = made.seconds;
   out.matches = options.oracle ? OracleMatches(survey) : out.matched.pixel_matches;
   return out;
 }
 
+}  // namespace
+
+MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
+  return Match(survey, dr, options, nullptr);
+}
+
 MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  image::CanonicalOptions canonical_options = options.matching.canonical;
-  canonical_options.threads = options.matching.threads;
-  const BathymetryGrid* bathymetry = survey->bathymetry ? &*survey->bathymetry : nullptr;
-  std::vector<image::SwathGeoreference> georeferences;
-  std::vector<image::CanonicalSwath> canonical;
-  for (size_t s = 0; s < survey->swaths.size(); ++s) {
-    georeferences.push_back(image::MakeCanonicalGeoreference(dr[s], survey->sonar, canonical_options, bathymetry));
-    canonical.push_back(image::MakeCanonical(survey->swaths[s], survey->sonar, georeferences.back(), canonical_options));
-    survey->swaths[s].waterfall.release();
-  }
-  if (canonical_options.seabed == image::SeabedModel::kFlat) survey->bathymetry.reset();
-  ReturnFreedMemory();
-  const double canonical_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  MatchStage out;
-  out.matched = match::MatchCanonicalSwaths(std::move(georeferences), std::move(canonical), dr, options.matching);
-  out.matched.canonical_s = canonical_s;
-  out.matches = options.oracle ? OracleMatches(*survey) : out.matched.pixel_matches;
-  return out;
+  return Match(*survey, dr, options, survey);
 }
 
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,

@@ -1,7 +1,7 @@
 # The evaluation report (report.html) of a run folder.
 sss_add_library(report
   SOURCES evaluation_report.cc
-  DEPS sss::eval sss::io sss::slam nlohmann_json::nlohmann_json fmt::fmt opencv_imgcodecs opencv_imgproc)
+  DEPS sss::eval sss::io sss::mosaic sss::slam nlohmann_json::nlohmann_json fmt::fmt opencv_imgcodecs opencv_imgproc)
 
 # Plotly.js for the evaluation report.html: scripts/setup installs it from the npm registry into
 # third_party/npm (git-ignored). The path is compiled in; at run time --plotly FILE or the

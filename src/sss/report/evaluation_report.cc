@@ -16,6 +16,7 @@
 #include "sss/eval/run_checks.h"
 #include "sss/io/csv.h"
 #include "sss/io/geotiff.h"
+#include "sss/mosaic/mosaic.h"
 #include "sss/slam/loop_closures_csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
@@ -244,14 +245,12 @@ std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& 
     l.image = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
     l.g = (*grid)->g;
     if (l.image.empty()) return "";
-    // The PNG is the GeoTIFF's overview: one pixel per f x f cells (mosaic::OverviewFactor).
-    const cv::Size cells = (*grid)->size;
-    int f = 1;
-    while (f <= std::max(cells.width, cells.height) &&
-           ((cells.width + f - 1) / f != l.image.cols || (cells.height + f - 1) / f != l.image.rows))
-      ++f;
-    if (f > std::max(cells.width, cells.height)) return "";
-    l.g.cell_size_m *= f;
+    // The PNG is the GeoTIFF's overview: one pixel per f x f cells.
+    mosaic::GroundGrid cells;
+    cells.rows = (*grid)->size.height;
+    cells.cols = (*grid)->size.width;
+    if (mosaic::OverviewSize(cells) != l.image.size()) return "";
+    l.g.cell_size_m *= mosaic::OverviewFactor(cells);
     layers.push_back(std::move(l));
   }
   // The crop of one layer around (north, east), resampled to `pixels` square; empty when outside.

@@ -190,21 +190,24 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                              nullptr, world_velocity);
     if (!o.estimate_world_velocity_error) problem.SetParameterBlockConstant(world_velocity);
   }
+  // The odometry's covariance (tangent space of the later pose: translation, rotation) of the DR
+  // motion between pings a and b of a swath, the variances of its steps added up.
+  auto odometry_covariance = [&](int a, int b) {
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int i = std::min(a, b); i < std::max(a, b); ++i) {
+      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
+      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+      for (int axis = 0; axis < 3; ++axis) cov(axis, axis) += st * st;
+      cov(3, 3) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
+      cov(4, 4) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
+      cov(5, 5) += o.odometry_yaw_rad_per_sqrt_m * o.odometry_yaw_rad_per_sqrt_m * step;
+    }
+    return cov;
+  };
   auto add_odometry = [&](int k) {  // between key poses k and k + 1
     const int a = keys[k], b = keys[k + 1];
     const Eigen::Isometry3d measured = dr_pose[a].inverse() * dr_pose[b];
-    // Each ping step's errors are independent: their variances add up along the DR from a to b.
-    double translation_variance = 0.0, length_m = 0.0;
-    for (int i = a; i < b; ++i) {
-      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
-      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
-      translation_variance += st * st;
-      length_m += step;
-    }
-    Eigen::Matrix<double, 6, 6> sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int axis = 0; axis < 3; ++axis) sqrt_info(axis, axis) = 1.0 / std::sqrt(translation_variance);
-    sqrt_info(3, 3) = sqrt_info(4, 4) = 1.0 / (o.odometry_roll_pitch_rad_per_sqrt_m * std::sqrt(length_m));
-    sqrt_info(5, 5) = 1.0 / (o.odometry_yaw_rad_per_sqrt_m * std::sqrt(length_m));
+    const Eigen::Matrix<double, 6, 6> sqrt_info = odometry_covariance(a, b).diagonal().cwiseSqrt().cwiseInverse().asDiagonal();
     if (calibrate)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibratedOdometryCost, 6, 3, 4, 3, 4, 1, 2>(
                                    new CalibratedOdometryCost(measured, time_s[b] - time_s[a], sqrt_info)),
@@ -224,20 +227,6 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     gate_floor(k, k) = o.closure_gate_min_sigma_m * o.closure_gate_min_sigma_m;
     gate_floor(3 + k, 3 + k) = o.closure_gate_min_sigma_rad * o.closure_gate_min_sigma_rad;
   }
-  // The odometry's covariance (tangent space of the later pose: translation, rotation) of the DR
-  // motion between pings a and b of a swath, the variances of its steps added up.
-  auto odometry_covariance = [&](int a, int b) {
-    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int i = std::min(a, b); i < std::max(a, b); ++i) {
-      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
-      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
-      for (int axis = 0; axis < 3; ++axis) cov(axis, axis) += st * st;
-      cov(3, 3) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
-      cov(4, 4) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
-      cov(5, 5) += o.odometry_yaw_rad_per_sqrt_m * o.odometry_yaw_rad_per_sqrt_m * step;
-    }
-    return cov;
-  };
   auto add_closure = [&](const LoopClosure& c) {
     const int i = first[c.swath_a] + c.ping_a, j = first[c.swath_b] + c.ping_b;
     const int ka = key_of[i], kb = key_of[j];
