@@ -85,6 +85,33 @@ TEST(PresetsTest, RockyHasInsErrorsDenseBouldersAndOppositeSideOverlap) {
   EXPECT_LT(pixels(o), pixels(paper));
 }
 
+// campaign: paper's survey scaled up (~10x the pings), in two blocks of >= 10 lines of >= 2 km
+// with a cross line over all of them.
+TEST(PresetsTest, CampaignIsTwoBlocksAndACrossLineOfPapersSurvey) {
+  const SimulatorOptions o = PresetOptions("campaign");
+  const SimulatorOptions paper = PresetOptions("paper");
+  ASSERT_EQ(o.Check(), "");
+  EXPECT_EQ(o.plan.blocks, 2);
+  EXPECT_GE(o.plan.blocks * o.plan.lines, 20);
+  EXPECT_GE(o.plan.line_length_m, 2000.0);
+  EXPECT_TRUE(o.plan.cross_line);
+  // The cross line lies where both blocks are (block 1 starts 1 km further along).
+  EXPECT_GT(o.plan.cross_line_along_m, o.plan.block_offset_along_m);
+  EXPECT_LT(o.plan.cross_line_along_m, o.plan.line_length_m);
+  // Neighbouring lines overlap, also across the two blocks.
+  const double ground_range =
+      std::sqrt(std::pow(o.sonar.max_range_m, 2) - std::pow(o.vehicle.altitude_m, 2));
+  EXPECT_LT(o.plan.line_spacing_m, ground_range);
+  EXPECT_NEAR(o.plan.block_offset_across_m, o.plan.lines * o.plan.line_spacing_m, 1e-9);
+  // The sonar, seabed and DR are paper's; the pings are 9-11x paper's.
+  EXPECT_EQ(o.sonar.bins_per_side, paper.sonar.bins_per_side);
+  EXPECT_EQ(o.seabed.trawl_marks, paper.seabed.trawl_marks);
+  EXPECT_EQ(o.dead_reckoning.drift_percent, paper.dead_reckoning.drift_percent);
+  const double ratio = SurveyPath(o.plan).LengthM() / SurveyPath(paper.plan).LengthM();
+  EXPECT_GT(ratio, 9.0);
+  EXPECT_LT(ratio, 11.0);
+}
+
 // tracked: rocky's survey with a DR error dominated by a heading bias >= 0.3 deg, and fixes.
 TEST(PresetsTest, TrackedIsRockyWithAHeadingBiasAndFixes) {
   const SimulatorOptions o = PresetOptions("tracked");

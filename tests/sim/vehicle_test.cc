@@ -32,6 +32,85 @@ TEST(SurveyPathTest, LawnmowerGeometry) {
   EXPECT_EQ(path.SwathAt(path.LengthM()), 2);
 }
 
+// Two blocks and a cross line: every line where the plan puts it, the transits continuous in
+// position and heading, each transit split at its middle, the cross line across all lines.
+TEST(SurveyPathTest, TwoBlocksAndACrossLine) {
+  SurveyPlanOptions plan;
+  plan.lines = 4;
+  plan.line_length_m = 300.0;
+  plan.line_spacing_m = 40.0;
+  plan.run_in_m = 20.0;
+  plan.blocks = 2;
+  plan.block_offset_along_m = 150.0;
+  plan.block_offset_across_m = 160.0;
+  plan.cross_line = true;
+  plan.cross_line_along_m = 200.0;
+  const SurveyPath path(plan);
+
+  // Walk the path in 0.05 m steps: no jump in position (a step moves 0.05 m, a turn's chord a
+  // hair less) nor in heading (at most step / radius), and the swaths follow in order 0..8.
+  const double step = 0.05, radius = 20.0;
+  std::vector<double> first_s(10, -1.0), last_s(10, -1.0);
+  Eigen::Vector2d previous = path.PositionAt(0.0);
+  double previous_heading = path.HeadingAt(0.0);
+  int previous_swath = 0;
+  for (double s = step; s <= path.LengthM(); s += step) {
+    const Eigen::Vector2d p = path.PositionAt(s);
+    EXPECT_NEAR((p - previous).norm(), step, 1e-4) << s;
+    EXPECT_LE(std::abs(WrapAngle(path.HeadingAt(s) - previous_heading)), step / radius + 1e-9) << s;
+    const int swath = path.SwathAt(s);
+    ASSERT_TRUE(swath == previous_swath || swath == previous_swath + 1) << s;
+    if (first_s[swath] < 0) first_s[swath] = s;
+    last_s[swath] = s;
+    previous = p;
+    previous_heading = path.HeadingAt(s);
+    previous_swath = swath;
+  }
+  EXPECT_EQ(previous_swath, 8);  // 2 x 4 lines and the cross line
+
+  // Block 0's last line (swath 3) ends at (-20, 120) heading south; block 1's first line starts
+  // 150 m along and 160 m across, at (130, 160) heading north. The shortest transit: a left
+  // semicircle to (-20, 160), then 150 m north. Swath 4 owns its second half.
+  const double line_end3 = 4 * 340.0 + 3 * M_PI * radius;
+  const double transit = M_PI * radius + 150.0;
+  EXPECT_TRUE(path.PositionAt(line_end3).isApprox(Eigen::Vector2d(-20.0, 120.0), 1e-12));
+  EXPECT_TRUE(path.PositionAt(line_end3 + M_PI * radius).isApprox(Eigen::Vector2d(-20.0, 160.0), 1e-9));
+  EXPECT_TRUE(path.PositionAt(line_end3 + transit).isApprox(Eigen::Vector2d(130.0, 160.0), 1e-9));
+  EXPECT_NEAR(path.HeadingAt(line_end3 + transit + 1.0), 0.0, 1e-9);
+  EXPECT_NEAR(first_s[4], line_end3 + 0.5 * transit, step);
+  // Block 1's last line (swath 7) ends at (130, 280): the cross line, 200 m along line 0, heads
+  // west (to port: the last line ends on the starboard side), over -20..300 m across.
+  EXPECT_NEAR(path.HeadingAt(path.LengthM() - 1.0), -0.5 * M_PI, 1e-9);
+  EXPECT_TRUE(path.PositionAt(path.LengthM()).isApprox(Eigen::Vector2d(200.0, -20.0), 1e-9));
+  EXPECT_TRUE(path.PositionAt(path.LengthM() - 320.0).isApprox(Eigen::Vector2d(200.0, 300.0), 1e-9));
+  const double line_end7 = 8 * 340.0 + 6 * M_PI * radius + transit;
+  EXPECT_TRUE(path.PositionAt(line_end7).isApprox(Eigen::Vector2d(130.0, 280.0), 1e-9));
+  const double transit2 = path.LengthM() - 320.0 - line_end7;
+  EXPECT_NEAR(first_s[8], line_end7 + 0.5 * transit2, step);
+  const Extent bounds = path.Bounds();
+  EXPECT_NEAR(bounds.north_max_m, 150.0 + 320.0 + radius, 0.5);  // block 1's turns
+  // The transit onto the cross line: a left semicircle from (130, 280) about (130, 300), 50 m of
+  // straight north, a quarter circle onto the cross line; it reaches 320 m across.
+  EXPECT_NEAR(bounds.east_max_m, 320.0, 0.5);
+  EXPECT_NEAR(transit2, 2.0 * M_PI * radius - 0.5 * M_PI * radius + 50.0, 1e-6);
+}
+
+// One block without a cross line is the lawnmower, bit for bit (the presets stay as they were).
+TEST(SurveyPathTest, OneBlockIsThePlainLawnmower) {
+  SurveyPlanOptions plan;
+  plan.lines = 5;
+  SurveyPlanOptions shifted = plan;
+  shifted.block_offset_along_m = 123.0;  // ignored with one block
+  shifted.block_offset_across_m = -45.0;
+  const SurveyPath a(plan), b(shifted);
+  ASSERT_EQ(a.LengthM(), b.LengthM());
+  EXPECT_NEAR(a.LengthM(), 5 * 900.0 + 4 * M_PI * 25.0, 1e-9);
+  for (double s = 0.0; s < a.LengthM(); s += 7.3) {
+    EXPECT_EQ(a.PositionAt(s), b.PositionAt(s));
+    EXPECT_EQ(a.SwathAt(s), b.SwathAt(s));
+  }
+}
+
 // Straight-line DR error statistics over many seeds: the RMS final error is the configured
 // percentage of the distance travelled.
 TEST(DeadReckoningTest, DriftMatchesConfiguredPercentOfDistance) {

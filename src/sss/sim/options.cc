@@ -66,7 +66,12 @@ std::string SeabedOptions::Check() const {
 std::string SurveyPlanOptions::Check() const {
   return First({lines >= 1 && lines <= 200 ? "" : "lines: expected an integer in [1, 200]",
                 Positive("line_length_m", line_length_m), Positive("line_spacing_m", line_spacing_m),
-                Finite("line_heading_rad", line_heading_rad), NonNegative("run_in_m", run_in_m)});
+                Finite("line_heading_rad", line_heading_rad), NonNegative("run_in_m", run_in_m),
+                blocks >= 1 && blocks <= 20 ? "" : "blocks: expected an integer in [1, 20]",
+                blocks * lines <= 400 ? "" : "blocks x lines: expected at most 400 lines in all",
+                Finite("block_offset_along_m", block_offset_along_m),
+                Finite("block_offset_across_m", block_offset_across_m),
+                Finite("cross_line_along_m", cross_line_along_m)});
 }
 
 std::string VehicleOptions::Check() const {

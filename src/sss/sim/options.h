@@ -60,6 +60,22 @@ struct SurveyPlanOptions {
   // Turns are semicircles of radius line_spacing / 2 between the run-out and the next run-in.
   // Each turn is split at its midpoint between the two lines it joins.
 
+  // Campaigns: `blocks` lawnmower blocks of `lines` lines each, flown one after the other, and
+  // optionally a cross line over all of them at the end. Block b is block 0 shifted by
+  // b x (block_offset_along_m along line 0's heading, block_offset_across_m to its starboard);
+  // its first line runs along line_heading_rad like line 0. Lines are numbered (and become
+  // swaths) in the order flown. Between blocks, and onto the cross line, the vehicle takes the
+  // shortest turn-straight-turn path (turn radius line_spacing / 2), split at its middle between
+  // the lines it joins. The defaults (1 block, no cross line) are the plain lawnmower.
+  int blocks = 1;                      // number of blocks, 1..20
+  double block_offset_along_m = 0.0;   // block-to-block shift along line 0's heading, m
+  double block_offset_across_m = 0.0;  // block-to-block shift to starboard of line 0, m
+  // A cross line perpendicular to the blocks' lines, cross_line_along_m along line 0's heading
+  // from where line 0's straight part starts, spanning every block's lines plus run_in_m on
+  // both sides; flown last, starting from the side nearer to where the last line ends.
+  bool cross_line = false;
+  double cross_line_along_m = 0.0;  // m
+
   std::string Check() const;
 };
 

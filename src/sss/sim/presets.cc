@@ -200,10 +200,31 @@ SimulatorOptions Tracked() {
   return o;
 }
 
+// A campaign for the speed and scale benchmark (issue 13): `paper`'s sonar, vehicle, seabed and
+// DR over ~10x its pings. Two blocks of 10 lines of 2 km, 100 m apart (adjacent lines share
+// ~220 m of their 320 m swaths, lines two apart ~120 m), the second block 1 km further along
+// and 1 km to starboard, so its first line is 100 m from the first block's last and the two
+// blocks overlap over half their length; then a cross line over all 20 lines where both blocks
+// are, which ties them together. Turns and transits have a 50 m radius.
+SimulatorOptions Campaign() {
+  SimulatorOptions o = Paper();
+  o.name = "campaign";
+  o.plan.lines = 10;
+  o.plan.line_length_m = 2000.0;
+  o.plan.line_spacing_m = 100.0;
+  o.plan.run_in_m = 50.0;
+  o.plan.blocks = 2;
+  o.plan.block_offset_along_m = 1000.0;
+  o.plan.block_offset_across_m = 1000.0;
+  o.plan.cross_line = true;
+  o.plan.cross_line_along_m = 1500.0;
+  return o;
+}
+
 }  // namespace
 
 std::vector<std::string> PresetNames() {
-  return {"small", "paper", "micro-auv", "rocky", "tracked"};
+  return {"small", "paper", "micro-auv", "rocky", "tracked", "campaign"};
 }
 
 SimulatorOptions PresetOptions(const std::string& name) {
@@ -212,8 +233,9 @@ SimulatorOptions PresetOptions(const std::string& name) {
   if (name == "micro-auv") return MicroAuv();
   if (name == "rocky") return Rocky();
   if (name == "tracked") return Tracked();
+  if (name == "campaign") return Campaign();
   throw std::invalid_argument("unknown preset '" + name +
-                              "' (expected small, paper, micro-auv, rocky or tracked)");
+                              "' (expected small, paper, micro-auv, rocky, tracked or campaign)");
 }
 
 }  // namespace sss::sim

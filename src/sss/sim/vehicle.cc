@@ -25,26 +25,135 @@ Eigen::Vector2d RightOf(double heading_rad) {
 
 SurveyPath::SurveyPath(const SurveyPlanOptions& plan) {
   const double radius = 0.5 * plan.line_spacing_m;
+  const Eigen::Vector2d along = Direction(plan.line_heading_rad);
   const Eigen::Vector2d across = RightOf(plan.line_heading_rad);
-  double s = 0.0;
-  for (int line = 0; line < plan.lines; ++line) {
-    const bool reversed = line % 2 == 1;
-    const double heading = plan.line_heading_rad + (reversed ? std::numbers::pi : 0.0);
-    const double along_start = reversed ? plan.line_length_m + plan.run_in_m : -plan.run_in_m;
-    const Eigen::Vector2d start = along_start * Direction(plan.line_heading_rad) +
-                                  line * plan.line_spacing_m * across;
-    const double straight = plan.line_length_m + 2.0 * plan.run_in_m;
-    pieces_.push_back({s, straight, start, heading, 0.0, line, line});
-    s += straight;
-    if (line + 1 < plan.lines) {
-      // Even lines turn right (towards the next line), odd lines turn left.
-      const double curvature = (reversed ? -1.0 : 1.0) / radius;
-      const Eigen::Vector2d end = start + straight * Direction(heading);
-      pieces_.push_back({s, std::numbers::pi * radius, end, heading, curvature, line, line + 1});
-      s += std::numbers::pi * radius;
+  const double straight = plan.line_length_m + 2.0 * plan.run_in_m;
+  struct Line {
+    Eigen::Vector2d start;
+    double heading_rad, length_m, across_m;
+    bool turn_from_previous;  // a semicircle from the previous line (same block), else a transit
+    bool previous_reversed;   // the previous line runs against line 0 (so it turns left)
+  };
+  std::vector<Line> lines;
+  for (int block = 0; block < plan.blocks; ++block) {
+    const double block_along = block * plan.block_offset_along_m;
+    const double block_across = block * plan.block_offset_across_m;
+    for (int line = 0; line < plan.lines; ++line) {
+      const bool reversed = line % 2 == 1;
+      const double heading = plan.line_heading_rad + (reversed ? std::numbers::pi : 0.0);
+      const double along_start = reversed ? plan.line_length_m + plan.run_in_m : -plan.run_in_m;
+      Eigen::Vector2d start = along_start * along + line * plan.line_spacing_m * across;
+      if (block > 0) start += block_along * along + block_across * across;
+      lines.push_back({start, heading, straight, line * plan.line_spacing_m + block_across,
+                       line > 0, line % 2 == 0});
     }
   }
+  if (plan.cross_line) {
+    double across_min = lines.front().across_m, across_max = across_min;
+    for (const Line& line : lines) {
+      across_min = std::min(across_min, line.across_m);
+      across_max = std::max(across_max, line.across_m);
+    }
+    const double end_across = lines.back().across_m;
+    const bool to_port = across_max - end_across <= end_across - across_min;
+    const double first_across = to_port ? across_max + plan.run_in_m : across_min - plan.run_in_m;
+    const double heading =
+        plan.line_heading_rad + (to_port ? -0.5 : 0.5) * std::numbers::pi;
+    lines.push_back({plan.cross_line_along_m * along + first_across * across, heading,
+                     across_max - across_min + 2.0 * plan.run_in_m, 0.0, false, false});
+  }
+
+  double s = 0.0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const Line& line = lines[i];
+    const int swath = static_cast<int>(i);
+    if (i > 0) {
+      const Line& previous = lines[i - 1];
+      const Eigen::Vector2d end =
+          previous.start + previous.length_m * Direction(previous.heading_rad);
+      if (line.turn_from_previous) {
+        // Lines along line 0 turn right (towards the next line), lines against it turn left.
+        const double curvature = (line.previous_reversed ? -1.0 : 1.0) / radius;
+        const double length = std::numbers::pi * radius;
+        pieces_.push_back(
+            {s, length, end, previous.heading_rad, curvature, swath - 1, swath, 0.5 * length});
+        s += length;
+      } else {
+        s = AddTransit(s, end, previous.heading_rad, line.start, line.heading_rad, radius,
+                       swath - 1);
+      }
+    }
+    pieces_.push_back({s, line.length_m, line.start, line.heading_rad, 0.0, swath, swath,
+                       line.length_m});
+    s += line.length_m;
+  }
   length_m_ = s;
+}
+
+namespace {
+
+// Angle in [0, 2 pi).
+double PositiveAngle(double rad) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  const double wrapped = std::fmod(rad, two_pi);
+  return wrapped < 0.0 ? wrapped + two_pi : wrapped;
+}
+
+}  // namespace
+
+double SurveyPath::AddTransit(double s_m, const Eigen::Vector2d& start, double heading_rad,
+                              const Eigen::Vector2d& end, double end_heading_rad,
+                              double radius_m, int swath) {
+  // The shortest of the four turn-straight-turn paths (right or left, then right or left). A
+  // circle turning with sign d (+1 = right) about centre c passes heading h at c - d r right(h).
+  // The straight leaves the first circle and meets the second at one heading phi, so
+  // c2 - c1 = L dir(phi) + (d2 - d1) r right(phi).
+  struct Candidate {
+    double length_m = 1e300, turn1_rad = 0, straight_m = 0, turn2_rad = 0, phi_rad = 0;
+    double sign1 = 1, sign2 = 1;
+  } best;
+  for (const double d1 : {1.0, -1.0})
+    for (const double d2 : {1.0, -1.0}) {
+      const Eigen::Vector2d c1 = start + d1 * radius_m * RightOf(heading_rad);
+      const Eigen::Vector2d c2 = end + d2 * radius_m * RightOf(end_heading_rad);
+      const Eigen::Vector2d d = c2 - c1;
+      double straight = 0.0, phi = heading_rad;
+      if (d1 == d2) {
+        straight = d.norm();
+        if (straight > 1e-9) phi = std::atan2(d.y(), d.x());
+      } else {
+        const double offset = (d2 - d1) * radius_m;
+        if (d.norm() < std::abs(offset)) continue;  // the circles overlap: no such tangent
+        straight = std::sqrt(d.squaredNorm() - offset * offset);
+        phi = std::atan2(d.y(), d.x()) - std::atan2(offset, straight);
+      }
+      Candidate c;
+      c.turn1_rad = PositiveAngle(d1 * (phi - heading_rad));
+      c.turn2_rad = PositiveAngle(d2 * (end_heading_rad - phi));
+      c.straight_m = straight;
+      c.length_m = radius_m * (c.turn1_rad + c.turn2_rad) + straight;
+      c.phi_rad = phi;
+      c.sign1 = d1;
+      c.sign2 = d2;
+      if (c.length_m < best.length_m) best = c;
+    }
+  const double half = 0.5 * best.length_m;
+  double s = s_m, into = 0.0;
+  auto add = [&](const Eigen::Vector2d& from, double heading, double length, double curvature) {
+    if (length < 1e-9) return;
+    const double split = std::clamp(half - into, 0.0, length);
+    pieces_.push_back({s, length, from, heading, curvature, swath, swath + 1, split});
+    s += length;
+    into += length;
+  };
+  const Eigen::Vector2d c1 = start + best.sign1 * radius_m * RightOf(heading_rad);
+  const Eigen::Vector2d c2 = end + best.sign2 * radius_m * RightOf(end_heading_rad);
+  const Eigen::Vector2d tangent1 = c1 - best.sign1 * radius_m * RightOf(best.phi_rad);
+  const Eigen::Vector2d tangent2 = c2 - best.sign2 * radius_m * RightOf(best.phi_rad);
+  add(start, heading_rad, radius_m * best.turn1_rad, best.sign1 / radius_m);
+  add(tangent1, best.phi_rad, best.straight_m, 0.0);
+  add(tangent2, best.phi_rad, radius_m * best.turn2_rad, best.sign2 / radius_m);
+  return s;
 }
 
 const SurveyPath::Piece& SurveyPath::PieceAt(double s_m) const {
@@ -71,7 +180,7 @@ double SurveyPath::CurvatureAt(double s_m) const { return PieceAt(s_m).curvature
 
 int SurveyPath::SwathAt(double s_m) const {
   const Piece& p = PieceAt(s_m);
-  return s_m - p.s0_m < 0.5 * p.length_m ? p.swath : p.swath_second;
+  return s_m - p.s0_m < p.split_m ? p.swath : p.swath_second;
 }
 
 Extent SurveyPath::Bounds() const {

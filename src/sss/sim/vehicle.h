@@ -12,7 +12,8 @@
 
 namespace sss::sim {
 
-// A lawnmower path as straight and circular pieces, parametrised by arc length.
+// A survey path as straight and circular pieces, parametrised by arc length: lawnmower blocks
+// joined by turns, optionally several blocks and a cross line (SurveyPlanOptions).
 class SurveyPath {
  public:
   explicit SurveyPath(const SurveyPlanOptions& plan);
@@ -32,10 +33,17 @@ class SurveyPath {
     double s0_m, length_m;
     Eigen::Vector2d start;
     double heading_rad, curvature_per_m;
-    int swath;            // swath of the first half (straights: the whole piece)
-    int swath_second;     // swath of the second half (turns), else == swath
+    int swath;            // swath before split_m (straights: the whole piece)
+    int swath_second;     // swath from split_m on (turns and transits), else == swath
+    double split_m;       // arc length into the piece where swath_second begins, m
   };
   const Piece& PieceAt(double s_m) const;
+  // Appends, from arc length s_m on, the shortest turn-straight-turn path (turns of radius_m)
+  // from `start` at heading_rad to `end` at end_heading_rad; its first half belongs to `swath`,
+  // the rest to swath + 1. Returns the arc length at its end, m.
+  double AddTransit(double s_m, const Eigen::Vector2d& start, double heading_rad,
+                    const Eigen::Vector2d& end, double end_heading_rad, double radius_m,
+                    int swath);
   std::vector<Piece> pieces_;
   double length_m_ = 0.0;
 };
