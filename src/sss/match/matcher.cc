@@ -85,7 +85,9 @@ struct Choice {
 
 // Near-neighbour search with the descriptor tests, source -> target, among the keypoints of the
 // coarse rank, within the DR-uncertainty (or fixed) radius.
-std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o) {
+// `max_radius_m` caps the search radius (infinity = none); *capped tells whether it did.
+std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o,
+                                          double max_radius_m, bool* capped) {
   const SwathFeatures& s = *src.features;
   const SwathFeatures& d = *dst.features;
   std::vector<TentativeMatch> out;
@@ -97,7 +99,10 @@ std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const Swa
     if (coarse(d.keypoints[j])) positions.push_back(d.position_m[j]), targets.push_back(static_cast<int>(j));
   const double dst_lo = dst.distance_m->front(), dst_hi = dst.distance_m->back();
   auto radius_for = [&](double travelled) {
-    return o.search == SearchRadius::kFixed ? o.radius_m : o.radius_m + o.drift_fraction * travelled;
+    const double r = o.search == SearchRadius::kFixed ? o.radius_m : o.radius_m + o.drift_fraction * travelled;
+    if (r <= max_radius_m) return r;
+    *capped = true;
+    return max_radius_m;
   };
   const GeoIndex index(positions, std::max(o.radius_m, 4.0));
   for (size_t i = 0; i < s.keypoints.size(); ++i) {
@@ -178,15 +183,23 @@ struct DirectionResult {
 DirectionResult MatchDirection(const SwathForMatching& src, const SwathForMatching& dst, const MatchOptions& o,
                                bool mirrored) {
   DirectionResult out;
-  std::vector<TentativeMatch> coarse = CoarseMatches(src, dst, o);
-  out.model = SlidingCheck(coarse, src, dst, o, mirrored);
-  if (static_cast<int>(out.model.inliers.size()) < o.min_inliers && o.coarse_max_rank >= 0) {
-    // Too few strong keypoints agree (a thin overlap strip, say): try again with all of them.
-    MatchOptions all = o;
-    all.coarse_max_rank = -1;
-    coarse = CoarseMatches(src, dst, all);
-    out.model = SlidingCheck(coarse, src, dst, all, mirrored);
-  }
+  // Attempts, cheapest first: the capped radius before the full DR bound (only when the cap bound
+  // a search), the strongest keypoints before all of them (a thin overlap strip may need all).
+  constexpr double kNoCap = std::numeric_limits<double>::infinity();
+  const double first_radius_m =
+      o.search == SearchRadius::kDeadReckoningUncertainty && o.first_radius_max_m > 0.0 ? o.first_radius_max_m : kNoCap;
+  std::vector<TentativeMatch> coarse;
+  bool capped = false;
+  auto attempt = [&](double max_radius_m, bool all_ranks) {
+    MatchOptions options = o;
+    if (all_ranks) options.coarse_max_rank = -1;
+    coarse = CoarseMatches(src, dst, options, max_radius_m, &capped);
+    out.model = SlidingCheck(coarse, src, dst, options, mirrored);
+    return static_cast<int>(out.model.inliers.size()) >= o.min_inliers;
+  };
+  const bool ranked = o.coarse_max_rank >= 0;
+  const bool found = attempt(first_radius_m, false) || (ranked && attempt(first_radius_m, true));
+  if (!found && capped && !attempt(kNoCap, false) && ranked) attempt(kNoCap, true);
   out.tentative = static_cast<int>(coarse.size());
   out.coarse_inliers = static_cast<int>(out.model.inliers.size());
   if (out.coarse_inliers < o.min_inliers) return out;
@@ -275,6 +288,8 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
 std::string MatchOptions::Check() const {
   if (!(radius_m > 0.0)) return "radius_m: expected a number > 0";
   if (!(drift_fraction >= 0.0)) return "drift_fraction: expected a number >= 0";
+  if (!(first_radius_max_m >= 0.0 && std::isfinite(first_radius_max_m)))
+    return "first_radius_max_m: expected a number >= 0 (0 = no cap)";
   if (!(ratio > 0.0 && ratio <= 1.0)) return "ratio: expected a number in (0, 1]";
   if (!(max_descriptor_distance > 0.0)) return "max_descriptor_distance: expected a number > 0";
   if (!(row_threshold > 0.0)) return "row_threshold: expected a number > 0";

@@ -34,6 +34,13 @@ struct MatchOptions {
   SearchRadius search = SearchRadius::kDeadReckoningUncertainty;
   double radius_m = 8.0;          // fixed radius, or the floor of the uncertainty radius, m
   double drift_fraction = 0.01;   // DR error bound per metre travelled between the two pings, 1
+  // kDeadReckoningUncertainty: the coarse stage first searches at most this far; only a pair
+  // that yields fewer than min_inliers there is searched again out to the full DR bound. Between
+  // pings far apart in time (a cross line flown hours after the line it crosses) the bound grows
+  // to hundreds of metres, and the candidates with its square, while the DR's actual error is
+  // usually a fraction of it. 64 m covers the bound of every pair of a survey of up to 5.6 km of
+  // track (all the presets but `campaign`), so those are matched exactly as without it. 0 = none.
+  double first_radius_max_m = 64.0;
   double ratio = 0.8;             // best / second-best descriptor distance (the reference: 0.35)
   double max_descriptor_distance = 350.0;  // absolute bound (L2 for SIFT, Hamming for ORB)
   // Coarse stage: only keypoints of this rank in their grid cell or better take part (0 = the

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <numeric>
 #include <utility>
 
 #include <fmt/format.h>
@@ -287,7 +288,13 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                                                         : "no relative pose passed the acceptance tests";
     if (!r.fixes.fixes.empty()) r.graph.why_unchanged += ", and no position fix inside the survey's time span";
   }
-  stages.Done("pose graph", GraphSummary(r.graph));
+  {
+    const std::vector<double>& solve_s = r.graph.report.solve_s;
+    const auto incremental_end = solve_s.begin() + std::min<size_t>(r.graph.report.incremental_solves, solve_s.size());
+    stages.Done("pose graph", GraphSummary(r.graph),
+                {{"incremental solves", std::accumulate(solve_s.begin(), incremental_end, 0.0)},
+                 {"final solves", std::accumulate(incremental_end, solve_s.end(), 0.0)}});
+  }
   {  // Fixes the graph could not use.
     std::map<slam::FixOutcome, int> count;
     for (const slam::FixOutcome o : r.graph.report.fix_outcomes) ++count[o];

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include <ceres/ceres.h>
+#include <spdlog/spdlog.h>
 
 #include "sss/core/parallel.h"
 #include "sss/core/pose.h"
@@ -279,6 +280,13 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     r.converged = summary.termination_type == ceres::CONVERGENCE;
     ++r.solves;
     r.solve_s.push_back(Seconds(start));
+    spdlog::debug("pose graph: solve {}: {} iterations in {:.2f} s (preprocessing {:.2f} s, linear solver {:.2f} s, "
+                  "residuals {:.2f} s, Jacobians {:.2f} s), cost {:.6g} -> {:.6g}",
+                  r.solves, summary.iterations.size(), r.solve_s.back(), summary.preprocessor_time_in_seconds,
+                  summary.linear_solver_time_in_seconds, summary.residual_evaluation_time_in_seconds,
+                  summary.jacobian_evaluation_time_in_seconds, summary.initial_cost, summary.final_cost);
+    for (const ceres::IterationSummary& it : summary.iterations)
+      spdlog::trace("pose graph: iteration {}: cost {:.9g}, change {:.3g}, step {}, |step| {:.3g}, tr radius {:.3g}", it.iteration, it.cost, it.cost_change, it.step_is_successful, it.step_norm, it.trust_region_radius);
   };
 
   // Valid closures only (pings inside their swaths), by the later swath.
@@ -369,6 +377,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     if (report) *report = r;
     return dr;
   }
+  r.incremental_solves = r.solves;
   solve(o.final_iterations);
   // The graph's tests: the closures and the fixes whose residual the solution cannot explain are
   // removed together, and the graph is re-solved.

@@ -122,6 +122,7 @@ struct PoseGraphReport {
   double initial_cost = 0.0, final_cost = 0.0;
   bool converged = false;
   std::vector<double> solve_s;  // wall time per solve, s
+  int incremental_solves = 0;   // the first solve_s entries: one per swath with new factors
   // The estimated DR speed-scale error (0 when not estimated) and its sigma (from the
   // marginal covariance; 0 when not computed).
   double speed_scale_error = 0.0, speed_scale_sigma = 0.0;
