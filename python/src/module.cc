@@ -168,6 +168,7 @@ pipeline::RunRequest RequestFromDict(const py::dict& d) {
   request.out = d["out"].cast<std::string>();
   request.keep_mosaics = d["keep_mosaics"].cast<bool>();
   request.keep_waterfalls = true;  // RunResult.survey's waterfalls stay viewable
+  request.keep_canonical = true;   // and its canonical images
   pipeline::RunOptions& o = request.options;
   const std::string config_file = d["config"].cast<std::string>();
   const pipeline::RunConfigTargets targets{&o.matching, &o.relative, &o.graph};

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sss/core/lazy_zero.h"
 #include "sss/core/parallel.h"
 #include "sss/viz/preview.h"
 
@@ -17,7 +18,9 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // The blend's score (|ground range - preferred range|, lower is better) is kept in steps of
 // kScoreStep_m as 16 bits (half the memory of a float for the grids and windows; scores within
-// a step count as equal: the earlier swath keeps the cell). kWorst = no sample yet.
+// a step count as equal: the earlier swath keeps the cell). kWorst = no sample yet. The mosaic's
+// grid keeps Rank = kWorst - score instead (higher is better, 0 = no sample yet), so that its
+// untouched cells are zero bytes (LazyZeroMat: no memory until written).
 using Score = uint16_t;
 constexpr double kScoreStep_m = 0.004;
 constexpr Score kWorst = std::numeric_limits<Score>::max();
@@ -299,8 +302,8 @@ struct MosaicBuilder {
   Mosaic mosaic;
   GroundGrid fine;
   int k = 1;                   // fine cells per mosaic cell side
-  cv::Mat_<float> value;       // fine: best-range sample so far, or (average) unused
-  cv::Mat_<Score> quality;     // fine: its range score (lower is better)
+  cv::Mat_<float> value;       // fine: best-range sample so far (where rank > 0), or (average) unused
+  cv::Mat_<Score> rank;        // fine: kWorst - its range score (higher is better), 0 = no sample
   cv::Mat_<double> sum;        // fine, average blend: sum of the samples
   cv::Mat_<uint16_t> count;    // fine, average blend: number of samples
 };
@@ -321,8 +324,9 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
       const float v = raster.value(r, c);
       if (!std::isfinite(v)) continue;
       if (o.blend == Blend::kBestRange) {
-        Score& best = b.quality(w.y + r, w.x + c);
-        if (raster.quality(r, c) < best) best = raster.quality(r, c), b.value(w.y + r, w.x + c) = v;
+        Score& best = b.rank(w.y + r, w.x + c);
+        const Score rank = kWorst - raster.quality(r, c);
+        if (rank > best) best = rank, b.value(w.y + r, w.x + c) = v;
       } else {
         b.sum(w.y + r, w.x + c) += v;
         ++b.count(w.y + r, w.x + c);
@@ -366,14 +370,15 @@ MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
   b.fine.resolution_m = m.grid.resolution_m / b.k;
   b.fine.rows *= b.k;
   b.fine.cols *= b.k;
+  // The grids take memory only where swaths are drawn (a bounding box of two blocks is half empty).
   if (o.blend == Blend::kBestRange) {
-    b.value = cv::Mat_<float>(b.fine.rows, b.fine.cols, kNaN);
-    b.quality = cv::Mat_<Score>(b.fine.rows, b.fine.cols, kWorst);
+    b.value = LazyZeroMat<float>(b.fine.rows, b.fine.cols);
+    b.rank = LazyZeroMat<Score>(b.fine.rows, b.fine.cols);
   } else {
-    b.sum = cv::Mat_<double>(b.fine.rows, b.fine.cols, 0.0);
-    b.count = cv::Mat_<uint16_t>(b.fine.rows, b.fine.cols, uint16_t{0});
+    b.sum = LazyZeroMat<double>(b.fine.rows, b.fine.cols);
+    b.count = LazyZeroMat<uint16_t>(b.fine.rows, b.fine.cols);
   }
-  m.coverage = cv::Mat_<uchar>(m.grid.rows, m.grid.cols, uchar{0});
+  m.coverage = LazyZeroMat<uchar>(m.grid.rows, m.grid.cols);
   m.layer_factor = std::max(1, static_cast<int>(std::lround(o.consistency_cell_m / m.grid.resolution_m)));
   m.layer_rows = m.grid.rows / m.layer_factor;
   m.layer_cols = m.grid.cols / m.layer_factor;
@@ -383,7 +388,13 @@ MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
 
 Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
   if (o.blend == Blend::kBestRange) {
-    b.quality.release();
+    for (int r = 0; r < b.value.rows; ++r) {  // no sample: NaN
+      float* value = b.value[r];
+      const Score* rank = b.rank[r];
+      for (int c = 0; c < b.value.cols; ++c)
+        if (rank[c] == 0) value[c] = kNaN;
+    }
+    b.rank.release();
     b.mosaic.intensity = BlockMean(b.value, b.k);
   } else {
     cv::Mat_<float> blended(b.fine.rows, b.fine.cols, kNaN);
@@ -402,7 +413,7 @@ Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
 
 std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
                                  const std::vector<std::vector<image::SwathGeoreference>>& geos,
-                                 const MosaicOptions& o) {
+                                 const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
   for (const std::vector<image::SwathGeoreference>& g : geos)
     if (g.size() != canonical.size()) throw std::invalid_argument("BuildMosaics: one georeference per swath");
   std::vector<Mosaic> out(geos.size());
@@ -419,6 +430,7 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
   // per 4 KiB, measured: a tenth of the mosaics' time).
   std::vector<std::vector<float>> slot_value(batch);
   std::vector<std::vector<Score>> slot_quality(batch);
+  int drawn = 0;  // swaths merged into every mosaic so far
   for (int first = 0; first < jobs; first += batch) {
     const int last = std::min(jobs, first + batch);
     ParallelFor(first, last, [&](int job) {
@@ -441,6 +453,8 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
       for (int job = first; job < last; ++job)
         if (job % mosaics == m) MergeSwath(rasters[job - first], o, builders[m], builders[m].mosaic.layers[job / mosaics]);
     }, o.threads);
+    if (swath_drawn)
+      for (; drawn < last / mosaics; ++drawn) swath_drawn(drawn);
   }
   for (int m = 0; m < mosaics; ++m) out[m] = FinishMosaic(builders[m], o);
   return out;

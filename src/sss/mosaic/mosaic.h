@@ -3,6 +3,7 @@
 // trajectory (DR, truth or corrected), one layer per swath, blended into one picture; and a
 // mosaic-consistency number that needs no ground truth.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -81,10 +82,15 @@ Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
 // The same canonical images along several trajectories (e.g. DR and SLAM) in one pass: each
 // swath is rasterised for every mosaic while its canonical image is in cache, `threads` swaths
 // at a time, and merged into its mosaic in swath order (so each mosaic equals BuildMosaic's).
-// Memory: the mosaics plus one swath window per thread; no per-swath full-resolution layer.
+// Memory: the mosaics plus one swath window per thread; no per-swath full-resolution layer. The
+// mosaics' grids take memory only where swaths are drawn until they are finished (then their
+// intensity is written everywhere: NaN where no swath is).
+// `swath_drawn`, when given, is called (on the calling thread, in swath order) once swath s is in
+// every mosaic; canonical[s] is not read after that, so the caller may release its images.
 std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
                                  const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
-                                 const MosaicOptions& options);
+                                 const MosaicOptions& options,
+                                 const std::function<void(int swath)>& swath_drawn = {});
 
 // The pictures below are overviews: a grid larger than max_size_px on its longer side is drawn
 // with one pixel per f x f cells, f = OverviewFactor, the smallest integer that fits it (the

@@ -3,15 +3,18 @@
 #include <sys/resource.h>
 #ifdef __GLIBC__
 #include <malloc.h>
+#include <unistd.h>
 #endif
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <map>
 #include <numeric>
 #include <utility>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "sss/core/error.h"
 #include "sss/core/parallel.h"
@@ -35,6 +38,14 @@ std::vector<PixelMatch> OracleMatches(const Survey& survey) {
   return out;
 }
 
+// The process's resident memory now (not its peak), MiB; 0 where /proc is not there.
+double ResidentMib() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0.0, pages_resident = 0.0;
+  if (!(statm >> pages_total >> pages_resident)) return 0.0;
+  return pages_resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
 // Stage timing and memory, one StageTiming per stage.
 class Stages {
  public:
@@ -47,6 +58,7 @@ class Stages {
             std::vector<std::pair<std::string, double>> parts = {}) {
     const auto now = std::chrono::steady_clock::now();
     StageTiming t{name, std::chrono::duration<double>(now - last_).count(), PeakRssMib(), summary, std::move(parts)};
+    spdlog::debug("run: after {}: resident {:.0f} MiB (peak so far {:.0f} MiB)", name, ResidentMib(), t.peak_rss_mib);
     last_ = now;
     if (callbacks_.stage_done) callbacks_.stage_done(t);
     timings_.push_back(std::move(t));
@@ -189,13 +201,17 @@ GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures,
 std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
                                       const std::vector<image::CanonicalSwath>& canonical,
                                       const image::CanonicalOptions& canonical_options,
-                                      const mosaic::MosaicOptions& options) {
+                                      const mosaic::MosaicOptions& options,
+                                      std::vector<image::CanonicalSwath>* release) {
   const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
   std::vector<std::vector<image::SwathGeoreference>> geos(trajectories.size());
   for (size_t t = 0; t < trajectories.size(); ++t)
     for (size_t s = 0; s < survey.swaths.size(); ++s)
       geos[t].push_back(image::MakeCanonicalGeoreference((*trajectories[t])[s], survey.sonar, canonical_options, bathymetry));
-  std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(canonical, geos, options);
+  std::function<void(int)> swath_drawn;
+  if (release) swath_drawn = [release](int s) { (*release)[s] = {}; };
+  std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(canonical, geos, options, swath_drawn);
+  if (release) ReturnFreedMemory();
   std::vector<MosaicStage> out(mosaics.size());
   for (size_t t = 0; t < mosaics.size(); ++t) {
     const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(mosaics[t], {});
@@ -259,6 +275,10 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       c.image8.release();
       if (options.mosaic.turns == mosaic::TurnPings::kInclude) c.mask.release();  // the mosaics use mask_with_turns
     }
+    ReturnFreedMemory();
+  }
+  if (!options.mosaics && !request.keep_canonical) {  // nothing draws them
+    r.match.matched.canonical = {};
     ReturnFreedMemory();
   }
   stages.Done("match", !options.loop_closures
@@ -327,8 +347,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   }
   if (options.mosaics) {
     stages.Progress("mosaics", 0.8);
-    std::vector<MosaicStage> m = BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical,
-                                              options.matching.canonical, options.mosaic);
+    std::vector<MosaicStage> m =
+        BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical, options.matching.canonical,
+                     options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical);
     if (folder) {  // the two mosaics' files are independent: one thread each
       const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
       ParallelFor(0, 2, [&](int k) {

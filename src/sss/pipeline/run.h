@@ -73,6 +73,9 @@ struct RunRequest {
   // RunResult::survey; by default each swath's waterfall is released once its canonical image is
   // made, as nothing after reads it (memory).
   bool keep_waterfalls = false;
+  // Keep the canonical images (MatchStage::matched.canonical) to the end; by default each swath's
+  // is released once it is drawn into the mosaics (or after matching when there are none).
+  bool keep_canonical = false;
 };
 
 // Progress and cancellation. All members may be empty.
@@ -144,11 +147,13 @@ MosaicStage BuildMosaic(const Survey& survey, const std::vector<Trajectory>& tra
                         const std::vector<image::CanonicalSwath>& canonical,
                         const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options);
 // The mosaics along several trajectories (e.g. DR and SLAM) in one pass over the canonical
-// images (mosaic::BuildMosaics); each equals BuildMosaic's.
+// images (mosaic::BuildMosaics); each equals BuildMosaic's. `release`, when given, is
+// `canonical` itself, writable: each swath's images are released once they are drawn.
 std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
                                       const std::vector<image::CanonicalSwath>& canonical,
                                       const image::CanonicalOptions& canonical_options,
-                                      const mosaic::MosaicOptions& options);
+                                      const mosaic::MosaicOptions& options,
+                                      std::vector<image::CanonicalSwath>* release = nullptr);
 
 struct RunResult {
   std::shared_ptr<const Survey> survey;

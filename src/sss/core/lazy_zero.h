@@ -1,0 +1,24 @@
+#pragma once
+// Large images that cost memory only where they are written. A cv::Mat created with
+// LazyZeroAllocator() gets its pixels from an anonymous memory map: every byte reads as zero, and
+// a page (4 KiB) becomes resident only when something is written to it (reading untouched pages
+// maps the kernel's shared zero page). For grids much larger than the part that is drawn on,
+// e.g. a mosaic of two survey blocks whose bounding box is half empty, or one whose swaths are
+// drawn one at a time.
+#include <opencv2/core.hpp>
+
+namespace sss {
+
+// The allocator (one per process; Mats allocated with it may outlive any scope).
+cv::MatAllocator* LazyZeroAllocator();
+
+// A zero-filled rows x cols matrix of type T whose pages become resident on first write.
+template <class T>
+cv::Mat_<T> LazyZeroMat(int rows, int cols) {
+  cv::Mat_<T> m;
+  m.allocator = LazyZeroAllocator();
+  m.create(rows, cols);
+  return m;
+}
+
+}  // namespace sss
