@@ -301,6 +301,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
 
   stages.Progress("pose graph", 0.6);
   r.graph = SolveGraph(r.dr, &r.closures, r.fixes.fixes, options.graph);
+  ReturnFreedMemory();  // the solver's problem and factorisation (campaign: ~430 MiB stayed in the heap)
   if (r.graph.report.solves == 0) {  // nothing in the graph: the trajectory is the DR's
     r.graph.why_unchanged = !options.loop_closures                       ? "--no-loop-closures"
                             : r.match.matched.overlapping_pairs.empty() ? "no overlapping swath pairs, so no loop closures"
