@@ -80,6 +80,46 @@ TEST(MatchTest, OppositeDirectionLinesAreMatched) {
   EXPECT_LT(p->correct * 3, q->correct) << "orientation by heading should matter for opposite lines";
 }
 
+// The capped first search (first_radius_max_m): where the DR is close, the capped radius finds
+// the pair; where the DR error exceeds the cap, the full DR-bound search takes over and finds
+// exactly what an uncapped search finds.
+TEST(MatchTest, CappedFirstRadiusFallsBackToTheFullBound) {
+  sim::SimulatorOptions o = sim::PresetOptions("small");
+  o.seed = 1;
+  Survey survey = sim::Simulate(o).survey;
+  const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 2}};
+  SurveyMatchOptions wide;
+  wide.matching.drift_fraction = 0.2;  // a bound of 8 m + 0.2 x distance: ~40-60 m here
+  auto match = [&](double cap) {
+    SurveyMatchOptions options = wide;
+    options.matching.first_radius_max_m = cap;
+    SurveyMatches m = MatchSurvey(survey, LoggedNavigation(survey), options);
+    return std::make_pair(m, EvaluateMatches(m.pixel_matches, survey, pairs));
+  };
+  // The logged DR is within ~1 m of the truth: a 5 m cap binds and finds the pairs.
+  {
+    const auto [m, quality] = match(5.0);
+    const MatchQuality* q = Find(quality, 0, 1);
+    ASSERT_NE(q, nullptr);
+    EXPECT_GE(q->correct, 40);
+    EXPECT_GE(q->precision, 0.95);
+  }
+  // Line 1's DR 15 m off (north): nothing agrees within 5 m, so the full bound is searched, with
+  // the uncapped search's result.
+  for (PingNav& p : survey.swaths[1].nav) p.position_m.x() += 15.0;
+  const auto [capped, capped_quality] = match(5.0);
+  const auto [uncapped, uncapped_quality] = match(0.0);
+  ASSERT_EQ(capped.pixel_matches.size(), uncapped.pixel_matches.size());
+  for (size_t k = 0; k < capped.pixel_matches.size(); ++k) {
+    EXPECT_EQ(capped.pixel_matches[k].ping_a, uncapped.pixel_matches[k].ping_a);
+    EXPECT_EQ(capped.pixel_matches[k].bin_b, uncapped.pixel_matches[k].bin_b);
+  }
+  const MatchQuality* q = Find(capped_quality, 0, 1);
+  ASSERT_NE(q, nullptr);
+  EXPECT_GE(q->correct, 40);
+  EXPECT_GE(q->precision, 0.95);
+}
+
 // Wrong matches added to the correct ones are all rejected by the sliding check, and the correct
 // ones are kept.
 TEST(MatchTest, SlidingCheckRejectsInjectedOutliers) {

@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 Survey LoadSurvey(const SurveySource& args, std::vector<std::string>* notes, Trajectory* every_ping) {
   Survey survey;
   if (fs::is_directory(args.input)) {
-    survey = io::ReadSurvey(args.input);
+    io::SurveyReadOptions read;
+    read.bathymetry = args.bathymetry;
+    survey = io::ReadSurvey(args.input, read);
     if (every_ping) {  // a folder holds only its swaths' pings: every ping is in a swath
       every_ping->clear();
       for (const Swath& swath : survey.swaths) every_ping->insert(every_ping->end(), swath.nav.begin(), swath.nav.end());

@@ -627,7 +627,7 @@ void WriteSurvey(const Survey& survey, const fs::path& dir, const SurveyWriteOpt
   }
 }
 
-Survey ReadSurvey(const fs::path& dir) {
+Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
   const Manifest manifest = ReadManifest(dir / kSurveyJson);
   Survey survey;
   survey.name = manifest.name;
@@ -657,7 +657,7 @@ Survey ReadSurvey(const fs::path& dir) {
     swath.nav = std::move(navigation[k]);
     survey.swaths.push_back(std::move(swath));
   }
-  if (manifest.bathymetry) survey.bathymetry = ReadBathymetry(dir, *manifest.bathymetry);
+  if (manifest.bathymetry && options.bathymetry) survey.bathymetry = ReadBathymetry(dir, *manifest.bathymetry);
   if (manifest.truth) survey.truth = ReadTruth(dir, *manifest.truth, survey, manifest.navigation);
   return survey;
 }

@@ -32,9 +32,15 @@ struct SurveyWriteOptions {
 void WriteSurvey(const Survey& survey, const std::filesystem::path& dir,
                  const SurveyWriteOptions& options = {});
 
+struct SurveyReadOptions {
+  // Read the bathymetry grid (truth/bathymetry.tif) if the folder has one; false leaves
+  // Survey::bathymetry empty (a flat-seabed run does not use it: on `campaign` it is 511 MB).
+  bool bathymetry = true;
+};
+
 // Reads and validates the survey folder at `dir`. Every problem (missing file, bad JSON, wrong
 // key or type, inconsistent sizes, non-finite values, unordered times, correspondences outside
 // the waterfalls) throws sss::InputError naming the file, the record or line, and the expectation.
-Survey ReadSurvey(const std::filesystem::path& dir);
+Survey ReadSurvey(const std::filesystem::path& dir, const SurveyReadOptions& options = {});
 
 }  // namespace sss::io

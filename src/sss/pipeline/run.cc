@@ -246,6 +246,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   stages.Progress("reading", 0.0);
   input::SurveySource source = request.source;  // the recording's conversion on `threads` too
   source.xtf.options.waterfall.threads = source.xtf.options.bottom_track.threads = options.threads;
+  // A flat-seabed run never reads the bathymetry grid; unless the survey is kept whole, it is not loaded.
+  if (options.front_end.seabed == "flat" && !request.keep_waterfalls) source.bathymetry = false;
   auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(source, &r.notes, &r.recorded_every_ping));
   r.survey = survey_owned;
   const Survey& survey = *survey_owned;

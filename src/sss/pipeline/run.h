@@ -71,7 +71,7 @@ struct RunRequest {
   bool keep_features = false;
   // Keep the survey's waterfalls (and a bathymetry grid the flat-seabed run does not use) in
   // RunResult::survey; by default each swath's waterfall is released once its canonical image is
-  // made, as nothing after reads it (memory).
+  // made, as nothing after reads it, and a flat-seabed run does not load the grid (memory).
   bool keep_waterfalls = false;
   // Keep the canonical images (MatchStage::matched.canonical) to the end; by default each swath's
   // is released once it is drawn into the mosaics (or after matching when there are none).
