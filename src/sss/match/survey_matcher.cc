@@ -58,7 +58,8 @@ SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& t
 
 SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
                                    std::vector<image::CanonicalSwath> canonical,
-                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
+                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
+                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
   if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
     throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
   SurveyMatches out;
@@ -67,7 +68,10 @@ SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georefe
   out.canonical = std::move(canonical);
   auto t = std::chrono::steady_clock::now();
   out.features.resize(n);
-  ParallelFor(0, n, [&](int s) { out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features); }, o.threads);
+  ParallelFor(0, n, [&](int s) {
+    out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
+    if (detected) detected(s, out.canonical[s]);
+  }, o.threads);
   out.features_s = SecondsSince(t);
 
   t = std::chrono::steady_clock::now();

@@ -151,14 +151,16 @@ namespace {
 
 // The match stage; `release` (the same survey, writable), when given, loses each swath's
 // waterfall as soon as its canonical image is made, and a bathymetry grid a flat seabed ignores.
-MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options, Survey* release) {
+MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options, Survey* release,
+                 const std::function<void(int, image::CanonicalSwath&)>& detected) {
   std::function<void(int)> swath_done;
   if (release) swath_done = [release](int s) { release->swaths[s].waterfall.release(); };
   match::CanonicalSwaths made = match::MakeCanonicalSwaths(survey, dr, options.matching, swath_done);
   if (release && options.matching.canonical.seabed == image::SeabedModel::kFlat) release->bathymetry.reset();
   if (release) ReturnFreedMemory();
   MatchStage out;
-  out.matched = match::MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), dr, options.matching);
+  out.matched =
+      match::MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), dr, options.matching, detected);
   out.matched.canonical_s = made.seconds;
   out.matches = options.oracle ? OracleMatches(survey) : out.matched.pixel_matches;
   return out;
@@ -167,11 +169,12 @@ MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const 
 }  // namespace
 
 MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
-  return Match(survey, dr, options, nullptr);
+  return Match(survey, dr, options, nullptr, {});
 }
 
-MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options) {
-  return Match(*survey, dr, options, survey);
+MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
+                                          const std::function<void(int, image::CanonicalSwath&)>& detected) {
+  return Match(*survey, dr, options, survey, detected);
 }
 
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
@@ -265,18 +268,25 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                   r.fixes.files.empty() ? "" : fmt::format(", {} position fixes", r.fixes.fixes.size())));
 
   stages.Progress("canonical images, keypoints, matching", 0.1);
+  // Without keep_features, the images keypoints are detected on go as soon as they are (the
+  // mosaics draw turn pings with mask_with_turns; `mask` stays when they leave turns out).
+  const bool mosaics_use_mask = options.mosaics && options.mosaic.turns == mosaic::TurnPings::kExclude;
+  auto release_detection_images = [mosaics_use_mask](int, image::CanonicalSwath& c) {
+    c.image8.release();
+    if (!mosaics_use_mask) c.mask.release();
+  };
   if (options.loop_closures)
-    r.match = request.keep_waterfalls ? MatchSwaths(survey, r.dr, options)
-                                      : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options);
+    r.match = request.keep_waterfalls
+                  ? MatchSwaths(survey, r.dr, options)
+                  : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options,
+                                                   request.keep_features ? std::function<void(int, image::CanonicalSwath&)>{}
+                                                                         : release_detection_images);
   else if (options.mosaics)  // the canonical images only, for the mosaics
     r.match.matched.canonical = CanonicalImages(survey, r.dr, options.matching.canonical);
   if (!request.keep_features) {  // the matches are taken: keypoints and descriptors are not needed again
     r.match.matched.features = {};
     r.match.matched.pairs = {};
-    for (image::CanonicalSwath& c : r.match.matched.canonical) {  // nor the images they came from
-      c.image8.release();
-      if (options.mosaic.turns == mosaic::TurnPings::kInclude) c.mask.release();  // the mosaics use mask_with_turns
-    }
+    for (image::CanonicalSwath& c : r.match.matched.canonical) release_detection_images(0, c);  // (if not yet)
     ReturnFreedMemory();
   }
   if (!options.mosaics && !request.keep_canonical) {  // nothing draws them

@@ -134,8 +134,11 @@ std::vector<image::CanonicalSwath> CanonicalImages(const Survey& survey, const s
                                                    const image::CanonicalOptions& options);
 MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options);
 // The same, releasing each swath's waterfall once its canonical image is made (and the
-// bathymetry grid when the canonical images assume a flat seabed).
-MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options);
+// bathymetry grid when the canonical images assume a flat seabed); `detected` as in
+// match::MatchCanonicalSwaths (e.g. to release the images keypoints were detected on).
+MatchStage MatchSwathsReleasingWaterfalls(
+    Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
+    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {});
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
                               const SonarDescription& sonar, const slam::RelativePoseOptions& options);
 // Marks the closures the graph's test rejects on `closures` (problems and report).
