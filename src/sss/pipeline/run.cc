@@ -1,9 +1,9 @@
 #include "sss/pipeline/run.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 #ifdef __GLIBC__
 #include <malloc.h>
-#include <unistd.h>
 #endif
 
 #include <algorithm>
@@ -268,8 +268,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                   r.fixes.files.empty() ? "" : fmt::format(", {} position fixes", r.fixes.fixes.size())));
 
   stages.Progress("canonical images, keypoints, matching", 0.1);
-  // Without keep_features, the images keypoints are detected on go as soon as they are (the
-  // mosaics draw turn pings with mask_with_turns; `mask` stays when they leave turns out).
+  // Without keep_features, the 8-bit image and the mask are released as soon as the swath's
+  // keypoints are detected (the mosaics draw turn pings with mask_with_turns; `mask` stays only
+  // for mosaics that leave turns out).
   const bool mosaics_use_mask = options.mosaics && options.mosaic.turns == mosaic::TurnPings::kExclude;
   auto release_detection_images = [mosaics_use_mask](int, image::CanonicalSwath& c) {
     c.image8.release();
