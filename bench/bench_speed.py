@@ -145,9 +145,13 @@ def main():
         pa = results[first]["current"][-1][2]["counts"]["pings"]
         pb = results[preset]["current"][-1][2]["counts"]["pings"]
         j = results[preset]["current"][-1][2]
+        j0 = results[first]["current"][-1][2]
+        reduction = 100.0 * (1.0 - j["ate_m"]["slam"] / j["ate_m"]["dr"])
+        reduction0 = 100.0 * (1.0 - j0["ate_m"]["slam"] / j0["ate_m"]["dr"])
         print(f"  {preset}: {b / a:.1f}x the time of {first} for {pb / pa:.1f}x the pings (target <= 12x), "
               f"peak {median(results[preset]['current'], 1):.0f} MiB (target <= 3072 MiB), ATE DR "
-              f"{j['ate_m']['dr']:.3f} m -> SLAM {j['ate_m']['slam']:.3f} m")
+              f"{j['ate_m']['dr']:.3f} m -> SLAM {j['ate_m']['slam']:.3f} m: -{reduction:.0f} % "
+              f"({first}: -{reduction0:.0f} %; target: at least as much)")
 
 
 if __name__ == "__main__":
