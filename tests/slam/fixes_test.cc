@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -123,6 +124,28 @@ TEST(PoseGraphFixesTest, EstimatesTheHeadingBiasFromUsblFixes) {
   EXPECT_EQ(report.fixes_rejected, 0);
 }
 
+// The default graph has poses only at the pings around each fix (and the swaths' ends); its
+// heading factors stand for the track since the previous key pose. Against one pose per ping:
+// the same heading bias and speed scale, the trajectory within millimetres (measured 1.1 mm at most).
+TEST(PoseGraphFixesTest, KeyPosesAtTheFixesGiveThePerPingAnswer) {
+  const std::vector<Trajectory> truth = Lawnmower(5, 600.0, 40.0);
+  const std::vector<Trajectory> dr = InsDr(truth, 0.3 * kDeg, 0.002);
+  const std::vector<PositionFix> fixes = TrueFixes(truth, 10, 0.5, 1);
+  PoseGraphOptions every_ping;
+  every_ping.key_poses_at_constraints = false;
+  PoseGraphReport per_ping_report, key_report;
+  const std::vector<Trajectory> per_ping = OptimizePoseGraph(dr, {}, fixes, every_ping, &per_ping_report);
+  const std::vector<Trajectory> key = OptimizePoseGraph(dr, {}, fixes, {}, &key_report);
+  EXPECT_LT(key_report.poses, key_report.pings / 4);
+  EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);
+  EXPECT_NEAR(key_report.heading_bias_rad, per_ping_report.heading_bias_rad, 0.005 * kDeg);
+  EXPECT_NEAR(key_report.speed_scale_error, per_ping_report.speed_scale_error, 0.0002);
+  const double difference = MaxHorizontalDifference(key, per_ping);
+  std::printf("key poses %d of %d pings; largest difference to the per-ping graph %.4f m\n", key_report.poses,
+              key_report.pings, difference);
+  EXPECT_LT(difference, 0.005);
+}
+
 // The same with key poses every 5 m: the pings around each fix are key poses, so the fixes act as
 // in the per-ping graph.
 TEST(PoseGraphFixesTest, KeyPosesFindTheHeadingBiasToo) {
@@ -131,6 +154,7 @@ TEST(PoseGraphFixesTest, KeyPosesFindTheHeadingBiasToo) {
   const std::vector<Trajectory> dr = InsDr(truth, bias, 0.002);
   const std::vector<PositionFix> fixes = TrueFixes(truth, 10, 0.5, 1);
   PoseGraphOptions keyed;
+  keyed.key_poses_at_constraints = false;
   keyed.key_pose_spacing_m = 5.0;
   PoseGraphReport report;
   const std::vector<Trajectory> out = OptimizePoseGraph(dr, {}, fixes, keyed, &report);

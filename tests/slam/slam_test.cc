@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <ceres/ceres.h>
@@ -290,14 +291,50 @@ TEST(PoseGraphTest, WrongTightLoopClosureDoesNotMakeItWorseThanDeadReckoning) {
   EXPECT_EQ(report.rejected_closures.back(), static_cast<int>(injected.size()) - 1);
 }
 
+// The default graph: poses only where closures hold the track (and at the swaths' ends), the DR
+// chains between marginalised. It is the per-ping graph's answer to well under a millimetre
+// (measured on paper seeds 1-3: 0.16-0.49 mm at most), with a fraction of the poses. A chain
+// covariance without the lever arm (each step's variances summed per axis) moves it by 8-15 cm.
+TEST(PoseGraphTest, KeyPosesAtTheClosuresGiveThePerPingAnswer) {
+  for (uint64_t seed : {1, 2}) {
+    const SmallSlam s = SmallClosures(seed);
+    PoseGraphOptions every_ping;
+    every_ping.key_poses_at_constraints = false;
+    PoseGraphReport per_ping_report, key_report;
+    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, every_ping, &per_ping_report);
+    const std::vector<Trajectory> key = OptimizePoseGraph(s.dr, s.closures, {}, &key_report);
+    EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);
+    EXPECT_EQ(key_report.pings, per_ping_report.pings);
+    EXPECT_LE(key_report.poses, 2 * static_cast<int>(s.closures.size()) + 2 * static_cast<int>(s.dr.size()));
+    EXPECT_LT(key_report.poses, per_ping_report.pings / 4) << "seed " << seed;
+    ASSERT_EQ(key.size(), s.dr.size());
+    double max_difference = 0.0, max_yaw_difference = 0.0, moved = 0.0;
+    for (size_t w = 0; w < key.size(); ++w) {
+      ASSERT_EQ(key[w].size(), s.dr[w].size());
+      for (size_t p = 0; p < key[w].size(); ++p) {
+        max_difference = std::max(max_difference, (key[w][p].position_m - per_ping[w][p].position_m).norm());
+        max_yaw_difference = std::max(max_yaw_difference, std::abs(key[w][p].rpy_rad.z() - per_ping[w][p].rpy_rad.z()));
+        moved = std::max(moved, (key[w][p].position_m - s.dr[w][p].position_m).norm());
+      }
+    }
+    std::printf("seed %d: %d key poses of %d pings; largest difference to the per-ping graph %.5f m, %.2e rad\n",
+                static_cast<int>(seed), key_report.poses, key_report.pings, max_difference, max_yaw_difference);
+    EXPECT_LT(max_difference, 0.002) << "seed " << seed;
+    EXPECT_LT(max_yaw_difference, 1e-4) << "seed " << seed;
+    EXPECT_GT(moved, 0.1) << "seed " << seed;  // and they are corrections
+  }
+}
+
 // Key poses every 2 m instead of one pose per ping: a fraction of the poses, every ping still
-// corrected (blended between its key poses, without jumps), and close to the per-ping answer.
+// corrected (between its key poses, without jumps), and close to the per-ping answer.
 TEST(PoseGraphTest, KeyPosesGiveAboutThePerPingAnswerWithFewerPoses) {
   for (uint64_t seed : {1, 2}) {
     const SmallSlam s = SmallClosures(seed);
+    PoseGraphOptions every_ping;
+    every_ping.key_poses_at_constraints = false;
     PoseGraphReport per_ping_report, key_report;
-    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, {}, &per_ping_report);
-    PoseGraphOptions keyed;
+    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, every_ping, &per_ping_report);
+    PoseGraphOptions keyed = every_ping;
     keyed.key_pose_spacing_m = 2.0;
     const std::vector<Trajectory> key = OptimizePoseGraph(s.dr, s.closures, keyed, &key_report);
     EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);

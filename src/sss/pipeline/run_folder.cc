@@ -189,6 +189,7 @@ json RunJson(const RunResult& r) {
                  {"sigma_range_m", o.relative.sigma_range_m},
                  {"beam_width_rad", o.relative.beam_width_rad},
                  {"incremental", o.graph.incremental},
+                 {"key_poses_at_constraints", o.graph.key_poses_at_constraints},
                  {"key_pose_spacing_m", o.graph.key_pose_spacing_m},
                  {"closure_loss_scale", o.graph.closure_loss_scale},
                  {"odometry_translation_fraction", o.graph.odometry_translation_fraction},

@@ -58,7 +58,7 @@ std::string PoseGraphOptions::Check() const {
   if (!(prior_sigma_m > 0.0) || !(prior_sigma_rad > 0.0)) return "prior sigmas: expected numbers > 0";
   if (incremental_iterations < 1 || final_iterations < 1) return "iterations: expected integers >= 1";
   if (!(key_pose_spacing_m >= 0.0) || !std::isfinite(key_pose_spacing_m))
-    return "key_pose_spacing_m: expected a number >= 0 (0 = one pose per ping)";
+    return "key_pose_spacing_m: expected a number >= 0 (0 = no key poses by spacing)";
   if (!(speed_scale_prior_sigma > 0.0)) return "speed_scale_prior_sigma: expected a number > 0";
   if (!(world_velocity_prior_sigma_mps > 0.0) || !(fixes_world_velocity_prior_sigma_mps > 0.0))
     return "world_velocity_prior_sigma_mps, fixes_world_velocity_prior_sigma_mps: expected numbers > 0";
@@ -124,6 +124,18 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   // (the nearest one in its swath) and whether it is one.
   std::vector<bool> forced(n, false);
   for (const int k : placed) forced[placement[k].ping] = forced[std::min(placement[k].ping + 1, n - 1)] = true;
+  auto valid = [&](const LoopClosure& c) {  // pings inside their swaths, two different swaths
+    if (c.swath_a < 0 || c.swath_b < 0 || c.swath_a >= static_cast<int>(dr.size()) ||
+        c.swath_b >= static_cast<int>(dr.size()) || c.swath_a == c.swath_b)
+      return false;
+    return c.ping_a >= 0 && c.ping_a < static_cast<int>(dr[c.swath_a].size()) && c.ping_b >= 0 &&
+           c.ping_b < static_cast<int>(dr[c.swath_b].size());
+  };
+  if (o.key_poses_at_constraints)
+    for (const LoopClosure& c : closures)
+      if (valid(c)) forced[first[c.swath_a] + c.ping_a] = forced[first[c.swath_b] + c.ping_b] = true;
+  // With neither, every ping is a graph pose.
+  const bool every_ping = !o.key_poses_at_constraints && o.key_pose_spacing_m <= 0.0;
   std::vector<int> keys, key_of(n, -1), key_index(n, -1);
   std::vector<int> first_key(dr.size() + 1, 0);
   for (size_t s = 0; s < dr.size(); ++s) {
@@ -131,7 +143,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     double travelled = 0.0;
     for (int i = first[s]; i < first[s + 1]; ++i) {
       if (i > first[s]) travelled += (dr_pose[i].translation() - dr_pose[i - 1].translation()).norm();
-      if (i == first[s] || i + 1 == first[s + 1] || forced[i] || travelled >= o.key_pose_spacing_m) {
+      if (i == first[s] || i + 1 == first[s + 1] || forced[i] || every_ping ||
+          (o.key_pose_spacing_m > 0.0 && travelled >= o.key_pose_spacing_m)) {
         key_index[i] = static_cast<int>(keys.size());
         keys.push_back(i);
         travelled = 0.0;
@@ -205,10 +218,52 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     }
     return cov;
   };
+  // The covariance of the DR motion from ping a to a later ping b of the same swath, in the
+  // coordinates of WhitenedRelativePoseError (translation and rotation in a's frame): each step's
+  // noise (independent, diagonal in the frame of the step's start) carried to b through the
+  // steps after it, to first order. A rotation error at a step swings everything after it, so
+  // over a long stretch the across-track variance grows with the cube of the length and
+  // correlates with the yaw: this is the marginal of the per-ping chain between a and b.
+  // The covariance of step i -> i + 1 (diagonal in ping i's frame), seen in a frame rotated by
+  // `frame_from_i` from ping i's.
+  auto step_covariance_in = [&](int i, const Eigen::Matrix3d& frame_from_i) {
+    const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
+    const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
+    const double rp = o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
+    const Eigen::Vector3d angular(rp, rp, o.odometry_yaw_rad_per_sqrt_m * o.odometry_yaw_rad_per_sqrt_m * step);
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    cov.block<3, 3>(0, 0) = st * st * Eigen::Matrix3d::Identity();
+    cov.block<3, 3>(3, 3) = frame_from_i * angular.asDiagonal() * frame_from_i.transpose();
+    return cov;
+  };
+  // The error (translation, rotation) of a pose, as it moves a pose d further on (first order).
+  auto carry = [](const Eigen::Vector3d& d) {
+    Eigen::Matrix<double, 6, 6> ad = Eigen::Matrix<double, 6, 6>::Identity();
+    ad.block<3, 3>(0, 3) << 0, d.z(), -d.y(), -d.z(), 0, d.x(), d.y(), -d.x(), 0;  // -[d]x
+    return ad;
+  };
+  auto chain_covariance = [&](int a, int b) {
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    const Eigen::Isometry3d a_inverse = dr_pose[a].inverse();
+    Eigen::Isometry3d start = Eigen::Isometry3d::Identity();  // ping i in a's frame
+    for (int i = a; i < b; ++i) {
+      const Eigen::Isometry3d end = a_inverse * dr_pose[i + 1];
+      const Eigen::Matrix<double, 6, 6> ad = carry(end.translation() - start.translation());  // on to i + 1
+      cov = ad * cov * ad.transpose() + step_covariance_in(i, start.linear());
+      start = end;
+    }
+    return cov;
+  };
   auto add_odometry = [&](int k) {  // between key poses k and k + 1
     const int a = keys[k], b = keys[k + 1];
     const Eigen::Isometry3d measured = dr_pose[a].inverse() * dr_pose[b];
-    const Eigen::Matrix<double, 6, 6> sqrt_info = odometry_covariance(a, b).diagonal().cwiseSqrt().cwiseInverse().asDiagonal();
+    Eigen::Matrix<double, 6, 6> sqrt_info;
+    if (b == a + 1) {  // one step: its own diagonal covariance
+      sqrt_info = odometry_covariance(a, b).diagonal().cwiseSqrt().cwiseInverse().asDiagonal();
+    } else {
+      const Eigen::Matrix<double, 6, 6> information = chain_covariance(a, b).inverse();
+      sqrt_info = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(0.5 * (information + information.transpose())).matrixU();
+    }
     if (calibrate)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibratedOdometryCost, 6, 3, 4, 3, 4, 1, 2>(
                                    new CalibratedOdometryCost(measured, time_s[b] - time_s[a], sqrt_info)),
@@ -291,15 +346,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
 
   // Valid closures only (pings inside their swaths), by the later swath.
   std::vector<std::vector<const LoopClosure*>> closures_of(dr.size());
-  for (const LoopClosure& c : closures) {
-    if (c.swath_a < 0 || c.swath_b < 0 || c.swath_a >= static_cast<int>(dr.size()) ||
-        c.swath_b >= static_cast<int>(dr.size()) || c.swath_a == c.swath_b)
-      continue;
-    if (c.ping_a < 0 || c.ping_a >= static_cast<int>(dr[c.swath_a].size()) || c.ping_b < 0 ||
-        c.ping_b >= static_cast<int>(dr[c.swath_b].size()))
-      continue;
-    closures_of[std::max(c.swath_a, c.swath_b)].push_back(&c);
-  }
+  for (const LoopClosure& c : closures)
+    if (valid(c)) closures_of[std::max(c.swath_a, c.swath_b)].push_back(&c);
 
   // The heading factors: the INS heading with its bias, weighted by the distance each ping stands for.
   if (estimate_heading) {
@@ -471,27 +519,52 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     else ++r.fixes_rejected;
   }
 
-  // Key poses as solved; the pings between two take their corrections (world_from_corrected x
-  // dr^-1), blended in time.
+  // Key poses as solved. The pings between two, a and b, take the per-ping graph's answer given
+  // a and b, to first order: the DR chain (calibrated, when it is) from a, bent by the part of
+  // b's disagreement e_b with it that each stretch explains, E[d_i | e_b] = C_i Ad(i->b)^T C_b^-1 e_b
+  // (C_i: the chain's covariance from a to i; Ad(i->b) carries i's error to b).
   std::vector<Trajectory> out = dr;
+  auto calibrated_motion = [&](const Eigen::Isometry3d& world_from_a, int a, int i) {  // a to i, a's frame
+    Eigen::Isometry3d motion = dr_pose[a].inverse() * dr_pose[i];
+    const double dt = time_s[i] - time_s[a];
+    const Eigen::Vector3d drift_in_a =
+        world_from_a.linear().transpose() * Eigen::Vector3d(world_velocity[0] * dt, world_velocity[1] * dt, 0.0);
+    motion.translation().head<2>() = (motion.translation().head<2>() - drift_in_a.head<2>()) / (1.0 + scale_error);
+    return motion;
+  };
+  auto set_ping = [&](size_t s, int i, const Eigen::Isometry3d& pose) {
+    out[s][i - first[s]].position_m = pose.translation();
+    out[s][i - first[s]].rpy_rad = RollPitchYawFromRotation(pose.linear());
+  };
   for (size_t s = 0; s < dr.size(); ++s)
     for (int k = first_key[s]; k < first_key[s + 1]; ++k) {
-      const int a = keys[k], b = k + 1 < first_key[s + 1] ? keys[k + 1] : a;
-      const Eigen::Isometry3d correction_a = ToIsometry(blocks[k]) * dr_pose[a].inverse();
-      const Eigen::Isometry3d correction_b = b == a ? correction_a : ToIsometry(blocks[k + 1]) * dr_pose[b].inverse();
-      const Eigen::Quaterniond qa(correction_a.linear()), qb(correction_b.linear());
-      for (int i = a; i < std::max(b, a + 1); ++i) {
-        Eigen::Isometry3d pose = ToIsometry(blocks[k]);
-        if (i != a) {
-          const double span = time_s[b] - time_s[a];
-          const double w = span > 0.0 ? (time_s[i] - time_s[a]) / span : static_cast<double>(i - a) / (b - a);
-          Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
-          correction.linear() = qa.slerp(w, qb).toRotationMatrix();
-          correction.translation() = (1.0 - w) * correction_a.translation() + w * correction_b.translation();
-          pose = correction * dr_pose[i];
-        }
-        out[s][i - first[s]].position_m = pose.translation();
-        out[s][i - first[s]].rpy_rad = RollPitchYawFromRotation(pose.linear());
+      const int a = keys[k];
+      const Eigen::Isometry3d world_from_a = ToIsometry(blocks[k]);
+      set_ping(s, a, world_from_a);
+      if (k + 1 == first_key[s + 1] || keys[k + 1] == a + 1) continue;
+      const int b = keys[k + 1];
+      const Eigen::Isometry3d a_from_b = world_from_a.inverse() * ToIsometry(blocks[k + 1]);
+      const Eigen::Isometry3d a_from_b_chain = calibrated_motion(world_from_a, a, b);
+      Eigen::Matrix<double, 6, 1> e_b;
+      e_b.head<3>() = a_from_b.translation() - a_from_b_chain.translation();
+      e_b.tail<3>() = Eigen::AngleAxisd(a_from_b.linear() * a_from_b_chain.linear().transpose()).angle() *
+                      Eigen::AngleAxisd(a_from_b.linear() * a_from_b_chain.linear().transpose()).axis();
+      const Eigen::Matrix<double, 6, 1> gain = chain_covariance(a, b).ldlt().solve(e_b);
+      const Eigen::Isometry3d a_inverse = dr_pose[a].inverse();
+      const Eigen::Vector3d b_in_a = (a_inverse * dr_pose[b]).translation();
+      Eigen::Matrix<double, 6, 6> c_i = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Isometry3d start = Eigen::Isometry3d::Identity();  // ping i - 1 in a's (DR) frame
+      for (int i = a + 1; i < b; ++i) {
+        const Eigen::Isometry3d end = a_inverse * dr_pose[i];
+        const Eigen::Matrix<double, 6, 6> ad_step = carry(end.translation() - start.translation());
+        c_i = ad_step * c_i * ad_step.transpose() + step_covariance_in(i - 1, start.linear());
+        const Eigen::Matrix<double, 6, 1> d_i = c_i * carry(b_in_a - end.translation()).transpose() * gain;
+        Eigen::Isometry3d a_from_i = calibrated_motion(world_from_a, a, i);
+        a_from_i.translation() += d_i.head<3>();
+        const double angle = d_i.tail<3>().norm();
+        if (angle > 0.0) a_from_i.linear() = Eigen::AngleAxisd(angle, d_i.tail<3>() / angle).toRotationMatrix() * a_from_i.linear();
+        set_ping(s, i, world_from_a * a_from_i);
+        start = end;
       }
     }
   if (report) *report = r;

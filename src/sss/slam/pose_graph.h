@@ -98,15 +98,20 @@ struct PoseGraphOptions {
   // Prior on the first pose (with fixes: on its depth, roll and pitch only).
   double prior_sigma_m = 0.001;
   double prior_sigma_rad = 0.0001;
-  // Graph poses ("key poses"): one per key_pose_spacing_m of DR track in each swath, plus each
-  // swath's first and last ping and the two pings around each position fix. A closure at a ping
-  // between key poses acts on the nearest one through the DR motion from it to the ping (fixed);
-  // in the result, those pings take the corrections of the key poses on either side, blended
-  // in time. The DR between key poses is held rigid, and a closure's covariance takes the DR's
-  // between its pings and their key poses (so it is the per-ping graph's marginal to first
-  // order). 0 = one pose per ping, the default: measured (docs/results.md), 1 m solves the graph
-  // 3x faster on paper with the observable error within +-3 %, but moves the survey's rotation
-  // about its first ping (which closures cannot observe), raw ATE -1 .. +11 %.
+  // Graph poses ("key poses"). With key_poses_at_constraints (the default), only the pings that
+  // a closure or a position fix holds, and each swath's first and last ping, are graph poses;
+  // the DR between two of them is one odometry factor whose covariance is the per-ping chain's
+  // (each step's noise carried through the steps after it, so that a rotation error swings the
+  // track after it), i.e. the per-ping graph with its unconstrained poses marginalised out, to
+  // first order. In the result, the pings between two key poses take the per-ping graph's
+  // answer given those two (the chain bent by the share of the disagreement each step explains).
+  // Measured (docs/results.md): the per-ping graph's trajectory within 0.5 mm on paper, the graph
+  // solved 6-15x faster.
+  bool key_poses_at_constraints = true;
+  // Besides those, one graph pose per key_pose_spacing_m of DR track in each swath (and the two
+  // pings around each position fix); 0 = none. A closure at a ping between key poses acts on the
+  // nearest one through the DR motion from it to the ping (fixed), with the DR's covariance
+  // between them added to its own. With key_poses_at_constraints false and 0, one pose per ping.
   double key_pose_spacing_m = 0.0;  // m
   bool incremental = true;
   int incremental_iterations = 10;  // per swath
