@@ -88,6 +88,10 @@ sss_add_test(closure_test
   SOURCES slam/closure_test.cc slam/synthetic_lawnmower.cc
   DEPS sss::slam)
 
+sss_add_test(nadir_depth_test
+  SOURCES slam/nadir_depth_test.cc
+  DEPS sss::slam)
+
 sss_add_test(fixes_graph_test
   SOURCES slam/fixes_test.cc slam/synthetic_lawnmower.cc
   DEPS sss::slam sss::sim)

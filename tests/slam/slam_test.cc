@@ -223,6 +223,32 @@ TEST(RelativePoseTest, DepthPriorResolvesTheDegenerateDepth) {
   EXPECT_GT(depth_error_without, 3.0 * depth_error_with) << "with " << depth_error_with << " m";
 }
 
+// The same landmark with line b's altitude 3 m wrong, and a third line flown right over it (its
+// altitude right). The prior interpolated between a's and b's nadirs carries half of b's error;
+// the one from the survey's nearest nadir (depth_prior_any_swath) reads the seabed under the
+// third line.
+TEST(RelativePoseTest, DepthPriorFromANadirOverheadIgnoresTheWrongAltitude) {
+  const TwoLines t = MakeTwoLines(3.0);
+  const std::vector<Eigen::Vector3d> points = {{60.0, 27.0, 80.0}};
+  const std::vector<PixelMatch> matches = ObservedMatches(t, points);
+  ASSERT_EQ(matches.size(), 1u);
+  Trajectory overhead = t.truth[0];
+  for (PingNav& n : overhead) n.position_m.y() = 27.0;  // 62 m deep, 18 m above the seabed
+  std::vector<Trajectory> survey = t.dr;
+  survey.push_back(overhead);
+  const NadirDepthMap nadirs(survey, 5.0);
+  RelativePoseOptions interpolated, any_swath;
+  any_swath.depth_prior_any_swath = true;
+  const RelativePoseResult a = EstimateRelativePose(matches, 120, 120, Georeferences(t), t.sonar, interpolated);
+  const RelativePoseResult b = EstimateRelativePose(matches, 120, 120, Georeferences(t), t.sonar, any_swath, &nadirs);
+  ASSERT_EQ(a.landmarks.size(), 1u);
+  ASSERT_EQ(b.landmarks.size(), 1u);
+  const double error_interpolated = std::abs(a.landmarks[0].position_m.z() - 80.0);
+  const double error_any_swath = std::abs(b.landmarks[0].position_m.z() - 80.0);
+  EXPECT_GT(error_interpolated, 1.0);
+  EXPECT_LT(error_any_swath, 0.3) << "interpolated " << error_interpolated << " m";
+}
+
 struct SmallSlam {
   Survey survey;
   std::vector<Trajectory> dr;

@@ -21,18 +21,28 @@ struct DepthPrior {
   double depth_m, sigma_m;
 };
 
-// The seabed depth expected at a landmark seen by pings a and b (see RelativePoseOptions).
+// The seabed depth expected at a landmark seen by pings a and b (see RelativePoseOptions):
+// the two pings' own, or the nearest nadir of the survey when that is the more precise.
 DepthPrior SeabedDepthPrior(const PingNav& a, const PingNav& b, const Eigen::Vector3d& landmark,
-                            const RelativePoseOptions& o) {
+                            const NadirDepthMap* nadirs, const RelativePoseOptions& o) {
   const Eigen::Vector2d nadir_a = a.position_m.head<2>(), nadir_b = b.position_m.head<2>();
   const double seabed_a = a.position_m.z() + a.altitude_m, seabed_b = b.position_m.z() + b.altitude_m;
   const double da = (nadir_a - landmark.head<2>()).norm(), db = (nadir_b - landmark.head<2>()).norm();
   const Eigen::Vector2d ab = nadir_b - nadir_a;
   const double f = ab.squaredNorm() > 1e-6 ? (landmark.head<2>() - nadir_a).dot(ab) / ab.squaredNorm() : -1.0;
+  DepthPrior prior{da <= db ? seabed_a : seabed_b,
+                   std::max(o.min_depth_prior_sigma_m, o.depth_prior_sigma_per_m * std::min(da, db))};
   if (o.depth_prior_interpolate && f > 0.0 && f < 1.0)
-    return {(1.0 - f) * seabed_a + f * seabed_b,
-            std::max(o.min_depth_prior_sigma_m, o.depth_prior_between_sigma_per_m * std::min(da, db))};
-  return {da <= db ? seabed_a : seabed_b, std::max(o.min_depth_prior_sigma_m, o.depth_prior_sigma_per_m * std::min(da, db))};
+    prior = {(1.0 - f) * seabed_a + f * seabed_b,
+             std::max(o.min_depth_prior_sigma_m, o.depth_prior_between_sigma_per_m * std::min(da, db))};
+  if (nadirs && o.depth_prior_any_swath) {
+    const std::optional<NadirDepth> nearest = nadirs->Nearest(landmark.head<2>(), std::min(da, db));
+    if (nearest) {
+      const double sigma = std::max(o.depth_map_min_sigma_m, o.depth_prior_sigma_per_m * nearest->distance_m);
+      if (sigma < prior.sigma_m) prior = {nearest->depth_m, sigma};
+    }
+  }
+  return prior;
 }
 
 }  // namespace
@@ -45,6 +55,8 @@ std::string RelativePoseOptions::Check() const {
   if (!(sigma_roll_pitch_rad > 0.0) || !(sigma_yaw_rad > 0.0)) return "sigma_roll_pitch_rad, sigma_yaw_rad: expected numbers > 0";
   if (!(depth_prior_sigma_per_m > 0.0) || !(min_depth_prior_sigma_m > 0.0) || !(depth_prior_between_sigma_per_m > 0.0))
     return "depth_prior_sigma_per_m, depth_prior_between_sigma_per_m, min_depth_prior_sigma_m: expected numbers > 0";
+  if (!(depth_map_cell_m > 0.0) || !std::isfinite(depth_map_cell_m)) return "depth_map_cell_m: expected a number > 0";
+  if (!(depth_map_min_sigma_m > 0.0)) return "depth_map_min_sigma_m: expected a number > 0";
   if (!(group_window_m >= 0.0)) return "group_window_m: expected a number >= 0";
   if (max_matches_per_problem < 1 || min_matches_per_problem < 1)
     return "max_matches_per_problem, min_matches_per_problem: expected integers >= 1";
@@ -57,7 +69,8 @@ std::string RelativePoseOptions::Check() const {
 
 RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, int anchor_a, int anchor_b,
                                         const std::vector<image::SwathGeoreference>& geos,
-                                        const SonarDescription& sonar, const RelativePoseOptions& o) {
+                                        const SonarDescription& sonar, const RelativePoseOptions& o,
+                                        const NadirDepthMap* nadirs) {
   RelativePoseResult result;
   if (matches.empty()) return result;
   const int sa = matches.front().swath_a, sb = matches.front().swath_b;
@@ -106,7 +119,7 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
       const DepthPrior prior = SeabedDepthPrior(
           nav_a[static_cast<size_t>(std::clamp(std::lround(m.ping_a), 0L, static_cast<long>(nav_a.size()) - 1))],
           nav_b[static_cast<size_t>(std::clamp(std::lround(m.ping_b), 0L, static_cast<long>(nav_b.size()) - 1))],
-          landmark[k], o);
+          landmark[k], nadirs, o);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LandmarkDepthPriorCost, 1, 3>(
                                    new LandmarkDepthPriorCost(prior.depth_m, prior.sigma_m)),
                                nullptr, x);
@@ -237,9 +250,12 @@ std::vector<LoopClosure> EstimateLoopClosures(const std::vector<PixelMatch>& mat
     job.anchor_b = std::clamp(static_cast<int>(std::lround(pb[pb.size() / 2])), 0, geos[std::get<1>(key)].NumPings() - 1);
     jobs.push_back(std::move(job));
   }
+  const NadirDepthMap nadirs = o.depth_prior && o.depth_prior_any_swath
+                                   ? NadirDepthMap(navigation, o.depth_map_cell_m) : NadirDepthMap();
   std::vector<RelativePoseResult> results(jobs.size());
   ParallelFor(0, static_cast<int>(jobs.size()), [&](int j) {
-    results[j] = EstimateRelativePose(jobs[j].matches, jobs[j].anchor_a, jobs[j].anchor_b, geos, sonar, o);
+    results[j] = EstimateRelativePose(jobs[j].matches, jobs[j].anchor_a, jobs[j].anchor_b, geos, sonar, o,
+                                      nadirs.empty() ? nullptr : &nadirs);
   }, o.threads);
 
   std::vector<LoopClosure> outcomes;

@@ -27,6 +27,7 @@
 #include "sss/image/georeference.h"
 #include "sss/slam/closure_consistency.h"
 #include "sss/slam/loop_closure.h"
+#include "sss/slam/nadir_depth.h"
 
 namespace sss::slam {
 
@@ -61,6 +62,18 @@ struct RelativePoseOptions {
   double depth_prior_between_sigma_per_m = 0.02;
   bool depth_prior_interpolate = true;
   double min_depth_prior_sigma_m = 0.1;
+  // Option (off by default): when a nadir of any swath of the survey (vehicle depth + altitude,
+  // averaged per depth_map_cell_m grid cell) lies nearer the landmark than the two pings', its
+  // seabed depth with sigma = depth_prior_sigma_per_m x the distance to it, floored at
+  // depth_map_min_sigma_m, if that is smaller than the sigma above: far out between two lines
+  // there is often a third line overhead (issue 11). Measured (docs/results.md, "Loop closures
+  // against truth"): the far pairs' across-track bias falls on 5 of 9 seeds (micro-auv seed 2,
+  // pair 0-3: 0.37 -> 0.24 m), but the closures' sigmas halve while their scatter stays, the
+  // worst pair's RMS grows on 5 of 9 (rocky seed 3, pair 0-2: 0.29 -> 0.34 m, over the 0.3 m
+  // target), and the raw ATE moves by +-0.1 m along the survey's unobservable rotation.
+  bool depth_prior_any_swath = false;
+  double depth_map_cell_m = 5.0;       // m
+  double depth_map_min_sigma_m = 0.1;  // m
   // Grouping of matches into problems (see above).
   double group_window_m = 20.0;
   int max_matches_per_problem = 40;
@@ -95,9 +108,11 @@ struct RelativePoseResult {
 // `anchor_b`.
 // `georeferences`: every swath along its DR trajectory, in raw slant-range columns (flat seabed
 // or bathymetry), for the initial landmarks and the disagreement.
+// `nadirs` (optional): the survey's nadir depths for the depth prior (depth_prior_any_swath).
 RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, int anchor_a, int anchor_b,
                                         const std::vector<image::SwathGeoreference>& georeferences,
-                                        const SonarDescription& sonar, const RelativePoseOptions& options);
+                                        const SonarDescription& sonar, const RelativePoseOptions& options,
+                                        const NadirDepthMap* nadirs = nullptr);
 
 struct ClosureReport {
   int problems = 0, accepted = 0;
