@@ -317,6 +317,13 @@ TEST(PoseGraphTest, WrongTightLoopClosureDoesNotMakeItWorseThanDeadReckoning) {
   EXPECT_EQ(report.rejected_closures.back(), static_cast<int>(injected.size()) - 1);
 }
 
+// The graph with one pose per ping.
+std::vector<Trajectory> PerPingGraph(const SmallSlam& s, PoseGraphReport* report) {
+  PoseGraphOptions every_ping;
+  every_ping.key_poses_at_constraints = false;
+  return OptimizePoseGraph(s.dr, s.closures, every_ping, report);
+}
+
 // The default graph: poses only where closures hold the track (and at the swaths' ends), the DR
 // chains between marginalised. It is the per-ping graph's answer to well under a millimetre
 // (measured on paper seeds 1-3: 0.16-0.49 mm at most), with a fraction of the poses. A chain
@@ -324,10 +331,8 @@ TEST(PoseGraphTest, WrongTightLoopClosureDoesNotMakeItWorseThanDeadReckoning) {
 TEST(PoseGraphTest, KeyPosesAtTheClosuresGiveThePerPingAnswer) {
   for (uint64_t seed : {1, 2}) {
     const SmallSlam s = SmallClosures(seed);
-    PoseGraphOptions every_ping;
-    every_ping.key_poses_at_constraints = false;
     PoseGraphReport per_ping_report, key_report;
-    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, every_ping, &per_ping_report);
+    const std::vector<Trajectory> per_ping = PerPingGraph(s, &per_ping_report);
     const std::vector<Trajectory> key = OptimizePoseGraph(s.dr, s.closures, {}, &key_report);
     EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);
     EXPECT_EQ(key_report.pings, per_ping_report.pings);
@@ -356,11 +361,10 @@ TEST(PoseGraphTest, KeyPosesAtTheClosuresGiveThePerPingAnswer) {
 TEST(PoseGraphTest, KeyPosesGiveAboutThePerPingAnswerWithFewerPoses) {
   for (uint64_t seed : {1, 2}) {
     const SmallSlam s = SmallClosures(seed);
-    PoseGraphOptions every_ping;
-    every_ping.key_poses_at_constraints = false;
     PoseGraphReport per_ping_report, key_report;
-    const std::vector<Trajectory> per_ping = OptimizePoseGraph(s.dr, s.closures, every_ping, &per_ping_report);
-    PoseGraphOptions keyed = every_ping;
+    const std::vector<Trajectory> per_ping = PerPingGraph(s, &per_ping_report);
+    PoseGraphOptions keyed;
+    keyed.key_poses_at_constraints = false;
     keyed.key_pose_spacing_m = 2.0;
     const std::vector<Trajectory> key = OptimizePoseGraph(s.dr, s.closures, keyed, &key_report);
     EXPECT_EQ(per_ping_report.poses, per_ping_report.pings);
