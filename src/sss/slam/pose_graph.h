@@ -106,7 +106,7 @@ struct PoseGraphOptions {
   // first order. In the result, the pings between two key poses take the per-ping graph's
   // answer given those two (the chain bent by the share of the disagreement each step explains).
   // Measured (docs/results.md): the per-ping graph's trajectory within 0.5 mm on paper, the graph
-  // solved 6-15x faster.
+  // solved 7-22x faster.
   bool key_poses_at_constraints = true;
   // Besides those, one graph pose per key_pose_spacing_m of DR track in each swath (and the two
   // pings around each position fix); 0 = none. A closure at a ping between key poses acts on the
