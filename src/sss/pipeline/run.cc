@@ -213,11 +213,16 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
       geos[t].push_back(image::MakeCanonicalGeoreference((*trajectories[t])[s], survey.sonar, canonical_options, bathymetry));
   std::function<void(int)> swath_drawn;
   if (release) swath_drawn = [release](int s) { (*release)[s] = {}; };
+  const auto start = std::chrono::steady_clock::now();
   std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(canonical, geos, options, swath_drawn);
   if (release) ReturnFreedMemory();
+  const double draw_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<MosaicStage> out(mosaics.size());
   for (size_t t = 0; t < mosaics.size(); ++t) {
+    const auto measured = std::chrono::steady_clock::now();
     const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(mosaics[t], {});
+    out[t].draw_s = draw_s;
+    out[t].consistency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - measured).count();
     out[t].mean_ncc = consistency.mean_ncc;
     out[t].pairs = consistency.scored_pairs;
     out[t].per_pair = consistency.pairs;
@@ -364,6 +369,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     std::vector<MosaicStage> m =
         BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical, options.matching.canonical,
                      options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical);
+    const auto files_start = std::chrono::steady_clock::now();
     if (folder) {  // the two mosaics' files are independent: one thread each
       const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
       ParallelFor(0, 2, [&](int k) {
@@ -377,8 +383,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     }
     r.mosaic_dr = std::move(m[0]);
     r.mosaic_slam = std::move(m[1]);
-    stages.Done("mosaics", fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc,
-                                       r.mosaic_slam->mean_ncc));
+    const double files_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
+    stages.Done("mosaics",
+                fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
+                {{"draw", r.mosaic_dr->draw_s},
+                 {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
+                 {"files", files_s}});
   }
   r.stages = stages.Take();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -124,6 +124,7 @@ struct GraphStage {
 };
 struct MosaicStage {
   std::optional<mosaic::Mosaic> mosaic;  // kept when the request says so (or without `out`)
+  double draw_s = 0.0, consistency_s = 0.0;  // wall time drawing all mosaics (the same for each), measuring this one
   double mean_ncc = 0.0;
   int pairs = 0;
   std::vector<mosaic::PairConsistency> per_pair;
