@@ -218,12 +218,6 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     }
     return cov;
   };
-  // The covariance of the DR motion from ping a to a later ping b of the same swath, in the
-  // coordinates of WhitenedRelativePoseError (translation and rotation in a's frame): each step's
-  // noise (independent, diagonal in the frame of the step's start) carried to b through the
-  // steps after it, to first order. A rotation error at a step swings everything after it, so
-  // over a long stretch the across-track variance grows with the cube of the length and
-  // correlates with the yaw: this is the marginal of the per-ping chain between a and b.
   // The covariance of step i -> i + 1 (diagonal in ping i's frame), seen in a frame rotated by
   // `frame_from_i` from ping i's.
   auto step_covariance_in = [&](int i, const Eigen::Matrix3d& frame_from_i) {
@@ -242,6 +236,12 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     ad.block<3, 3>(0, 3) << 0, d.z(), -d.y(), -d.z(), 0, d.x(), d.y(), -d.x(), 0;  // -[d]x
     return ad;
   };
+  // The covariance of the DR motion from ping a to a later ping b of the same swath, in the
+  // coordinates of WhitenedRelativePoseError (translation and rotation in a's frame): each step's
+  // noise (independent, diagonal in the frame of the step's start) carried to b through the
+  // steps after it, to first order. A rotation error at a step swings everything after it, so
+  // over a long stretch the across-track variance grows with the cube of the length and
+  // correlates with the yaw: this is the marginal of the per-ping chain between a and b.
   auto chain_covariance = [&](int a, int b) {
     Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
     const Eigen::Isometry3d a_inverse = dr_pose[a].inverse();
@@ -547,8 +547,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       const Eigen::Isometry3d a_from_b_chain = calibrated_motion(world_from_a, a, b);
       Eigen::Matrix<double, 6, 1> e_b;
       e_b.head<3>() = a_from_b.translation() - a_from_b_chain.translation();
-      e_b.tail<3>() = Eigen::AngleAxisd(a_from_b.linear() * a_from_b_chain.linear().transpose()).angle() *
-                      Eigen::AngleAxisd(a_from_b.linear() * a_from_b_chain.linear().transpose()).axis();
+      const Eigen::AngleAxisd rotation_error(a_from_b.linear() * a_from_b_chain.linear().transpose());
+      e_b.tail<3>() = rotation_error.angle() * rotation_error.axis();
       const Eigen::Matrix<double, 6, 1> gain = chain_covariance(a, b).ldlt().solve(e_b);
       const Eigen::Isometry3d a_inverse = dr_pose[a].inverse();
       const Eigen::Vector3d b_in_a = (a_inverse * dr_pose[b]).translation();
