@@ -59,5 +59,19 @@ TEST(NadirDepthMapTest, IgnoresPingsWithoutAltitudeAndAveragesEachCell) {
   EXPECT_TRUE(NadirDepthMap({Trajectory{}}, 5.0).empty());
 }
 
+// One ping a thousand kilometres off (a navigation outlier) coarsens the grid instead of asking
+// for 4e10 cells (at most 4e6).
+TEST(NadirDepthMapTest, AnAbsurdExtentCoarsensTheGrid) {
+  Trajectory line = Line(0.0, 30.0);
+  PingNav outlier = line.back();
+  outlier.position_m = Eigen::Vector3d(1e6, 1e6, 10.0);
+  line.push_back(outlier);
+  const NadirDepthMap map({line}, 5.0);
+  ASSERT_FALSE(map.empty());
+  const std::optional<NadirDepth> d = map.Nearest(Eigen::Vector2d(50.0, 0.0), 200.0);
+  ASSERT_TRUE(d);
+  EXPECT_DOUBLE_EQ(d->depth_m, 30.0);
+}
+
 }  // namespace
 }  // namespace sss::slam

@@ -7,6 +7,8 @@
 namespace sss::slam {
 namespace {
 
+constexpr double kMaxCells = 4e6;  // 128 MB of cells at most (a 10 x 10 km survey at 5 m)
+
 bool Usable(const PingNav& p) {
   return p.position_m.allFinite() && std::isfinite(p.altitude_m) && p.altitude_m > 0.0;
 }
@@ -22,6 +24,9 @@ NadirDepthMap::NadirDepthMap(const std::vector<Trajectory>& navigation, double c
         e0 = std::min(e0, p.position_m.y()), e1 = std::max(e1, p.position_m.y());
       }
   if (!(n0 <= n1) || !(cell_m_ > 0.0)) return;
+  // A survey spread over an absurd extent (a navigation outlier) gets coarser cells, not a grid
+  // that does not fit in memory.
+  cell_m_ = std::max(cell_m_, std::sqrt((n1 - n0 + cell_m_) * (e1 - e0 + cell_m_) / kMaxCells));
   north_min_m_ = n0, east_min_m_ = e0;
   rows_ = static_cast<long>(std::floor((n1 - n0) / cell_m_)) + 1;
   cols_ = static_cast<long>(std::floor((e1 - e0) / cell_m_)) + 1;

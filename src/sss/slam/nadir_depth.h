@@ -21,7 +21,8 @@ struct NadirDepth {
 class NadirDepthMap {
  public:
   NadirDepthMap() = default;
-  // Pings with a finite, positive altitude and a finite position; `cell_m` > 0.
+  // Pings with a finite, positive altitude and a finite position; `cell_m` > 0 (coarser when
+  // the survey's extent would need more than 4e6 cells).
   NadirDepthMap(const std::vector<Trajectory>& navigation, double cell_m);
 
   bool empty() const { return cells_.empty(); }
