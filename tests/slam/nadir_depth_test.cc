@@ -73,5 +73,15 @@ TEST(NadirDepthMapTest, AnAbsurdExtentCoarsensTheGrid) {
   EXPECT_DOUBLE_EQ(d->depth_m, 30.0);
 }
 
+// A query far outside the survey with an enormous reach returns at once: the grid's own
+// distance decides, and the rings stop at the grid's far side.
+TEST(NadirDepthMapTest, AFarQueryWithAHugeReachIsQuick) {
+  const NadirDepthMap map({Line(0.0, 30.0, 1000.0)}, 5.0);
+  EXPECT_FALSE(map.Nearest(Eigen::Vector2d(1e9, 1e9), 1e3));
+  const std::optional<NadirDepth> d = map.Nearest(Eigen::Vector2d(500.0, 1e7), 1e12);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(d->distance_m, 1e7, 1.0);
+}
+
 }  // namespace
 }  // namespace sss::slam

@@ -53,23 +53,38 @@ const NadirDepthMap::Cell* NadirDepthMap::At(long row, long col) const {
 
 std::optional<NadirDepth> NadirDepthMap::Nearest(const Eigen::Vector2d& point_m, double max_distance_m) const {
   if (cells_.empty() || !point_m.allFinite() || !(max_distance_m >= 0.0)) return std::nullopt;
-  const double fr = (point_m.x() - north_min_m_) / cell_m_, fc = (point_m.y() - east_min_m_) / cell_m_;
-  const double reach = max_distance_m / cell_m_ + 1.0;  // cells, from the query's cell
-  if (fr < -reach || fc < -reach || fr > rows_ + reach || fc > cols_ + reach) return std::nullopt;
-  const long r0 = static_cast<long>(std::floor(fr)), c0 = static_cast<long>(std::floor(fc));
+  // Nothing within reach when the grid itself is further away.
+  const double north_max_m = north_min_m_ + rows_ * cell_m_, east_max_m = east_min_m_ + cols_ * cell_m_;
+  const double dn = std::max({0.0, north_min_m_ - point_m.x(), point_m.x() - north_max_m});
+  const double de = std::max({0.0, east_min_m_ - point_m.y(), point_m.y() - east_max_m});
+  if (std::hypot(dn, de) > max_distance_m) return std::nullopt;
+  const long r0 = static_cast<long>(std::floor((point_m.x() - north_min_m_) / cell_m_));
+  const long c0 = static_cast<long>(std::floor((point_m.y() - east_min_m_) / cell_m_));
+  // Square rings around the query's cell, out to the reach or the far side of the grid. A cell's
+  // mean nadir lies inside it, so every nadir in ring k is at least (k - 1) cells away: stop once
+  // that exceeds the best distance found.
+  const long to_far_side = std::max({r0, rows_ - 1 - r0, c0, cols_ - 1 - c0}) + 1;
+  const long rings = std::min(to_far_side, static_cast<long>(std::ceil(max_distance_m / cell_m_)) + 1);
   std::optional<NadirDepth> best;
-  // Square rings around the query's cell. A cell's mean nadir lies inside it, so every nadir in
-  // ring k is at least (k - 1) cells away: stop once that exceeds the best distance found.
-  const long rings = static_cast<long>(std::ceil(reach));
-  for (long k = 0; k <= rings; ++k) {
+  auto consider = [&](long r, long c) {
+    const Cell* cell = At(r, c);
+    if (!cell) return;
+    const double d = std::hypot(cell->north_m - point_m.x(), cell->east_m - point_m.y());
+    if (d <= max_distance_m && (!best || d < best->distance_m)) best = NadirDepth{cell->depth_m, d};
+  };
+  const long outside = std::max({0L, -r0, r0 - (rows_ - 1), -c0, c0 - (cols_ - 1)});  // rings before miss the grid
+  for (long k = outside; k <= rings; ++k) {
     if (best && (k - 1) * cell_m_ > best->distance_m) break;
-    for (long r = r0 - k; r <= r0 + k; ++r)
-      for (long c = c0 - k; c <= c0 + k; c += (r == r0 - k || r == r0 + k || k == 0) ? 1 : 2 * k) {  // the ring only
-        const Cell* cell = At(r, c);
-        if (!cell) continue;
-        const double d = std::hypot(cell->north_m - point_m.x(), cell->east_m - point_m.y());
-        if (d <= max_distance_m && (!best || d < best->distance_m)) best = NadirDepth{cell->depth_m, d};
+    const long r_lo = std::max(0L, r0 - k), r_hi = std::min(rows_ - 1, r0 + k);
+    const long c_lo = std::max(0L, c0 - k), c_hi = std::min(cols_ - 1, c0 + k);
+    for (long r = r_lo; r <= r_hi; ++r) {
+      if (r == r0 - k || r == r0 + k) {  // the ring's top and bottom rows, whole
+        for (long c = c_lo; c <= c_hi; ++c) consider(r, c);
+      } else {  // its two sides
+        if (c0 - k >= 0) consider(r, c0 - k);
+        if (k > 0 && c0 + k < cols_) consider(r, c0 + k);
       }
+    }
   }
   return best;
 }
