@@ -204,20 +204,6 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
                              nullptr, world_velocity);
     if (!o.estimate_world_velocity_error) problem.SetParameterBlockConstant(world_velocity);
   }
-  // The odometry's covariance (tangent space of the later pose: translation, rotation) of the DR
-  // motion between pings a and b of a swath, the variances of its steps added up.
-  auto odometry_covariance = [&](int a, int b) {
-    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int i = std::min(a, b); i < std::max(a, b); ++i) {
-      const double step = std::max((dr_pose[i].inverse() * dr_pose[i + 1]).translation().norm(), 0.01);
-      const double st = std::max(o.min_odometry_translation_sigma_m, o.odometry_translation_fraction * step);
-      for (int axis = 0; axis < 3; ++axis) cov(axis, axis) += st * st;
-      cov(3, 3) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
-      cov(4, 4) += o.odometry_roll_pitch_rad_per_sqrt_m * o.odometry_roll_pitch_rad_per_sqrt_m * step;
-      cov(5, 5) += o.odometry_yaw_rad_per_sqrt_m * o.odometry_yaw_rad_per_sqrt_m * step;
-    }
-    return cov;
-  };
   // The covariance of step i -> i + 1 (diagonal in ping i's frame), seen in a frame rotated by
   // `frame_from_i` from ping i's.
   auto step_covariance_in = [&](int i, const Eigen::Matrix3d& frame_from_i) {
@@ -228,6 +214,13 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
     cov.block<3, 3>(0, 0) = st * st * Eigen::Matrix3d::Identity();
     cov.block<3, 3>(3, 3) = frame_from_i * angular.asDiagonal() * frame_from_i.transpose();
+    return cov;
+  };
+  // The steps' covariances between pings a and b of a swath, added up per axis (the closures
+  // hanging between key poses by spacing take this).
+  auto odometry_covariance = [&](int a, int b) {
+    Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int i = std::min(a, b); i < std::max(a, b); ++i) cov += step_covariance_in(i, Eigen::Matrix3d::Identity());
     return cov;
   };
   // The error (translation, rotation) of a pose, as it moves a pose d further on (first order).
@@ -257,11 +250,12 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   auto add_odometry = [&](int k) {  // between key poses k and k + 1
     const int a = keys[k], b = keys[k + 1];
     const Eigen::Isometry3d measured = dr_pose[a].inverse() * dr_pose[b];
+    const Eigen::Matrix<double, 6, 6> covariance = chain_covariance(a, b);
     Eigen::Matrix<double, 6, 6> sqrt_info;
-    if (b == a + 1) {  // one step: its own diagonal covariance
-      sqrt_info = odometry_covariance(a, b).diagonal().cwiseSqrt().cwiseInverse().asDiagonal();
+    if (b == a + 1) {  // one step: its covariance is diagonal
+      sqrt_info = covariance.diagonal().cwiseSqrt().cwiseInverse().asDiagonal();
     } else {
-      const Eigen::Matrix<double, 6, 6> information = chain_covariance(a, b).inverse();
+      const Eigen::Matrix<double, 6, 6> information = covariance.inverse();
       sqrt_info = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(0.5 * (information + information.transpose())).matrixU();
     }
     if (calibrate)
