@@ -34,3 +34,7 @@ sss_target_settings(bench_fixes)
 add_executable(bench_export_steps bench_export_steps.cc)
 target_link_libraries(bench_export_steps PRIVATE sss::slam sss::xtf sss::sim sss::geo)
 sss_target_settings(bench_export_steps)
+
+add_executable(bench_stages bench_stages.cc)
+target_link_libraries(bench_stages PRIVATE sss::io sss::match sss::mosaic)
+sss_target_settings(bench_stages)

@@ -13,6 +13,7 @@ endfunction()
 
 sss_add_test(core_test
   SOURCES core/pose_test.cc core/sonar_test.cc core/bathymetry_test.cc core/statistics_test.cc
+          core/huge_pages_test.cc
           core/lazy_zero_test.cc
   DEPS sss::core)
 

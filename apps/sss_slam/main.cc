@@ -15,12 +15,14 @@
 
 #include "commands.h"
 #include "sss/core/error.h"
+#include "sss/core/huge_pages.h"
 
 int main(int argc, char** argv) {
   // Logs go to stderr; SPDLOG_LEVEL=debug shows more.
   spdlog::set_default_logger(spdlog::stderr_color_mt("sss"));
   spdlog::set_pattern("%^%l%$: %v");
   spdlog::cfg::load_env_levels();
+  sss::UseHugePagesForLargeImages();  // fewer page faults on the large images (sss/core/huge_pages.h)
 
   CLI::App app{"sss-slam: side-scan sonar SLAM - corrected trajectories and mosaics from SSS surveys"};
   app.require_subcommand(1);

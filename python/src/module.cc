@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sss/core/huge_pages.h"
 #include "sss/core/error.h"
 #include "sss/core/pose.h"
 #include "sss/eval/evaluate_run.h"
@@ -219,6 +220,7 @@ pipeline::RunCallbacks PythonCallbacks(const py::object& progress) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "sss-slam C++ core (use the sss_slam package)";
+  sss::UseHugePagesForLargeImages();  // as the CLI: fewer page faults on the large images
   PYBIND11_NUMPY_DTYPE(NavRecord, swath, ping, time_s, north_m, east_m, down_m, roll_rad, pitch_rad, yaw_rad,
                        altitude_m, speed_mps);
   PYBIND11_NUMPY_DTYPE(MatchRecord, swath_a, ping_a, bin_a, swath_b, ping_b, bin_b, score);

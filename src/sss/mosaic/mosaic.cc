@@ -24,8 +24,9 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 using Score = uint16_t;
 constexpr double kScoreStep_m = 0.004;
 constexpr Score kWorst = std::numeric_limits<Score>::max();
-Score ScoreOf(double distance_m) {
-  return static_cast<Score>(std::min<double>(kWorst - 1, std::lround(distance_m / kScoreStep_m)));
+Score ScoreOf(double distance_m) {  // distance_m >= 0; rounds half up, as std::lround there
+  const double steps = std::min(distance_m / kScoreStep_m, static_cast<double>(kWorst - 1));
+  return static_cast<Score>(static_cast<int>(steps + 0.5));
 }
 
 // The grid around every usable canonical pixel (turns and other masked pings do not count).
@@ -107,21 +108,29 @@ class QuadInverse {
     const Eigen::Vector2d st0 = inverse_ * (x - a_);
     double s = st0.x(), t = st0.y();
     if (s < -margin_ || s > 1 + margin_ || t < -margin_ || t > 1 + margin_) return false;
-    // Newton from an affine guess off by e <= margin lands within ~e^2: one step is enough when
-    // the margin is small (then e^2 < 1e-4 of the quad, i.e. below 0.1 mm on a metre-wide quad).
-    const int iterations = margin_ <= kNegligible ? 0 : margin_ < kOneStep ? 1 : 3;
-    for (int it = 0; it < iterations; ++it) {
-      const double fx = a_.x() + s * ab_.x() + t * ad_.x() + s * t * twist_.x() - x.x();
-      const double fy = a_.y() + s * ab_.y() + t * ad_.y() + s * t * twist_.y() - x.y();
-      const double j00 = ab_.x() + t * twist_.x(), j10 = ab_.y() + t * twist_.y();
-      const double j01 = ad_.x() + s * twist_.x(), j11 = ad_.y() + s * twist_.y();
-      const double det = j00 * j11 - j01 * j10;
-      if (std::abs(det) < 1e-12) return false;
-      const double inv_det = 1.0 / det;
-      const double ds = (j11 * fx - j01 * fy) * inv_det, dt = (j00 * fy - j10 * fx) * inv_det;
-      s -= ds;
-      t -= dt;
-      if (std::abs(ds) + std::abs(dt) < 1e-12) break;  // converged (quadratically, from the affine guess)
+    // The affine guess is off by e <= margin (in quad fractions). Where the margin is small (the
+    // common case: neighbouring pings barely turn), one chord step, the residual
+    // f(s, t) = X(s, t) - x mapped back through the same affine inverse, leaves at most e * margin
+    // (the Jacobian differs from the affine one by t W and s W): below 1e-4 of the quad (0.1 mm on
+    // a metre-wide quad), as a Newton step would, without a division per cell. Strongly twisted
+    // quads (sharp turns) take Newton steps.
+    if (margin_ > kNegligible && margin_ < kOneStep) {
+      const Eigen::Vector2d d = inverse_ * (s * ab_ + t * ad_ + (s * t) * twist_ - (x - a_));
+      s -= d.x();
+      t -= d.y();
+    } else if (margin_ >= kOneStep) {
+      for (int it = 0; it < 3; ++it) {
+        const double fx = a_.x() + s * ab_.x() + t * ad_.x() + s * t * twist_.x() - x.x();
+        const double fy = a_.y() + s * ab_.y() + t * ad_.y() + s * t * twist_.y() - x.y();
+        const double j00 = ab_.x() + t * twist_.x(), j10 = ab_.y() + t * twist_.y();
+        const double j01 = ad_.x() + s * twist_.x(), j11 = ad_.y() + s * twist_.y();
+        const double det = j00 * j11 - j01 * j10;
+        if (std::abs(det) < 1e-12) return false;
+        const double ds = (j11 * fx - j01 * fy) / det, dt = (j00 * fy - j10 * fx) / det;
+        s -= ds;
+        t -= dt;
+        if (std::abs(ds) + std::abs(dt) < 1e-12) break;  // converged (quadratically)
+      }
     }
     *s_out = s;
     *t_out = t;
@@ -131,28 +140,32 @@ class QuadInverse {
  private:
   static constexpr double kEps = 1e-6;         // a cell centre on an edge belongs to both quads
   static constexpr double kNegligible = 2e-6;  // margin (in quad fractions) left to the affine guess
-  static constexpr double kOneStep = 1e-2;     // margin below which one Newton step is taken
+  static constexpr double kOneStep = 1e-2;     // margin below which one chord step is taken
   Eigen::Vector2d a_, ab_, ad_, twist_;
   Eigen::Matrix2d inverse_;
   double margin_ = 0.0;
   bool valid_ = false;
 };
 
-// Canonical intensity at a fractional (ping, column): bilinear when the four neighbours are
-// usable, else the nearest pixel if usable, else NaN.
-float SampleCanonical(const image::CanonicalSwath& c, const cv::Mat_<uchar>& mask, double ping,
-                      double column) {
-  const int p0 = std::clamp(static_cast<int>(std::floor(ping)), 0, c.intensity.rows - 1);
-  const int c0 = std::clamp(static_cast<int>(std::floor(column)), 0, c.intensity.cols - 1);
-  const int p1 = std::min(p0 + 1, c.intensity.rows - 1), c1 = std::min(c0 + 1, c.intensity.cols - 1);
-  const double tp = std::clamp(ping - p0, 0.0, 1.0), tc = std::clamp(column - c0, 0.0, 1.0);
-  if (mask(p0, c0) && mask(p0, c1) && mask(p1, c0) && mask(p1, c1)) {
-    const double top = (1 - tc) * c.intensity(p0, c0) + tc * c.intensity(p0, c1);
-    const double bottom = (1 - tc) * c.intensity(p1, c0) + tc * c.intensity(p1, c1);
+// Canonical intensity at a fractional (ping, column) between rows `ping0` and `ping0` + 1 (their
+// intensity and mask rows given): bilinear when the four neighbours are usable, else the nearest
+// pixel if usable, else NaN.
+struct CanonicalRows {
+  const float* value[2];
+  const uchar* mask[2];
+};
+float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double column) {
+  const int c0 = std::clamp(static_cast<int>(std::floor(column)), 0, cols - 1);
+  const int c1 = std::min(c0 + 1, cols - 1);
+  tp = std::clamp(tp, 0.0, 1.0);
+  const double tc = std::clamp(column - c0, 0.0, 1.0);
+  if (rows.mask[0][c0] && rows.mask[0][c1] && rows.mask[1][c0] && rows.mask[1][c1]) {
+    const double top = (1 - tc) * rows.value[0][c0] + tc * rows.value[0][c1];
+    const double bottom = (1 - tc) * rows.value[1][c0] + tc * rows.value[1][c1];
     return static_cast<float>((1 - tp) * top + tp * bottom);
   }
-  const int pn = tp < 0.5 ? p0 : p1, cn = tc < 0.5 ? c0 : c1;
-  return mask(pn, cn) ? c.intensity(pn, cn) : kNaN;
+  const int pn = tp < 0.5 ? 0 : 1, cn = tc < 0.5 ? c0 : c1;
+  return rows.mask[pn][cn] ? rows.value[pn][cn] : kNaN;
 }
 
 // A swath's quads: the ground positions of its column-block edges, ping by ping and side by side,
@@ -226,6 +239,9 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
     for (int p = 0; p + 1 < static_cast<int>(pos.size()); ++p) {
       const std::vector<Eigen::Vector2d>& current = pos[p];
       const std::vector<Eigen::Vector2d>& next = pos[p + 1];
+      // The two canonical rows this ping pair samples (the last ping has no next: itself).
+      const int p1 = std::min(p + 1, canonical.intensity.rows - 1);
+      const CanonicalRows rows{{canonical.intensity[p], canonical.intensity[p1]}, {mask[p], mask[p1]}};
       for (size_t e = 0; e + 1 < q.edges.size(); ++e) {
         const int b0 = q.edges[e], b1 = q.edges[e + 1];
         if (!BlockUsable(mask, axis, side, p, b0, b1)) continue;  // no usable pixel on either ping
@@ -237,6 +253,8 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
         for (int r = row_min; r <= row_max; ++r) {
           int span_begin = 0, span_end = -1;
           if (!inverse.RowSpan(grid, r, col_min, col_max, &span_begin, &span_end)) continue;
+          Score* const quality_row = quality[r - wr] - wc;  // indexed by grid column
+          float* const value_row = value[r - wr] - wc;
           for (int col = span_begin; col <= span_end; ++col) {
             const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
                                     grid.east_min_m + (col + 0.5) * grid.resolution_m);
@@ -244,12 +262,12 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
             if (!inverse.Invert(x, &s, &t)) continue;
             const double bin = b0 + s * (b1 - b0);
             const Score score = ScoreOf(std::abs((bin + 0.5) * axis.bin_size_m - preferred));
-            Score& best = quality(r - wr, col - wc);
+            Score& best = quality_row[col];
             if (score >= best) continue;
             const double column = side == Side::kPort ? bins - 1 - bin : bins + bin;
-            const float v = SampleCanonical(canonical, mask, p + t, column);
+            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column);
             if (!std::isfinite(v)) continue;
-            value(r - wr, col - wc) = v;
+            value_row[col] = v;
             best = score;
           }
         }
