@@ -32,6 +32,9 @@ class LazyZero final : public cv::MatAllocator {
       delete u;
       throw std::bad_alloc();
     }
+    // Huge pages (one fault per 2 MiB instead of 512) where the whole matrix is small enough that
+    // filling it entirely costs little: a sparse large grid stays on 4 KiB pages.
+    if (mapped && total <= kLazyZeroHugePageMaxBytes) madvise(mapped, total, MADV_HUGEPAGE);
     u->data = u->origdata = static_cast<uchar*>(mapped);
     return u;
   }

@@ -5,9 +5,18 @@
 // maps the kernel's shared zero page). For grids much larger than the part that is drawn on,
 // e.g. a mosaic of two survey blocks whose bounding box is half empty, or one whose swaths are
 // drawn one at a time.
+#include <cstddef>
+
 #include <opencv2/core.hpp>
 
 namespace sss {
+
+// Matrices up to this size are advised for transparent huge pages (2 MiB: a page fault costs
+// microseconds on a virtual machine, and a `paper` mosaic grid of 40 MiB takes 10 000 of them
+// on 4 KiB pages). A matrix touched anywhere in a 2 MiB stretch then holds all of it, so larger
+// ones, which may be sparse (a campaign's grid of two survey blocks), stay on 4 KiB pages: this
+// bounds the memory a huge page can cost beyond what is written to 64 MiB per matrix.
+constexpr size_t kLazyZeroHugePageMaxBytes = size_t{64} << 20;
 
 // The allocator (one per process; Mats allocated with it may outlive any scope).
 cv::MatAllocator* LazyZeroAllocator();
