@@ -24,9 +24,9 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 using Score = uint16_t;
 constexpr double kScoreStep_m = 0.004;
 constexpr Score kWorst = std::numeric_limits<Score>::max();
-Score ScoreOf(double distance_m) {  // distance_m >= 0; rounds half up, as std::lround there
-  const double steps = std::min(distance_m / kScoreStep_m, static_cast<double>(kWorst - 1));
-  return static_cast<Score>(static_cast<int>(steps + 0.5));
+constexpr double kPerScoreStep = 1.0 / kScoreStep_m;
+Score ScoreOfSteps(double steps) {  // steps >= 0; rounds half up
+  return static_cast<Score>(static_cast<int>(std::min(steps, static_cast<double>(kWorst - 1)) + 0.5));
 }
 
 // The grid around every usable canonical pixel (turns and other masked pings do not count).
@@ -68,44 +68,55 @@ GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
 // the cells of a grid row. The affine inverse M of the parallelogram at A gives
 // M (X - A) = (s, t) + s t M W, so it is off by at most |M W| (per component) inside the quad:
 // that bounds the columns worth trying along a row, and when it is negligible (neighbouring
-// pings barely turn) it is the answer; otherwise Newton's method refines it.
+// pings barely turn) it is the answer; otherwise a chord or Newton step refines it.
 class QuadInverse {
  public:
+  // `cell_m`: the grid's cell size (the step between the columns of a row).
   QuadInverse(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-              const Eigen::Vector2d& d)
+              const Eigen::Vector2d& d, double cell_m)
       : a_(a), ab_(b - a), ad_(d - a), twist_(c - d - (b - a)) {
     const double det = ab_.x() * ad_.y() - ad_.x() * ab_.y();
     valid_ = std::abs(det) > 1e-12;
     if (valid_) {
       inverse_ << ad_.y() / det, -ad_.x() / det, -ab_.y() / det, ab_.x() / det;
       margin_ = (inverse_ * twist_).cwiseAbs().maxCoeff() + kEps;
+      step_ = inverse_.col(1) * cell_m;  // per column (east)
+      for (int k = 0; k < 2; ++k) inverse_step_[k] = std::abs(step_[k]) < 1e-15 ? 0.0 : 1.0 / step_[k];
     }
   }
   bool valid() const { return valid_; }
 
-  // The columns [*c0, *c1] of grid row `row` (clipped to [col_min, col_max]) whose centres may
-  // lie in the quad; false when there are none.
-  bool RowSpan(const GroundGrid& g, int row, int col_min, int col_max, int* c0, int* c1) const {
-    const Eigen::Vector2d x0(g.north_max_m - (row + 0.5) * g.resolution_m, g.east_min_m + 0.5 * g.resolution_m);
-    const Eigen::Vector2d st0 = inverse_ * (x0 - a_);               // at column 0
-    const Eigen::Vector2d step = inverse_.col(1) * g.resolution_m;  // per column (east)
+  // A grid row inside the quad: its columns [c0, c1] whose centres may lie in the quad, and
+  // the affine guess st0 + col * step() along it.
+  struct Row {
+    Eigen::Vector2d offset0;  // X(column 0) - A, m
+    Eigen::Vector2d st0;      // affine (s, t) at column 0
+    int c0 = 0, c1 = -1;
+  };
+  const Eigen::Vector2d& step() const { return step_; }
+
+  // Row `row` of grid `g`, clipped to columns [col_min, col_max]; false when no column is left.
+  bool RowSpan(const GroundGrid& g, int row, int col_min, int col_max, Row* out) const {
+    out->offset0 = Eigen::Vector2d(g.north_max_m - (row + 0.5) * g.resolution_m, g.east_min_m + 0.5 * g.resolution_m) - a_;
+    out->st0 = inverse_ * out->offset0;
+    const Eigen::Vector2d& st0 = out->st0;
     double lo = col_min, hi = col_max;
     for (int k = 0; k < 2; ++k) {  // -margin <= st0[k] + col * step[k] <= 1 + margin
-      if (std::abs(step[k]) < 1e-15) {
+      if (inverse_step_[k] == 0.0) {
         if (st0[k] < -margin_ || st0[k] > 1.0 + margin_) return false;
         continue;
       }
-      const double u = (-margin_ - st0[k]) / step[k], v = (1.0 + margin_ - st0[k]) / step[k];
+      const double u = (-margin_ - st0[k]) * inverse_step_[k], v = (1.0 + margin_ - st0[k]) * inverse_step_[k];
       lo = std::max(lo, std::min(u, v));
       hi = std::min(hi, std::max(u, v));
     }
-    *c0 = static_cast<int>(std::ceil(lo - 1e-9));
-    *c1 = static_cast<int>(std::floor(hi + 1e-9));
-    return *c0 <= *c1;
+    out->c0 = static_cast<int>(std::ceil(lo - 1e-9));
+    out->c1 = static_cast<int>(std::floor(hi + 1e-9));
+    return out->c0 <= out->c1;
   }
 
-  bool Invert(const Eigen::Vector2d& x, double* s_out, double* t_out) const {
-    const Eigen::Vector2d st0 = inverse_ * (x - a_);
+  // (s, t) of the point A + offset, from its affine guess `st0` = M offset.
+  bool Invert(const Eigen::Vector2d& offset, const Eigen::Vector2d& st0, double* s_out, double* t_out) const {
     double s = st0.x(), t = st0.y();
     if (s < -margin_ || s > 1 + margin_ || t < -margin_ || t > 1 + margin_) return false;
     // The affine guess is off by e <= margin (in quad fractions). Where the margin is small (the
@@ -115,13 +126,13 @@ class QuadInverse {
     // a metre-wide quad), as a Newton step would, without a division per cell. Strongly twisted
     // quads (sharp turns) take Newton steps.
     if (margin_ > kNegligible && margin_ < kOneStep) {
-      const Eigen::Vector2d d = inverse_ * (s * ab_ + t * ad_ + (s * t) * twist_ - (x - a_));
+      const Eigen::Vector2d d = inverse_ * (s * ab_ + t * ad_ + (s * t) * twist_ - offset);
       s -= d.x();
       t -= d.y();
     } else if (margin_ >= kOneStep) {
       for (int it = 0; it < 3; ++it) {
-        const double fx = a_.x() + s * ab_.x() + t * ad_.x() + s * t * twist_.x() - x.x();
-        const double fy = a_.y() + s * ab_.y() + t * ad_.y() + s * t * twist_.y() - x.y();
+        const double fx = s * ab_.x() + t * ad_.x() + s * t * twist_.x() - offset.x();
+        const double fy = s * ab_.y() + t * ad_.y() + s * t * twist_.y() - offset.y();
         const double j00 = ab_.x() + t * twist_.x(), j10 = ab_.y() + t * twist_.y();
         const double j01 = ad_.x() + s * twist_.x(), j11 = ad_.y() + s * twist_.y();
         const double det = j00 * j11 - j01 * j10;
@@ -143,6 +154,7 @@ class QuadInverse {
   static constexpr double kOneStep = 1e-2;     // margin below which one chord step is taken
   Eigen::Vector2d a_, ab_, ad_, twist_;
   Eigen::Matrix2d inverse_;
+  Eigen::Vector2d step_ = Eigen::Vector2d::Zero(), inverse_step_ = Eigen::Vector2d::Zero();
   double margin_ = 0.0;
   bool valid_ = false;
 };
@@ -246,26 +258,29 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
         const int b0 = q.edges[e], b1 = q.edges[e + 1];
         if (!BlockUsable(mask, axis, side, p, b0, b1)) continue;  // no usable pixel on either ping
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
-        const QuadInverse inverse(a, bq, c, d);
+        const QuadInverse inverse(a, bq, c, d, grid.resolution_m);
         if (!inverse.valid()) continue;
         int row_min, row_max, col_min, col_max;
         QuadCells(grid, a, bq, c, d, &row_min, &row_max, &col_min, &col_max);
+        // Along the quad, linear in s: the ground range's distance to the preferred one, in
+        // score steps, and the canonical column.
+        const double score0 = ((b0 + 0.5) * axis.bin_size_m - preferred) * kPerScoreStep;
+        const double score1 = (b1 - b0) * axis.bin_size_m * kPerScoreStep;
+        const double column0 = side == Side::kPort ? bins - 1 - b0 : bins + b0;
+        const double column1 = side == Side::kPort ? -(b1 - b0) : (b1 - b0);
         for (int r = row_min; r <= row_max; ++r) {
-          int span_begin = 0, span_end = -1;
-          if (!inverse.RowSpan(grid, r, col_min, col_max, &span_begin, &span_end)) continue;
+          QuadInverse::Row row;
+          if (!inverse.RowSpan(grid, r, col_min, col_max, &row)) continue;
           Score* const quality_row = quality[r - wr] - wc;  // indexed by grid column
           float* const value_row = value[r - wr] - wc;
-          for (int col = span_begin; col <= span_end; ++col) {
-            const Eigen::Vector2d x(grid.north_max_m - (r + 0.5) * grid.resolution_m,
-                                    grid.east_min_m + (col + 0.5) * grid.resolution_m);
+          for (int col = row.c0; col <= row.c1; ++col) {
+            const Eigen::Vector2d offset(row.offset0.x(), row.offset0.y() + col * grid.resolution_m);
             double s = 0.0, t = 0.0;
-            if (!inverse.Invert(x, &s, &t)) continue;
-            const double bin = b0 + s * (b1 - b0);
-            const Score score = ScoreOf(std::abs((bin + 0.5) * axis.bin_size_m - preferred));
+            if (!inverse.Invert(offset, row.st0 + col * inverse.step(), &s, &t)) continue;
+            const Score score = ScoreOfSteps(std::abs(score0 + s * score1));
             Score& best = quality_row[col];
             if (score >= best) continue;
-            const double column = side == Side::kPort ? bins - 1 - bin : bins + bin;
-            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column);
+            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column0 + s * column1);
             if (!std::isfinite(v)) continue;
             value_row[col] = v;
             best = score;

@@ -8,11 +8,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <system_error>
+#include <utility>
 
 #include "sss/core/error.h"
+#include "sss/core/parallel.h"
 #include "sss/geo/local_frame.h"
 #include "sss/gis/geojson.h"
 #include "sss/gis/geopackage.h"
@@ -141,30 +145,39 @@ void RunFolder::Commit() {
 }
 
 std::vector<std::string> WriteRunFiles(const RunResult& r, const fs::path& dir) {
-  io::WriteTrajectoryCsv(dir / "trajectory_dr.csv", r.dr);
-  io::WriteTrajectoryCsv(dir / "trajectory_slam.csv", r.graph.corrected);
-  io::WriteMatchesCsv(dir / "matches.csv", r.match.matches);
-  slam::WriteLoopClosuresCsv(dir / "loop_closures.csv", r.closures.problems);
-  std::vector<std::string> written = {"trajectory_dr.csv", "trajectory_slam.csv", "matches.csv", "loop_closures.csv"};
-  if (r.every_ping) {
-    io::WriteEveryPingTrajectoryCsv(dir / "trajectory_slam_all.csv", r.every_ping->nav, r.every_ping->graph_ping);
-    written.push_back("trajectory_slam_all.csv");
-  }
-  if (!r.fixes.files.empty()) {
-    WriteFixResidualsCsv(dir / "fix_residuals.csv", r.fixes.fixes, r.graph.report);
-    written.push_back("fix_residuals.csv");
-  }
+  // The files are independent: written in parallel (each atomically), listed in this order.
+  std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> files = {
+      {"trajectory_dr.csv", [&](const fs::path& path) { io::WriteTrajectoryCsv(path, r.dr); }},
+      {"trajectory_slam.csv", [&](const fs::path& path) { io::WriteTrajectoryCsv(path, r.graph.corrected); }},
+      {"matches.csv", [&](const fs::path& path) { io::WriteMatchesCsv(path, r.match.matches); }},
+      {"loop_closures.csv", [&](const fs::path& path) { slam::WriteLoopClosuresCsv(path, r.closures.problems); }}};
+  if (r.every_ping)
+    files.emplace_back("trajectory_slam_all.csv", [&](const fs::path& path) {
+      io::WriteEveryPingTrajectoryCsv(path, r.every_ping->nav, r.every_ping->graph_ping);
+    });
+  if (!r.fixes.files.empty())
+    files.emplace_back("fix_residuals.csv",
+                       [&](const fs::path& path) { WriteFixResidualsCsv(path, r.fixes.fixes, r.graph.report); });
   // GIS layers in WGS 84: needs the survey's geodetic origin. Closures are drawn on SLAM.
+  std::optional<geo::LocalFrame> frame;
+  const std::vector<gis::NamedTrajectory> both = {{"dr", r.dr}, {"slam", r.graph.corrected}};
   if (r.survey->origin) {
-    const geo::LocalFrame frame(*r.survey->origin);
-    const std::vector<gis::NamedTrajectory> both = {{"dr", r.dr}, {"slam", r.graph.corrected}};
-    gis::WriteGeoJsonFile(dir / "trajectories.geojson", gis::TrajectoriesGeoJson(both, frame));
-    gis::WriteGeoJsonFile(dir / "loop_closures.geojson",
-                          gis::LoopClosuresGeoJson(r.closures.problems, r.graph.corrected, frame));
-    gis::WriteRunGeoPackage(dir / "run.gpkg", both, r.closures.problems, r.graph.corrected, frame,
-                            {LastChangeUtc(*r.survey)});
-    for (const char* name : {"trajectories.geojson", "loop_closures.geojson", "run.gpkg"}) written.push_back(name);
+    frame.emplace(*r.survey->origin);
+    files.emplace_back("trajectories.geojson", [&](const fs::path& path) {
+      gis::WriteGeoJsonFile(path, gis::TrajectoriesGeoJson(both, *frame));
+    });
+    files.emplace_back("loop_closures.geojson", [&](const fs::path& path) {
+      gis::WriteGeoJsonFile(path, gis::LoopClosuresGeoJson(r.closures.problems, r.graph.corrected, *frame));
+    });
+    files.emplace_back("run.gpkg", [&](const fs::path& path) {
+      gis::WriteRunGeoPackage(path, both, r.closures.problems, r.graph.corrected, *frame, {LastChangeUtc(*r.survey)});
+    });
   }
+  // The large GIS files (listed last) are started first: the threads then finish together.
+  const int n = static_cast<int>(files.size());
+  ParallelFor(0, n, [&](int k) { files[n - 1 - k].second(dir / files[n - 1 - k].first); }, r.options.threads);
+  std::vector<std::string> written;
+  for (const auto& file : files) written.push_back(file.first);
   return written;
 }
 
