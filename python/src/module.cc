@@ -194,6 +194,7 @@ py::dict StageDict(const pipeline::StageTiming& t) {
   py::dict d;
   d["stage"] = t.name;
   d["seconds"] = t.seconds;
+  d["cpu_s"] = t.cpu_s;
   d["peak_rss_mib"] = t.peak_rss_mib;
   d["summary"] = t.summary;
   return d;

@@ -269,7 +269,7 @@ for f in trajectory_slam.csv trajectory_slam_all.csv loop_closures.csv fix_resid
   cmp -s "$work/run_fix_a/$f" "$work/run_fix_b/$f" || fail "run with fixes twice: $f differs"
 done
 strip_timings() {
-  sed -E 's/"(seconds|peak_rss_mib|canonical images|keypoints|matching|incremental solves|final solves|draw|consistency|files)": [0-9.e+-]+/"\1": 0/; s/"(sigma_deg|speed_scale_sigma)": ([0-9]+\.[0-9]{10})[0-9]*/"\1": \2/' "$1"
+  sed -E 's/"(seconds|cpu_s|peak_rss_mib|canonical images|keypoints|matching|incremental solves|final solves|draw|consistency|files)": [0-9.e+-]+/"\1": 0/; s/"(sigma_deg|speed_scale_sigma)": ([0-9]+\.[0-9]{10})[0-9]*/"\1": \2/' "$1"
 }
 [ "$(strip_timings "$work/run_fix_a/run.json")" = "$(strip_timings "$work/run_fix_b/run.json")" ] \
   || fail "run with fixes twice: run.json differs beyond the timings"

@@ -40,6 +40,7 @@ def without_timings(run_json):
         j.pop(key)
     for s in j["stages"]:
         s.pop("seconds")
+        s.pop("cpu_s")
         s.pop("peak_rss_mib")
         s.pop("parts_s", None)
     return j

@@ -20,6 +20,7 @@ Survey LoadSurvey(const SurveySource& args, std::vector<std::string>* notes, Tra
   if (fs::is_directory(args.input)) {
     io::SurveyReadOptions read;
     read.bathymetry = args.bathymetry;
+    read.threads = args.threads;
     survey = io::ReadSurvey(args.input, read);
     if (every_ping) {  // a folder holds only its swaths' pings: every ping is in a swath
       every_ping->clear();

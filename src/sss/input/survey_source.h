@@ -17,6 +17,7 @@ struct SurveySource {
   int bins_per_side = 1301;  // downsample raw pings to at most this many bins per side (the paper: 1301); 0 = keep
   RecordingOptions xtf;      // conversion of XTF/JSF input
   bool bathymetry = true;    // survey folders: read the bathymetry grid if there is one
+  int threads = 0;           // survey folders: waterfalls decoded at once, 0 = all cores
 };
 
 // Reads the input (survey folder, or an XTF/JSF file converted on the fly), downsampled if asked.

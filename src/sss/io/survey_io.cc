@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/check.hpp>
@@ -16,6 +17,7 @@
 #include <system_error>
 
 #include "sss/core/error.h"
+#include "sss/core/parallel.h"
 #include "sss/io/atomic_file.h"
 #include "sss/io/correspondences_csv.h"
 #include "sss/io/csv.h"
@@ -642,6 +644,7 @@ Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
   nav_options.swath_time_order = SwathTimeOrder::kChronological;
   std::vector<Trajectory> navigation = ReadTrajectoryCsv(navigation_path, nav_options);
 
+  std::vector<fs::path> waterfall_paths;
   for (int k = 0; k < num_swaths; ++k) {
     const SwathEntry& entry = manifest.swaths[k];
     if (static_cast<int>(navigation[k].size()) != entry.pings) {
@@ -650,10 +653,25 @@ Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
           fmt::format("{} pings listed, but {} has {} for swath {} ('{}')", entry.pings,
                       manifest.navigation.string(), navigation[k].size(), k, entry.name));
     }
+    waterfall_paths.push_back(RequireFile(dir, entry.waterfall, entry.key + ".waterfall"));
+  }
+  // The waterfalls are decoded in parallel; of several bad ones, the first swath's error is
+  // reported (whichever thread finds it first).
+  std::vector<cv::Mat_<float>> waterfalls(num_swaths);
+  std::vector<std::exception_ptr> errors(num_swaths);
+  ParallelFor(0, num_swaths, [&](int k) {
+    try {
+      waterfalls[k] = ReadWaterfall(waterfall_paths[k], survey.sonar, manifest.swaths[k].pings, manifest.navigation);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  }, options.threads);
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
+  for (int k = 0; k < num_swaths; ++k) {
     Swath swath;
-    swath.name = entry.name;
-    const fs::path path = RequireFile(dir, entry.waterfall, entry.key + ".waterfall");
-    swath.waterfall = ReadWaterfall(path, survey.sonar, entry.pings, manifest.navigation);
+    swath.name = manifest.swaths[k].name;
+    swath.waterfall = std::move(waterfalls[k]);
     swath.nav = std::move(navigation[k]);
     survey.swaths.push_back(std::move(swath));
   }

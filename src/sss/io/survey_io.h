@@ -36,6 +36,7 @@ struct SurveyReadOptions {
   // Read the bathymetry grid (truth/bathymetry.tif) if the folder has one; false leaves
   // Survey::bathymetry empty (a flat-seabed run does not use it: on `campaign` it is 511 MB).
   bool bathymetry = true;
+  int threads = 0;  // waterfalls decoded at once, 0 = all cores (the result is the same for any)
 };
 
 // Reads and validates the survey folder at `dir`. Every problem (missing file, bad JSON, wrong

@@ -38,6 +38,14 @@ std::vector<PixelMatch> OracleMatches(const Survey& survey) {
   return out;
 }
 
+// The process's user + system time so far, s.
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 // The process's resident memory now (not its peak), MiB; 0 where /proc is not there.
 double ResidentMib() {
   std::ifstream statm("/proc/self/statm");
@@ -57,7 +65,10 @@ class Stages {
   void Done(const std::string& name, const std::string& summary,
             std::vector<std::pair<std::string, double>> parts = {}) {
     const auto now = std::chrono::steady_clock::now();
-    StageTiming t{name, std::chrono::duration<double>(now - last_).count(), PeakRssMib(), summary, std::move(parts)};
+    const double cpu = CpuSeconds();
+    StageTiming t{name, std::chrono::duration<double>(now - last_).count(), cpu - last_cpu_s_, PeakRssMib(), summary,
+                  std::move(parts)};
+    last_cpu_s_ = cpu;
     spdlog::debug("run: after {}: resident {:.0f} MiB (peak so far {:.0f} MiB)", name, ResidentMib(), t.peak_rss_mib);
     last_ = now;
     if (callbacks_.stage_done) callbacks_.stage_done(t);
@@ -68,6 +79,7 @@ class Stages {
  private:
   const RunCallbacks& callbacks_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_cpu_s_ = CpuSeconds();
   std::vector<StageTiming> timings_;
 };
 
@@ -253,7 +265,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   Stages stages(callbacks);
   stages.Progress("reading", 0.0);
   input::SurveySource source = request.source;  // the recording's conversion on `threads` too
-  source.xtf.options.waterfall.threads = source.xtf.options.bottom_track.threads = options.threads;
+  source.xtf.options.waterfall.threads = source.xtf.options.bottom_track.threads = source.threads = options.threads;
   // A flat-seabed run never reads the bathymetry grid; unless the survey is kept whole, it is not loaded.
   if (options.front_end.seabed == "flat" && !request.keep_waterfalls) source.bathymetry = false;
   auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(source, &r.notes, &r.recorded_every_ping));

@@ -93,6 +93,7 @@ class Cancelled : public std::runtime_error {
 struct StageTiming {
   std::string name;
   double seconds = 0.0;       // wall time of the stage, s
+  double cpu_s = 0.0;         // the process's user + system time during the stage, s (all threads)
   double peak_rss_mib = 0.0;  // the process's peak resident memory at its end, MiB
   std::string summary;        // one line
   std::vector<std::pair<std::string, double>> parts;  // its steps' wall times, s (match: canonical images, ...)

@@ -265,7 +265,11 @@ json RunJson(const RunResult& r) {
                        {"max_step_corrected_m", slam::MaxHorizontalStep(r.every_ping->nav)}};
   json stages = json::array();
   for (const StageTiming& s : r.stages) {
-    json stage = {{"stage", s.name}, {"seconds", s.seconds}, {"peak_rss_mib", s.peak_rss_mib}, {"summary", s.summary}};
+    json stage = {{"stage", s.name},
+                  {"seconds", s.seconds},
+                  {"cpu_s", s.cpu_s},
+                  {"peak_rss_mib", s.peak_rss_mib},
+                  {"summary", s.summary}};
     if (!s.parts.empty()) {
       stage["parts_s"] = json::object();
       for (const auto& [part, seconds] : s.parts) stage["parts_s"][part] = seconds;
