@@ -235,6 +235,14 @@ TEST_F(SurveyReadErrorTest, NonFiniteWaterfallSample) {
   EXPECT_TRUE(Contains(ReadError(), "waterfalls/line_02.tif: ping 3, column 5: sample is inf"));
 }
 
+// The waterfalls are decoded in parallel: of two bad ones, the first swath's is reported, every time.
+TEST_F(SurveyReadErrorTest, OfTwoBadWaterfallsTheFirstIsReported) {
+  testing::WriteText(dir_ / "waterfalls/line_02.tif", "not a tiff");
+  cv::imwrite((dir_ / "waterfalls/line_01.tif").string(), cv::Mat_<float>(3, 6, 1.0f));
+  for (int k = 0; k < 5; ++k)
+    EXPECT_TRUE(Contains(ReadError(), "waterfalls/line_01.tif: expected 8 columns (2 x bins_per_side), got 6"));
+}
+
 TEST_F(SurveyReadErrorTest, NavigationProblems) {
   std::vector<Trajectory> navigation = Navigation(survey_);
   navigation.push_back({PingNav{.time_s = 100.0}});
