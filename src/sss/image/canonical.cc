@@ -118,23 +118,34 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   // Resample slant -> ground and divide out cos^2(incidence).
   const int nadir_bins = o.masks.nadir_mask_bins;
   const int outer_start = axis.bins_per_side - o.masks.outer_mask_bins;
+  const RangeAxis slant_axis = sonar.SlantAxis();
+  const bool flat = geo.model() == SeabedModel::kFlat;
   ParallelFor(0, rows, [&](int p) {
     const float* raw = swath.waterfall[p];
     const bool turn = out.turn_pings[p], glitch = out.glitch_pings[p];
     for (Side side : {Side::kPort, Side::kStarboard}) {
       const GroundSample nadir = geo.SampleGround(p, side, 0.0);
-      const double first_usable_range =
-          nadir.slant_range_m + o.masks.first_return_margin_bins * sonar.BinSizeM();
+      const double first_usable_range = nadir.slant_range_m + o.masks.first_return_margin_bins * slant_axis.bin_size_m;
+      const FlatSeabed seabed(geo.Frame(p, side));  // the flat model's slant ranges, without the seabed points
       for (int bin = 0; bin < axis.bins_per_side; ++bin) {
         const int col = axis.ColumnOfBin(bin, side);
-        const GroundSample g = geo.SampleGround(p, side, (bin + 0.5) * axis.bin_size_m);
-        float value = SampleRow(raw, raw_cols, sonar.ColumnOfSlantRange(g.slant_range_m, side));
+        const double ground_range_m = (bin + 0.5) * axis.bin_size_m;
+        double slant_range_m = 0.0, cos_incidence = 1.0;
+        if (flat) {
+          slant_range_m = seabed.SlantRange(ground_range_m);
+          cos_incidence = seabed.CosIncidence(slant_range_m);
+        } else {
+          const GroundSample g = geo.SampleGround(p, side, ground_range_m);
+          slant_range_m = g.slant_range_m;
+          cos_incidence = g.cos_incidence;
+        }
+        float value = SampleRow(raw, raw_cols, slant_axis.ColumnOfRange(slant_range_m, side));
         if (lambertian && std::isfinite(value)) {
-          const double c = std::max(g.cos_incidence, 0.0);
+          const double c = std::max(cos_incidence, 0.0);
           value = static_cast<float>(value / std::max(c * c, min_cos2));
         }
         const bool usable = std::isfinite(value) && !glitch && bin >= nadir_bins &&
-                            bin < outer_start && g.slant_range_m >= first_usable_range;
+                            bin < outer_start && slant_range_m >= first_usable_range;
         out.intensity(p, col) = value;
         out.mask_with_turns(p, col) = usable ? 255 : 0;
         out.mask(p, col) = usable && !turn ? 255 : 0;

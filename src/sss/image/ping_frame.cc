@@ -30,12 +30,10 @@ GroundSample SampleAtGroundRange(const PingFrame& f, double ground_range_m, Seab
   GroundSample sample;
   const Eigen::Vector3d horizontal = f.sensor_world_m + ground_range_m * f.across;
   if (model == SeabedModel::kFlat) {
-    const double b = (f.seabed_depth_m - f.sensor_world_m.z()) / f.down.z();
-    sample.point_world_m = horizontal + b * f.down;
-    sample.slant_range_m = std::hypot(ground_range_m, b);
-    sample.cos_incidence = sample.slant_range_m > 0.0
-                               ? (f.seabed_depth_m - f.sensor_world_m.z()) / sample.slant_range_m
-                               : 1.0;
+    const FlatSeabed seabed(f);
+    sample.point_world_m = horizontal + seabed.along_down_m * f.down;
+    sample.slant_range_m = seabed.SlantRange(ground_range_m);
+    sample.cos_incidence = seabed.CosIncidence(sample.slant_range_m);
     return sample;
   }
   // Bathymetry: fixed-point iteration on the distance along `down` (the plane is nearly

@@ -2,6 +2,7 @@
 // The geometry of one ping and side: the sensor position and the axes of its across-track plane,
 // and where a horizontal ground range in that plane meets the seabed (flat model or bathymetry).
 
+#include <cmath>
 #include <optional>
 
 #include <Eigen/Core>
@@ -34,6 +35,19 @@ struct GroundSample {
   Eigen::Vector3d point_world_m;  // seabed point
   double slant_range_m = 0.0;     // from the sensor, m
   double cos_incidence = 1.0;     // between the ray and the seabed normal
+};
+
+// The flat seabed seen from one frame: the sensor's height above it and the distance along
+// `down` from the sensor's horizontal to it. Slant range and incidence at a ground range follow
+// without the seabed point (SampleAtGroundRange's flat model, the same arithmetic): for loops
+// over the bins of a ping.
+struct FlatSeabed {
+  double height_m = 0.0;      // seabed depth - sensor depth, m
+  double along_down_m = 0.0;  // height / down.z, m
+  explicit FlatSeabed(const PingFrame& f)
+      : height_m(f.seabed_depth_m - f.sensor_world_m.z()), along_down_m(height_m / f.down.z()) {}
+  double SlantRange(double ground_range_m) const { return std::hypot(ground_range_m, along_down_m); }
+  double CosIncidence(double slant_range_m) const { return slant_range_m > 0.0 ? height_m / slant_range_m : 1.0; }
 };
 
 // The seabed point at horizontal distance `ground_range_m` from the sensor in the plane.
