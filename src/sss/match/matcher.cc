@@ -249,11 +249,16 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
     for (int k = 0; k < n; ++k)
       if (residual(k, m) < threshold) m.inliers.push_back(k);
   };
-  // A hypothesis is only counted; the inliers are listed for the ones that beat the best.
-  auto count = [&](const SlidingFit& m) {
+  // A hypothesis is only counted; the inliers are listed for the ones that beat the best. The
+  // count stops once even all the remaining matches could not beat `to_beat` (the answer, "not
+  // more than to_beat", is the same).
+  auto beats = [&](const SlidingFit& m, int to_beat) {
     int c = 0;
-    for (int k = 0; k < n; ++k) c += residual(k, m) < threshold ? 1 : 0;
-    return c;
+    for (int k = 0; k < n; ++k) {
+      if (c + (n - k) <= to_beat) return false;
+      c += residual(k, m) < threshold ? 1 : 0;
+    }
+    return c > to_beat;
   };
   for (int it = 0; it < o.ransac_iterations; ++it) {
     const int i = rng.uniform(0, n);
@@ -264,7 +269,7 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
       model.row_offset = 0.5 * (rows[i] + rows[j]);
     else
       model.geo = FitGeoModel({i, j}, along, delta, mean_along, o.min_slope_baseline_m);
-    if (count(model) <= static_cast<int>(best.inliers.size())) continue;
+    if (!beats(model, static_cast<int>(best.inliers.size()))) continue;
     consensus(model);
     best = std::move(model);
   }
