@@ -1,0 +1,25 @@
+#pragma once
+// The allocator under LazyZeroAllocator() and HugePageAllocator() (internal to sss/core).
+#include <cstddef>
+
+#include <opencv2/core.hpp>
+
+namespace sss {
+
+// cv::MatAllocator over anonymous memory maps (mmap/munmap; the kernel hands out zeroed pages on
+// first touch), each advised for transparent huge pages when at most `huge_max_bytes`. Matrices
+// below `min_bytes`, empty ones and headers over the caller's memory go to OpenCV's allocator.
+class MappedMats final : public cv::MatAllocator {
+ public:
+  MappedMats(size_t min_bytes, size_t huge_max_bytes) : min_bytes_(min_bytes), huge_max_bytes_(huge_max_bytes) {}
+
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag flags,
+                         cv::UMatUsageFlags usage) const override;
+  bool allocate(cv::UMatData* u, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override;
+  void deallocate(cv::UMatData* u) const override;
+
+ private:
+  size_t min_bytes_, huge_max_bytes_;
+};
+
+}  // namespace sss
