@@ -64,7 +64,8 @@ TEST(HugePagesTest, TheDefaultAllocatorPutsLargeImagesOnHugePages) {
     EXPECT_EQ(image.u->currAllocator, HugePageAllocator());
     EXPECT_EQ(image(8191, 4095), 7);
     if (TransparentHugePagesOn() && huge_before >= 0) {
-      EXPECT_GE(AnonHugeKib() - huge_before, 16 * 1024);  // most of it on 2 MiB pages
+      // At least one 2 MiB page (usually all 16; fewer where the kernel finds memory fragmented).
+      EXPECT_GE(AnonHugeKib() - huge_before, 2 * 1024);
     }
   }
   cv::Mat::setDefaultAllocator(before);
