@@ -64,7 +64,7 @@ uint64_t Hash(const cv::Mat& image) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SURVEY_DIR [REPEATS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SURVEY_DIR [REPEATS [DUMP_PREFIX]]\n", argv[0]);
     return 2;
   }
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;

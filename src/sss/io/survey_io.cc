@@ -656,7 +656,7 @@ Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
     waterfall_paths.push_back(RequireFile(dir, entry.waterfall, entry.key + ".waterfall"));
   }
   // The waterfalls are decoded in parallel; of several bad ones, the first swath's error is
-  // reported (whichever thread finds it first).
+  // reported (not the one a thread happens to find first).
   std::vector<cv::Mat_<float>> waterfalls(num_swaths);
   std::vector<std::exception_ptr> errors(num_swaths);
   ParallelFor(0, num_swaths, [&](int k) {

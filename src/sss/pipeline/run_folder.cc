@@ -160,9 +160,10 @@ std::vector<std::string> WriteRunFiles(const RunResult& r, const fs::path& dir) 
                        [&](const fs::path& path) { WriteFixResidualsCsv(path, r.fixes.fixes, r.graph.report); });
   // GIS layers in WGS 84: needs the survey's geodetic origin. Closures are drawn on SLAM.
   std::optional<geo::LocalFrame> frame;
-  const std::vector<gis::NamedTrajectory> both = {{"dr", r.dr}, {"slam", r.graph.corrected}};
+  std::vector<gis::NamedTrajectory> both;  // outlives the writers below
   if (r.survey->origin) {
     frame.emplace(*r.survey->origin);
+    both = {{"dr", r.dr}, {"slam", r.graph.corrected}};
     files.emplace_back("trajectories.geojson", [&](const fs::path& path) {
       gis::WriteGeoJsonFile(path, gis::TrajectoriesGeoJson(both, *frame));
     });
