@@ -2,6 +2,7 @@
 #include "sss/sim/imaging.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -120,6 +121,62 @@ TEST(ImagingTest, IntensityFallsWithIncidenceOnAFlatSeabed) {
     const double expected = std::pow(altitude / centre, 2.0);
     EXPECT_NEAR(bins[k], expected, 0.02 * expected) << r;
   }
+}
+
+// A flat seabed whose only structure is the fine texture: as reflectivity (texture_contrast) or
+// as relief (texture_relief_m).
+Seabed TexturedSeabed(double contrast, double relief_m) {
+  SeabedOptions o;
+  o.cell_size_m = 0.1;
+  o.base_depth_m = kSeabedDepth;
+  o.slope_north = o.slope_east = 0.0;
+  o.hill_amplitude_m = 0.0;
+  o.rough_fraction = o.ripple_fraction = 0.0;
+  o.sediment_contrast = 0.0;
+  o.trawl_marks = 0;
+  o.boulders_per_hectare = o.debris_per_hectare = 0.0;
+  o.texture_contrast = contrast;
+  o.texture_relief_m = relief_m;
+  return GenerateSeabed(o, {-10, 10, -60, 60}, 7);
+}
+
+// The correlation of the seabed strip between two sonars 60 m apart, looking at it from opposite
+// sides (east from east = -30, west from east = +30), over east in [-20, 20] (ground ranges
+// 10-50 m at 10 m altitude), each profile divided by its own running mean (the incidence trend).
+double OppositeViewCorrelation(const Seabed& seabed) {
+  const SonarDescription sonar = TestSonar();
+  const double altitude = 10.0;
+  Eigen::Isometry3d west = LevelSensorAt(altitude), east = LevelSensorAt(altitude);
+  west.translation().y() = -30.0;
+  east.translation().y() = 30.0;
+  const std::vector<double> from_west = RenderPingSide(seabed, west, Side::kStarboard, sonar, NoiseFree());
+  const std::vector<double> from_east = RenderPingSide(seabed, east, Side::kPort, sonar, NoiseFree());
+  // Intensity at a ground distance from the sensor, relative to the mean over +-1 m of range.
+  auto relative_at = [&](const std::vector<double>& bins, double ground_m) {
+    const double range = std::hypot(ground_m, altitude);
+    const int k = static_cast<int>(range / sonar.BinSizeM());
+    double mean = 0.0;
+    for (int j = k - 10; j <= k + 10; ++j) mean += bins[j] / 21.0;
+    return bins[k] / mean - 1.0;
+  };
+  std::vector<double> a, b;
+  for (double e = -20.0; e <= 20.0; e += 0.1) {
+    a.push_back(relative_at(from_west, e + 30.0));
+    b.push_back(relative_at(from_east, 30.0 - e));
+  }
+  double ab = 0.0, aa = 0.0, bb = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) ab += a[k] * b[k], aa += a[k] * a[k], bb += b[k] * b[k];
+  return ab / std::sqrt(aa * bb);
+}
+
+TEST(ImagingTest, FineReliefLooksDifferentFromEachSide) {
+  // A reflectivity texture is the same pattern from both sides; relief is shaded by its slope
+  // towards each sonar, i.e. with opposite signs (the view-dependent appearance of issue 11).
+  // Measured: +0.56 and -0.45 (the bins' ground footprints differ between the two views).
+  const double texture = OppositeViewCorrelation(TexturedSeabed(0.35, 0.0));
+  const double relief = OppositeViewCorrelation(TexturedSeabed(0.0, 0.03));
+  EXPECT_GT(texture, 0.4);
+  EXPECT_LT(relief, -0.2);
 }
 
 }  // namespace

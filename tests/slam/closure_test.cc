@@ -137,5 +137,59 @@ TEST(PoseGraphGateTest, RemovesTheClosureTheSolutionCannotExplain) {
   EXPECT_LT(AbsoluteTrajectoryError(out, truth).rmse_m, 0.02);
 }
 
+// Closures of lines l and l + 2 every 20 m, all displaced `across_m` across track alike (as two
+// lines seen from opposite sides at grazing angles are).
+std::vector<LoopClosure> BiasedFarClosures(const std::vector<Trajectory>& truth, double length_m, double across_m) {
+  std::vector<LoopClosure> out;
+  for (size_t l = 0; l + 2 < truth.size(); ++l)
+    for (int n = 20; n < static_cast<int>(length_m) - 10; n += 20) {
+      out.push_back(TrueClosure(truth, static_cast<int>(l), PingAtNorth(truth[l], n), static_cast<int>(l) + 2,
+                                PingAtNorth(truth[l + 2], n)));
+      out.back().a_from_b.translation().y() += across_m;
+    }
+  return out;
+}
+
+// Each biased closure passes the closures' own test (0.4 m against 0.05 m sigmas floored at
+// 0.15 m), but the pair as a whole contradicts the neighbour pairs: the pair test removes it.
+TEST(PoseGraphPairTest, RemovesTheSwathPairWhoseClosuresDisagreeWithTheGraphAlike) {
+  const std::vector<Trajectory> truth = Lawnmower(3, 200.0, 30.0);
+  const std::vector<Trajectory>& dr = truth;
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
+  const size_t neighbours = closures.size();
+  // The answer without the biased pair.
+  const double ate_clean = AbsoluteTrajectoryError(OptimizePoseGraph(dr, closures, {}), truth).rmse_m;
+  const std::vector<LoopClosure> far = BiasedFarClosures(truth, 200.0, -0.4);
+  closures.insert(closures.end(), far.begin(), far.end());
+
+  PoseGraphOptions without;
+  without.pair_gate_max_median_m = 0.0;
+  PoseGraphReport plain;
+  const double ate_without = AbsoluteTrajectoryError(OptimizePoseGraph(dr, closures, without, &plain), truth).rmse_m;
+  EXPECT_TRUE(plain.rejected_closures.empty());  // every biased closure passes its own test
+  EXPECT_TRUE(plain.pair_rejected_closures.empty());
+
+  PoseGraphReport report;
+  const double ate = AbsoluteTrajectoryError(OptimizePoseGraph(dr, closures, {}, &report), truth).rmse_m;
+  ASSERT_EQ(report.rejected_pairs.size(), 1u);
+  EXPECT_EQ(report.rejected_pairs[0], std::make_pair(0, 2));
+  ASSERT_EQ(report.pair_rejected_closures.size(), far.size());
+  for (size_t k = 0; k < far.size(); ++k) EXPECT_EQ(report.pair_rejected_closures[k], static_cast<int>(neighbours + k));
+  EXPECT_NEAR(ate, ate_clean, 1e-3);
+  EXPECT_GT(ate_without, ate_clean + 0.02);  // measured: 0.036 m against ~0
+}
+
+// With nothing else tying its two lines, a pair's residual is its disagreement with the DR: the
+// pair test leaves it (the acceptance tests judge that).
+TEST(PoseGraphPairTest, KeepsAPairThatAloneTiesItsLines) {
+  const std::vector<Trajectory> truth = Lawnmower(2, 200.0, 30.0);
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
+  for (LoopClosure& c : closures) c.a_from_b.translation().y() += 0.4;
+  PoseGraphReport report;
+  OptimizePoseGraph(truth, closures, {}, &report);
+  EXPECT_TRUE(report.rejected_pairs.empty());
+  EXPECT_TRUE(report.pair_rejected_closures.empty());
+}
+
 }  // namespace
 }  // namespace sss::slam

@@ -14,6 +14,7 @@
 #include "sss/eval/evaluate_run.h"
 
 #include "sss/core/error.h"
+#include "sss/core/statistics.h"
 #include "sss/eval/closure_error.h"
 #include "sss/eval/landmark_consistency.h"
 #include "sss/eval/landmark_depth.h"
@@ -153,6 +154,42 @@ json MatchQualityJson(const std::vector<match::MatchQuality>& quality) {
   return {{"pairs", pairs},
           {"overall", {{"matches", matches}, {"correct", correct},
                        {"precision", Round(matches > 0 ? static_cast<double>(correct) / matches : 0.0)}}}};
+}
+
+// The correct matches' displacement along a's look direction (match::MatchError), by viewing
+// geometry (seen from opposite sides or the same side) and mean ground range, in `bins` bands of
+// max_range_m / bins; and, per match, every field as a column (for plots and scripts).
+json MatchViewGeometryJson(const std::vector<match::MatchError>& errors, double max_range_m, int bins = 5) {
+  json rows = json::array();
+  const double band = max_range_m / bins;
+  for (const bool opposite : {true, false})
+    for (int k = 0; k < bins; ++k) {
+      std::vector<double> look, across;
+      for (const match::MatchError& e : errors) {
+        const double range = 0.5 * (e.ground_range_a_m + e.ground_range_b_m);
+        if (!e.correct || e.opposite_sides != opposite || range < k * band || range >= (k + 1) * band) continue;
+        look.push_back(e.along_look_a_m);
+      }
+      if (look.empty()) continue;
+      rows.push_back({{"opposite_sides", opposite}, {"ground_range_from_m", Round(k * band)},
+                      {"ground_range_to_m", Round((k + 1) * band)}, {"correct_matches", look.size()},
+                      {"along_look_a_median_m", Round(Median(look))}});
+    }
+  json columns = {{"cast", json::array()}, {"correct", json::array()}, {"along_m", json::array()},
+                  {"across_m", json::array()}, {"along_look_a_m", json::array()},
+                  {"ground_range_a_m", json::array()}, {"ground_range_b_m", json::array()},
+                  {"opposite_sides", json::array()}};
+  for (const match::MatchError& e : errors) {
+    columns["cast"].push_back(e.cast ? 1 : 0);
+    columns["correct"].push_back(e.correct ? 1 : 0);
+    columns["along_m"].push_back(Round(e.along_m, 1e-3));
+    columns["across_m"].push_back(Round(e.across_m, 1e-3));
+    columns["along_look_a_m"].push_back(Round(e.along_look_a_m, 1e-3));
+    columns["ground_range_a_m"].push_back(Round(e.ground_range_a_m, 1e-2));
+    columns["ground_range_b_m"].push_back(Round(e.ground_range_b_m, 1e-2));
+    columns["opposite_sides"].push_back(e.opposite_sides ? 1 : 0);
+  }
+  return {{"by_geometry", rows}, {"per_match", columns}};
 }
 
 json SignedJson(const SignedErrorStats& s, const std::string& unit) {
@@ -418,8 +455,10 @@ RunEvaluation EvaluateRun(const fs::path& run_dir, const EvaluateOptions& args) 
     std::set<std::pair<int, int>> pairs;
     for (const PixelMatch& m : matches) pairs.insert({m.swath_a, m.swath_b});
     for (const Correspondence& c : survey->truth->correspondences) pairs.insert({c.swath_a, c.swath_b});
+    std::vector<match::MatchError> per_match;
     json j = MatchQualityJson(
-        match::EvaluateMatches(matches, *survey, {pairs.begin(), pairs.end()}, args.match));
+        match::EvaluateMatches(matches, *survey, {pairs.begin(), pairs.end()}, args.match, &per_match));
+    j["view_geometry"] = MatchViewGeometryJson(per_match, survey->sonar.max_range_m);
     j["correct_distance_m"] = args.match.correct_distance_m;
     j["matches"] = metrics["correspondences_used_by_run"];
     metrics["match_quality"] = j;

@@ -88,9 +88,11 @@ std::string GraphSummary(const GraphStage& g) {
   const slam::PoseGraphReport& r = g.report;
   const std::string poses =
       r.poses == r.pings ? fmt::format("{} poses", r.poses) : fmt::format("{} key poses of {} pings", r.poses, r.pings);
-  return fmt::format("{}, {} odometry and {} loop-closure factors ({} removed by the graph's test), {} position "
+  return fmt::format("{}, {} odometry and {} loop-closure factors ({} removed by the graph's test, {} with {} swath "
+                     "pairs by the pair test), {} position "
                      "fixes ({} rejected), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale error {:+.3f} % +- {:.3f} %",
-                     poses, r.odometry_factors, r.closure_factors, r.rejected_closures.size(), r.fixes_used,
+                     poses, r.odometry_factors, r.closure_factors, r.rejected_closures.size(),
+                     r.pair_rejected_closures.size(), r.rejected_pairs.size(), r.fixes_used,
                      r.fixes_rejected, r.solves, r.initial_cost, r.final_cost, 100.0 * r.speed_scale_error,
                      100.0 * r.speed_scale_sigma);
 }
@@ -209,6 +211,8 @@ GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures,
     if (closures->problems[k].outcome == slam::ProblemOutcome::kAccepted) accepted_index.push_back(k);
   for (const int k : out.report.rejected_closures)
     closures->problems[accepted_index[k]].outcome = slam::ProblemOutcome::kRejectedByGraph;
+  for (const int k : out.report.pair_rejected_closures)
+    closures->problems[accepted_index[k]].outcome = slam::ProblemOutcome::kPairInconsistentWithGraph;
   closures->report = slam::ClosureReport::Of(closures->problems);
   return out;
 }

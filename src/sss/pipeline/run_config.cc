@@ -86,6 +86,8 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"pose_graph", "speed_scale_min_significance", &g.speed_scale_min_significance, "an estimate below this many sigmas is dropped (0 = always kept)"},
       {"pose_graph", "closure_gate_chi2", &g.closure_gate_chi2, "closures with a larger squared whitened residual after the solve are removed (6 dof; 0 = no test)"},
       {"pose_graph", "closure_gate_rounds", &g.closure_gate_rounds, "rounds of that test, at most"},
+      {"pose_graph", "pair_gate_max_median_m", &g.pair_gate_max_median_m, "a swath pair whose closures disagree with the graph by more than this across track (median) loses them, m; 0 = no test"},
+      {"pose_graph", "pair_gate_rounds", &g.pair_gate_rounds, "swath pairs the pair test removes at most"},
       {"pose_graph", "closure_gate_min_sigma_m", &g.closure_gate_min_sigma_m, "floor added to each closure's translation sigmas in that test, m"},
       {"pose_graph", "closure_gate_min_sigma_rad", &g.closure_gate_min_sigma_rad, "floor added to its rotation sigmas, rad"},
       {"pose_graph", "max_fix_gap_s", &g.max_fix_gap_s, "a fix between two pings further apart than this is not used (a turn), s"},

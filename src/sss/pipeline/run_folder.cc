@@ -223,6 +223,7 @@ json RunJson(const RunResult& r) {
                            {"inconsistent_with_pair", cr.inconsistent_with_pair},
                            {"rejected_by_graph", cr.rejected_by_graph},
                            {"too_uncertain", cr.too_uncertain},
+                           {"pair_inconsistent_with_graph", cr.pair_inconsistent_with_graph},
                            {"disagreement_not_reduced", cr.disagreement_not_reduced}};
   const bool fixes_in_graph = g.fixes_used + g.fixes_rejected > 0;
   if (!r.fixes.files.empty()) {

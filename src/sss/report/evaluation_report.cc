@@ -365,6 +365,7 @@ constexpr const char* kPageScript = R"JS(
              hovertemplate: '%{marker.color:.2f} m<extra>correction</extra>'});
   // Every relative-pose problem: accepted closures green, rejected ones coloured by reason (the legend hides any).
   const outcomeColour = {accepted: 'rgba(44,160,44,0.6)', rejected_by_graph: 'rgba(214,39,40,0.8)',
+                         pair_inconsistent_with_graph: 'rgba(255,215,0,0.8)',
                          inconsistent_with_pair: 'rgba(255,127,14,0.6)', inconsistent_with_dr: 'rgba(148,103,189,0.6)',
                          too_uncertain: 'rgba(127,127,127,0.5)', not_converged: 'rgba(140,86,75,0.5)',
                          no_covariance: 'rgba(227,119,194,0.5)', no_geometry: 'rgba(188,189,34,0.5)',

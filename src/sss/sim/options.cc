@@ -43,7 +43,7 @@ std::string SeabedOptions::Check() const {
       Positive("ripple_wavelength_m", ripple_wavelength_m),
       Fraction("ripple_fraction", ripple_fraction), Positive("sediment_patch_m", sediment_patch_m),
       NonNegative("sediment_contrast", sediment_contrast),
-      NonNegative("texture_contrast", texture_contrast), Positive("texture_scale_m", texture_scale_m),
+      NonNegative("texture_contrast", texture_contrast), NonNegative("texture_relief_m", texture_relief_m), Positive("texture_scale_m", texture_scale_m),
       trawl_marks >= 0 ? "" : "trawl_marks: expected an integer >= 0",
       Positive("trawl_width_m", trawl_width_m), NonNegative("trawl_depth_m", trawl_depth_m),
       NonNegative("trawl_spacing_m", trawl_spacing_m), Fraction("trawl_darkening", trawl_darkening),

@@ -27,6 +27,7 @@ struct SeabedOptions {
   double sediment_contrast = 0.6;    // reflectivity ratio spread between sediments, 0..1
   double texture_contrast = 0.35;    // std of the fine log-reflectivity texture
   double texture_scale_m = 0.6;      // correlation length of the fine texture, m
+  double texture_relief_m = 0.0;     // std of a fine relief with the texture's correlation length, m (0 = none)
   int trawl_marks = 14;              // number of trawl marks (pairs of grooves)
   double trawl_width_m = 1.2;        // groove width (Gaussian 1/e half width x 2), m
   double trawl_depth_m = 0.15;       // groove depth, m

@@ -177,6 +177,19 @@ SimulatorOptions Rocky() {
   return o;
 }
 
+// `rocky` with a fine seabed relief (3 cm std at the texture's 0.6 m correlation length) under
+// its reflectivity texture: pebbles, shell and small ripples that a sonar shades by their slope
+// towards it, so that the texture looks different from each side, the more so at grazing angles.
+// Seen from opposite sides at 40-76 m, correct matches are displaced towards each sonar by
+// ~0.27 m (0.53 m apart, seed 1), as on the independent test surveys of issue 11; at 19-38 m
+// by < 0.05 m. Same plan, sonar and DR as `rocky` (same seeds: the same DR errors).
+SimulatorOptions Relief() {
+  SimulatorOptions o = Rocky();
+  o.name = "relief";
+  o.seabed.texture_relief_m = 0.03;
+  return o;
+}
+
 // The fixes benchmark: a survey with a DR heading bias of >= 0.3 deg, tracked from the ship by
 // USBL. A constant heading bias (the logged yaw carries it too) rotates the whole DR survey about
 // its start, which relative constraints such as loop closures cannot see; absolute fixes can.
@@ -224,7 +237,7 @@ SimulatorOptions Campaign() {
 }  // namespace
 
 std::vector<std::string> PresetNames() {
-  return {"small", "paper", "micro-auv", "rocky", "tracked", "campaign"};
+  return {"small", "paper", "micro-auv", "rocky", "relief", "tracked", "campaign"};
 }
 
 SimulatorOptions PresetOptions(const std::string& name) {
@@ -232,10 +245,11 @@ SimulatorOptions PresetOptions(const std::string& name) {
   if (name == "small") return Small();
   if (name == "micro-auv") return MicroAuv();
   if (name == "rocky") return Rocky();
+  if (name == "relief") return Relief();
   if (name == "tracked") return Tracked();
   if (name == "campaign") return Campaign();
   throw std::invalid_argument("unknown preset '" + name +
-                              "' (expected small, paper, micro-auv, rocky, tracked or campaign)");
+                              "' (expected small, paper, micro-auv, rocky, relief, tracked or campaign)");
 }
 
 }  // namespace sss::sim

@@ -14,7 +14,7 @@ namespace {
 // Stream ids for HashSeed: one per independent random field.
 enum Stream : int64_t {
   kHills = 1, kRoughMask, kRough, kRippleMask, kRippleDirection, kRipplePhase, kSediment,
-  kTexture, kTrawl, kBoulders, kDebris, kBoulderFieldMask, kBoulderFields,
+  kTexture, kTrawl, kBoulders, kDebris, kBoulderFieldMask, kBoulderFields, kTextureRelief,
 };
 
 double SmoothStep(double edge0, double edge1, double x) {
@@ -210,6 +210,7 @@ Seabed GenerateSeabed(const SeabedOptions& o, const Extent& extent, uint64_t see
   const uint64_t s_ripple_dir = HashSeed(seed, {kRippleDirection});
   const uint64_t s_ripple_phase = HashSeed(seed, {kRipplePhase});
   const uint64_t s_sediment = HashSeed(seed, {kSediment}), s_texture = HashSeed(seed, {kTexture});
+  const uint64_t s_texture_relief = HashSeed(seed, {kTextureRelief});
   const double ripple_base_direction = Rng(s_ripple_dir).Uniform(0.0, std::numbers::pi);
   // Value noise of two octaves has a standard deviation of about 0.3; scale it to unit std.
   constexpr double kTextureNorm = 3.2;
@@ -234,6 +235,10 @@ Seabed GenerateSeabed(const SeabedOptions& o, const Extent& extent, uint64_t see
                              3.0 * Fbm(s_ripple_phase, north, east, ripple_warp);
         depth += ripple_w * o.ripple_amplitude_m * std::sin(phase);
       }
+      // Fine relief (pebbles, shell, small ripples): it shades the seabed differently from each
+      // side, unlike the reflectivity texture below, and more so at grazing angles.
+      if (o.texture_relief_m > 0.0)
+        depth += o.texture_relief_m * kTextureNorm * Fbm(s_texture_relief, north, east, texture);
       depth += layers.groove(r, c) - layers.raise(r, c);
       g.depth_m(r, c) = static_cast<float>(depth);
 

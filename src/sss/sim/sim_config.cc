@@ -68,6 +68,7 @@ std::vector<Field> Fields(SimulatorOptions& o) {
       {"seabed", "sediment_contrast", &b.sediment_contrast, "log-reflectivity spread between sediments"},
       {"seabed", "texture_contrast", &b.texture_contrast, "std of fine log-reflectivity texture"},
       {"seabed", "texture_scale_m", &b.texture_scale_m, "m, correlation length of the texture"},
+      {"seabed", "texture_relief_m", &b.texture_relief_m, "m, std of a fine relief with the texture's correlation length (0 = none); shades differently from each side"},
       {"seabed", "trawl_marks", &b.trawl_marks, "number of trawl marks (pairs of grooves)"},
       {"seabed", "trawl_width_m", &b.trawl_width_m, "m, groove width"},
       {"seabed", "trawl_depth_m", &b.trawl_depth_m, "m, groove depth"},

@@ -49,8 +49,8 @@ using ProgressCallback = std::function<void(const std::string& stage, double fra
 // Preconditions: options.Check() is empty.
 SimulationResult Simulate(const SimulatorOptions& options, const ProgressCallback& progress = {});
 
-// The names of the built-in presets ("small", "paper", "micro-auv", "rocky", "tracked"; see
-// docs/simulator.md), and a preset's options.
+// The names of the built-in presets ("small", "paper", "micro-auv", "rocky", "relief", "tracked",
+// "campaign"; see docs/simulator.md), and a preset's options.
 std::vector<std::string> PresetNames();
 // Throws std::invalid_argument for an unknown name.
 SimulatorOptions PresetOptions(const std::string& name);

@@ -6,7 +6,7 @@
 namespace sss::slam {
 namespace {
 
-constexpr std::array<std::pair<ProblemOutcome, const char*>, 9> kNames = {{
+constexpr std::array<std::pair<ProblemOutcome, const char*>, 10> kNames = {{
     {ProblemOutcome::kAccepted, "accepted"},
     {ProblemOutcome::kNotConverged, "not_converged"},
     {ProblemOutcome::kNoCovariance, "no_covariance"},
@@ -15,6 +15,7 @@ constexpr std::array<std::pair<ProblemOutcome, const char*>, 9> kNames = {{
     {ProblemOutcome::kInconsistentWithDr, "inconsistent_with_dr"},
     {ProblemOutcome::kInconsistentWithPair, "inconsistent_with_pair"},
     {ProblemOutcome::kRejectedByGraph, "rejected_by_graph"},
+    {ProblemOutcome::kPairInconsistentWithGraph, "pair_inconsistent_with_graph"},
     {ProblemOutcome::kTooUncertain, "too_uncertain"},
 }};
 

@@ -21,6 +21,7 @@ enum class ProblemOutcome {
   kInconsistentWithPair,     // disagrees with the other closures of its swath pair
   kRejectedByGraph,          // its residual after the pose-graph solve fails the chi-square test
   kTooUncertain,             // its horizontal sigma exceeds the acceptance limit
+  kPairInconsistentWithGraph,  // its swath pair's closures disagree with the graph (the pair test)
 };
 
 // "accepted", "not_converged", ...: the names used in loop_closures.csv and run.json.

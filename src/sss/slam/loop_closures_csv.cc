@@ -52,7 +52,7 @@ std::vector<slam::LoopClosure> ReadLoopClosuresCsv(const std::filesystem::path& 
     if (status >= 0 && !slam::OutcomeFromName(row.cells[status], &c.outcome))
       throw InputError(table.file(), "line " + std::to_string(row.line),
                        "column 'status': expected accepted, not_converged, no_covariance, disagreement_not_reduced, "
-                       "no_geometry, inconsistent_with_dr, inconsistent_with_pair, rejected_by_graph or too_uncertain, got '" +
+                       "no_geometry, inconsistent_with_dr, inconsistent_with_pair, rejected_by_graph, pair_inconsistent_with_graph or too_uncertain, got '" +
                            row.cells[status] + "'");
     out.push_back(c);
   }

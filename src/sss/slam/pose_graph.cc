@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <ceres/ceres.h>
 #include <spdlog/spdlog.h>
@@ -65,6 +66,8 @@ std::string PoseGraphOptions::Check() const {
   if (!(speed_scale_min_significance >= 0.0)) return "speed_scale_min_significance: expected a number >= 0";
   if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
   if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
+  if (!(pair_gate_max_median_m >= 0.0)) return "pair_gate_max_median_m: expected a number >= 0 (0 = no test)";
+  if (pair_gate_rounds < 0) return "pair_gate_rounds: expected an integer >= 0";
   if (!(closure_gate_min_sigma_m >= 0.0) || !(closure_gate_min_sigma_rad >= 0.0))
     return "closure_gate_min_sigma_m, closure_gate_min_sigma_rad: expected numbers >= 0";
   if (!(max_fix_gap_s > 0.0)) return "max_fix_gap_s: expected a number > 0";
@@ -470,7 +473,72 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     closure_tests = std::move(kept_tests);
     solve(o.final_iterations);
   }
+  // The pair test: the pair whose closures disagree most with the graph across track, in the
+  // median, loses them all while that median exceeds the limit.
+  for (int round = 0; o.pair_gate_max_median_m > 0.0 && round < o.pair_gate_rounds; ++round) {
+    std::map<std::pair<int, int>, std::vector<double>> across_of_pair;
+    for (size_t k = 0; k < closure_blocks.size(); ++k) {
+      double residual[6];
+      problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
+      const Eigen::Matrix<double, 6, 1> error = closure_tests[k].first.triangularView<Eigen::Upper>().solve(
+          Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
+      const LoopClosure& c = closures[closure_blocks[k].first];
+      across_of_pair[{c.swath_a, c.swath_b}].push_back(error(1));
+    }
+    // Candidates over the limit, worst first. A pair is only removed while other closures still
+    // tie its two swaths (through other swaths): without them its residual is its disagreement
+    // with the DR alone, which the acceptance tests have judged already.
+    std::vector<std::pair<double, std::pair<int, int>>> over;
+    for (auto& [pair, across] : across_of_pair) {
+      std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
+      const double median = std::abs(across[across.size() / 2]);
+      if (median > o.pair_gate_max_median_m) over.push_back({median, pair});
+    }
+    std::sort(over.begin(), over.end(), std::greater<>());
+    auto tied_without = [&](const std::pair<int, int>& removed) {
+      std::vector<bool> reached(dr.size(), false);
+      std::vector<int> stack = {removed.first};
+      reached[removed.first] = true;
+      while (!stack.empty()) {
+        const int s = stack.back();
+        stack.pop_back();
+        for (const auto& [pair, across] : across_of_pair) {
+          if (pair == removed || (pair.first != s && pair.second != s)) continue;
+          const int other = pair.first == s ? pair.second : pair.first;
+          if (!reached[other]) reached[other] = true, stack.push_back(other);
+        }
+      }
+      return static_cast<bool>(reached[removed.second]);
+    };
+    std::pair<int, int> worst{-1, -1};
+    double worst_median = 0.0;
+    for (const auto& [median, pair] : over)
+      if (tied_without(pair)) {
+        worst = pair, worst_median = median;
+        break;
+      }
+    if (worst.first < 0) break;
+    r.rejected_pairs.push_back(worst);
+    spdlog::debug("pose graph: swath pair {}-{} disagrees with the graph by {:.3f} m across track (median): its closures removed",
+                  worst.first, worst.second, worst_median);
+    std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
+    std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
+    for (size_t k = 0; k < closure_blocks.size(); ++k) {
+      const LoopClosure& c = closures[closure_blocks[k].first];
+      if (std::make_pair(c.swath_a, c.swath_b) == worst) {
+        problem.RemoveResidualBlock(closure_blocks[k].second);
+        r.pair_rejected_closures.push_back(closure_blocks[k].first);
+        --r.closure_factors;
+      } else {
+        kept.push_back(closure_blocks[k]), kept_tests.push_back(closure_tests[k]);
+      }
+    }
+    closure_blocks = std::move(kept);
+    closure_tests = std::move(kept_tests);
+    solve(o.final_iterations);
+  }
   std::sort(r.rejected_closures.begin(), r.rejected_closures.end());
+  std::sort(r.pair_rejected_closures.begin(), r.pair_rejected_closures.end());
   r.speed_scale_error = scale_error;
   r.world_velocity_error_mps = Eigen::Vector2d(world_velocity[0], world_velocity[1]);
   if (calibrate || estimate_heading) {

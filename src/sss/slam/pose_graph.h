@@ -67,6 +67,15 @@ struct PoseGraphOptions {
   int closure_gate_rounds = 2;
   double closure_gate_min_sigma_m = 0.15;      // m, added in quadrature per translation axis
   double closure_gate_min_sigma_rad = 0.003;   // rad, per rotation axis
+  // The pair test, after the closures' own: the closures of one swath pair can all be displaced
+  // alike (two lines seen from opposite sides at grazing angles, where relief shades the seabed
+  // differently from each side: measured 0.5 m across track at 40-76 m on rocky with fine
+  // relief), so each passes its chi-square test while the pair pulls the graph. When the median
+  // across-track residual of a pair's closures exceeds pair_gate_max_median_m, the pair with the
+  // largest one loses all its closures and the graph is re-solved, up to pair_gate_rounds times.
+  // 0 = no test.
+  double pair_gate_max_median_m = 0.1;  // m
+  int pair_gate_rounds = 5;
   // Absolute position fixes (only used when OptimizePoseGraph is given fixes).
   // A fix between two pings further apart than this is not used (a turn cut out of the survey,
   // where the straight line between the two pings is not the path).
@@ -136,6 +145,9 @@ struct PoseGraphReport {
   Eigen::Vector2d world_velocity_error_mps = Eigen::Vector2d::Zero();  // north, east, m/s
   // Indices (into `closures`) of the closures the graph's test removed.
   std::vector<int> rejected_closures;
+  // ... and those the pair test removed (pair_gate_max_median_m), with the pairs, worst first.
+  std::vector<int> pair_rejected_closures;
+  std::vector<std::pair<int, int>> rejected_pairs;
   // Per input fix: its outcome and, for fixes placed in the graph (used or rejected), the
   // residual estimate - fix (north, east, m) after the final solve and before it (the DR's, as
   // given); NaN for the others.

@@ -289,6 +289,7 @@ ClosureReport ClosureReport::Of(const std::vector<LoopClosure>& outcomes) {
       case ProblemOutcome::kInconsistentWithPair: ++r.inconsistent_with_pair; break;
       case ProblemOutcome::kRejectedByGraph: ++r.rejected_by_graph; break;
       case ProblemOutcome::kTooUncertain: ++r.too_uncertain; break;
+      case ProblemOutcome::kPairInconsistentWithGraph: ++r.pair_inconsistent_with_graph; break;
     }
   }
   return r;

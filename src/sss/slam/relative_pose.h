@@ -117,7 +117,8 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
 struct ClosureReport {
   int problems = 0, accepted = 0;
   int not_converged = 0, no_covariance = 0, disagreement_not_reduced = 0, no_geometry = 0;
-  int inconsistent_with_dr = 0, inconsistent_with_pair = 0, rejected_by_graph = 0, too_uncertain = 0;
+  int inconsistent_with_dr = 0, inconsistent_with_pair = 0, rejected_by_graph = 0, too_uncertain = 0,
+      pair_inconsistent_with_graph = 0;
 
   // Counts `outcomes` into the fields above (problems = their number).
   static ClosureReport Of(const std::vector<LoopClosure>& outcomes);
