@@ -1,6 +1,6 @@
 // Loop-closure benchmark (issue 11): for each seed, simulate the preset, run `sss-slam run`
 // (no mosaics) with today's back end and with the reference configuration (the paper's 2x
-// disagreement rule, no DR calibration, no graph test, nearest-nadir depth prior), evaluate both
+// disagreement rule, no DR calibration, no graph or pair test, nearest-nadir depth prior), evaluate both
 // against the truth, and print per seed the raw ATE and the observable ATE (after the best
 // rotation + scale about the first ping) of DR and SLAM, the closures accepted, and the worst
 // swath pair's across-track closure error (|median| = bias, RMS); with --pairs also the
@@ -31,7 +31,7 @@ using nlohmann::json;
 // The back end before issue 11, as options of today's binary.
 constexpr const char* kReferenceConfig =
     "relative_pose:\n  acceptance: disagreement_reduction\n  depth_prior_interpolate: false\n"
-    "pose_graph:\n  estimate_speed_scale: false\n  closure_gate_chi2: 0\n";
+    "pose_graph:\n  estimate_speed_scale: false\n  closure_gate_chi2: 0\n  pair_gate_max_median_m: 0\n";
 
 struct Outcome {
   bool ok = false;
