@@ -3,7 +3,8 @@
 // disagreement rule, no DR calibration, no graph or pair test, nearest-nadir depth prior), evaluate both
 // against the truth, and print per seed the raw ATE and the observable ATE (after the best
 // rotation + scale about the first ping) of DR and SLAM, the closures accepted, and the worst
-// swath pair's across-track closure error (|median| = bias, RMS); with --pairs also the
+// swath pair's across-track closure error (|median| = bias, RMS), the matching precision and the
+// view-dependent displacement of correct matches seen from opposite sides; with --pairs also the
 // per-pair table. Ends with the issue's targets checked over all seeds.
 //
 // Usage: bench_closures SSS_SLAM_BINARY PRESET SEED [SEED...] [--pairs] [--no-reference]
@@ -39,6 +40,10 @@ struct Outcome {
   int accepted = 0, problems = 0;
   double worst_median = 0, worst_rms = 0;
   std::string worst_median_pair, worst_rms_pair;
+  // Matches against the truth: precision, and the largest displacement along the look direction
+  // of correct matches seen from opposite sides (median per ground-range band of >= 30 matches;
+  // positive = each sonar sees the point nearer itself).
+  double precision = 0, opposite_displacement = 0;
   json pairs;
   double run_s = 0;
 };
@@ -58,6 +63,13 @@ Outcome RunAndEvaluate(const std::string& binary, const std::string& survey, con
   o.obs_dr = m["observable_ate"]["dr"]["rmse_m"], o.obs_slam = m["observable_ate"]["slam"]["rmse_m"];
   const json& q = m["closure_quality"];
   o.accepted = q["overall"]["accepted"], o.problems = q["overall"]["problems"];
+  o.precision = m["match_quality"]["overall"]["precision"];
+  for (const json& band : m["match_quality"]["view_geometry"]["by_geometry"]) {
+    const double d = band["along_look_a_median_m"];
+    if (band["opposite_sides"].get<bool>() && band["correct_matches"].get<int>() >= 30 &&
+        std::abs(d) > std::abs(o.opposite_displacement))
+      o.opposite_displacement = d;
+  }
   o.pairs = q["pairs"];
   for (const json& p : q["pairs"]) {
     if (p["accepted"].get<int>() == 0) continue;
@@ -94,10 +106,13 @@ int main(int argc, char** argv) {
   std::printf("Loop closures on '%s': ATE = RMSE of the position error over all pings against the truth (m);\n"
               "observable = the same after removing the best rotation + scale about the first ping (what closures\n"
               "can see); worst pair = the largest |median| and RMS of the accepted closures' across-track error\n"
-              "against the true relative pose of their two pings (m). 'ref' = the back end before issue 11.\n",
+              "against the true relative pose of their two pings (m). 'ref' = the back end before issue 11.\n"
+              "prec = correct matches; opp disp = the largest median displacement of correct matches seen from\n"
+              "opposite sides, along the look direction, over ground-range bands (m; + = nearer each sonar).\n",
               preset.c_str());
-  std::printf("  %-5s %7s %7s %6s | %7s %7s %6s | %9s %14s %14s | %7s %7s | %6s\n", "seed", "ATE DR", "SLAM", "ratio",
-              "obs DR", "SLAM", "ratio", "accepted", "worst |median|", "worst RMS", "ref ATE", "ref obs", "run s");
+  std::printf("  %-5s %7s %7s %6s | %7s %7s %6s | %9s %14s %14s | %7s %7s | %6s %8s | %6s\n", "seed", "ATE DR", "SLAM",
+              "ratio", "obs DR", "SLAM", "ratio", "accepted", "worst |median|", "worst RMS", "ref ATE", "ref obs",
+              "prec", "opp disp", "run s");
   int failures = 0, worse_raw = 0, worse_obs = 0, ran = 0;
   double max_median = 0, max_rms = 0, max_ratio = 0, max_obs_ratio = 0, sum_ratio = 0, sum_obs_ratio = 0;
   std::string pair_rows;
@@ -118,11 +133,13 @@ int main(int argc, char** argv) {
     }
     ++ran;
     const double ratio = now.ate_slam / now.ate_dr, obs_ratio = now.obs_slam / now.obs_dr;
-    std::printf("  %-5s %7.2f %7.2f %6.2f | %7.2f %7.2f %6.2f | %4d/%-4d %7.2f (%-4s) %7.2f (%-4s) | %7s %7s | %6.1f\n",
+    std::printf("  %-5s %7.2f %7.2f %6.2f | %7.2f %7.2f %6.2f | %4d/%-4d %7.2f (%-4s) %7.2f (%-4s) | %7s %7s | %5.1f%% "
+                "%+8.2f | %6.1f\n",
                 seed.c_str(), now.ate_dr, now.ate_slam, ratio, now.obs_dr, now.obs_slam, obs_ratio, now.accepted,
                 now.problems, now.worst_median, now.worst_median_pair.c_str(), now.worst_rms,
                 now.worst_rms_pair.c_str(), reference ? std::to_string(ref.ate_slam).substr(0, 4).c_str() : "-",
-                reference ? std::to_string(ref.obs_slam).substr(0, 4).c_str() : "-", now.run_s);
+                reference ? std::to_string(ref.obs_slam).substr(0, 4).c_str() : "-", 100.0 * now.precision,
+                now.opposite_displacement, now.run_s);
     worse_raw += now.ate_slam > now.ate_dr;
     worse_obs += now.obs_slam > now.obs_dr;
     max_median = std::max(max_median, now.worst_median);

@@ -164,7 +164,7 @@ json MatchViewGeometryJson(const std::vector<match::MatchError>& errors, double 
   const double band = max_range_m / bins;
   for (const bool opposite : {true, false})
     for (int k = 0; k < bins; ++k) {
-      std::vector<double> look, across;
+      std::vector<double> look;
       for (const match::MatchError& e : errors) {
         const double range = 0.5 * (e.ground_range_a_m + e.ground_range_b_m);
         if (!e.correct || e.opposite_sides != opposite || range < k * band || range >= (k + 1) * band) continue;

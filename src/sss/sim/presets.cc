@@ -180,9 +180,9 @@ SimulatorOptions Rocky() {
 // `rocky` with a fine seabed relief (3 cm std at the texture's 0.6 m correlation length) under
 // its reflectivity texture: pebbles, shell and small ripples that a sonar shades by their slope
 // towards it, so that the texture looks different from each side, the more so at grazing angles.
-// Seen from opposite sides at 40-76 m, correct matches are displaced towards each sonar by
-// ~0.27 m (0.53 m apart, seed 1), as on the independent test surveys of issue 11; at 19-38 m
-// by < 0.05 m. Same plan, sonar and DR as `rocky` (same seeds: the same DR errors).
+// Seen from opposite sides at 38-76 m mean ground range, correct matches are displaced towards
+// each sonar by ~0.27 m (0.53 m apart, seed 1), as on the independent test surveys of issue 11;
+// at 19-38 m they sit 0.03 m apart. Same plan, sonar and DR as `rocky` (same seeds: the same DR errors).
 SimulatorOptions Relief() {
   SimulatorOptions o = Rocky();
   o.name = "relief";

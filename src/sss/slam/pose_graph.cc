@@ -483,7 +483,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       const Eigen::Matrix<double, 6, 1> error = closure_tests[k].first.triangularView<Eigen::Upper>().solve(
           Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
       const LoopClosure& c = closures[closure_blocks[k].first];
-      across_of_pair[{c.swath_a, c.swath_b}].push_back(error(1));
+      across_of_pair[{std::min(c.swath_a, c.swath_b), std::max(c.swath_a, c.swath_b)}].push_back(error(1));
     }
     // Candidates over the limit, worst first. A pair is only removed while other closures still
     // tie its two swaths (through other swaths): without them its residual is its disagreement
@@ -525,7 +525,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
     for (size_t k = 0; k < closure_blocks.size(); ++k) {
       const LoopClosure& c = closures[closure_blocks[k].first];
-      if (std::make_pair(c.swath_a, c.swath_b) == worst) {
+      if (std::make_pair(std::min(c.swath_a, c.swath_b), std::max(c.swath_a, c.swath_b)) == worst) {
         problem.RemoveResidualBlock(closure_blocks[k].second);
         r.pair_rejected_closures.push_back(closure_blocks[k].first);
         --r.closure_factors;
