@@ -478,6 +478,24 @@ constexpr const char* kPageScript = R"JS(
         layout('Matches per swath pair', 'swath pair', 'count', {barmode: 'group', xaxis: pairAxis}), config));
   }
 
+  // Correct matches' displacement along the look direction by viewing geometry and ground range:
+  // seen from opposite sides, view-dependent appearance shows as a positive offset that grows
+  // with range (each sonar sees the point nearer itself).
+  if (document.getElementById('plot-view-geometry')) {
+    const rows = m.match_quality.view_geometry.by_geometry;
+    const traces = [];
+    for (const [opposite, name, color] of [[true, 'seen from opposite sides', '#d62728'], [false, 'seen from the same side', '#1f77b4']]) {
+      const r = rows.filter(b => b.opposite_sides === opposite);
+      if (r.length === 0) continue;
+      traces.push({x: r.map(b => 0.5 * (b.ground_range_from_m + b.ground_range_to_m)), y: r.map(b => b.along_look_a_median_m),
+                   text: r.map(b => b.correct_matches + ' correct matches'), name: name, mode: 'lines+markers',
+                   type: 'scatter', marker: {color: color, size: 8}});
+    }
+    plots.push(Plotly.newPlot('plot-view-geometry', traces,
+        layout('Correct matches: displacement along the look direction', 'mean ground range [m]',
+               'median displacement [m] (+ = nearer each sonar)'), config));
+  }
+
   // Loop closures against the truth: one plot per swath pair, the error of every problem's
   // relative pose (along and across track) along swath a, accepted and rejected.
   const container = document.getElementById('closure-plots');
@@ -745,6 +763,9 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
 
   json data;
   data["metrics"] = metrics;
+  // Every match's errors stay in metrics.json: the page plots their summary by viewing geometry.
+  if (metrics.contains("match_quality") && metrics["match_quality"].contains("view_geometry"))
+    data["metrics"]["match_quality"]["view_geometry"].erase("per_match");
   data["dr"] = TopDown(dr);
   data["slam"] = TopDown(slam);
   if (reference) {
@@ -804,6 +825,8 @@ std::string WriteEvaluationReport(const fs::path& run_dir, const json& metrics,
   if (metrics.contains("ate")) html += "<div id=\"plot-ate\" class=\"sss-plot\"></div>\n";
   if (metrics.contains("landmark_consistency")) html += "<div id=\"plot-consistency\" class=\"sss-plot\"></div>\n";
   if (with_matches) html += "<div id=\"plot-matches\" class=\"sss-plot\"></div>\n";
+  if (metrics.contains("match_quality") && metrics["match_quality"].contains("view_geometry"))
+    html += "<div id=\"plot-view-geometry\" class=\"sss-plot\"></div>\n";
   if (with_residuals) html += "<div id=\"plot-residuals\" class=\"sss-plot\"></div>\n";
   if (metrics.contains("mosaic_consistency") && !metrics["mosaic_consistency"].value("per_pair", json::array()).empty())
     html += "<div id=\"plot-seams\" class=\"sss-plot\"></div>\n";
