@@ -180,15 +180,38 @@ TEST(PoseGraphPairTest, RemovesTheSwathPairWhoseClosuresDisagreeWithTheGraphAlik
 }
 
 // With nothing else tying its two lines, a pair's residual is its disagreement with the DR: the
-// pair test leaves it (the acceptance tests judge that).
+// pair test leaves it (the acceptance tests judge that). Closures all 0.4 m off across track
+// against a stiff DR: the graph stays at the DR, their median residual (0.4 m) exceeds the
+// limit, and only the tie rule keeps them.
 TEST(PoseGraphPairTest, KeepsAPairThatAloneTiesItsLines) {
   const std::vector<Trajectory> truth = Lawnmower(2, 200.0, 30.0);
-  std::vector<LoopClosure> closures = NeighbourClosures(truth, 200.0);
-  for (LoopClosure& c : closures) c.a_from_b.translation().y() += 0.4;
+  std::vector<LoopClosure> closures;
+  for (int n = 20; n < 190; n += 20) {
+    closures.push_back(TrueClosure(truth, 0, PingAtNorth(truth[0], n), 1, PingAtNorth(truth[1], n)));
+    closures.back().a_from_b.translation().y() += 0.4;
+  }
+  PoseGraphOptions options;
+  options.closure_gate_chi2 = 0.0;  // the pair test alone
+  options.odometry_translation_fraction = 1e-5;
+  options.min_odometry_translation_sigma_m = 1e-5;
+  options.odometry_roll_pitch_rad_per_sqrt_m = options.odometry_yaw_rad_per_sqrt_m = 1e-7;
   PoseGraphReport report;
-  OptimizePoseGraph(truth, closures, {}, &report);
+  const std::vector<Trajectory> out = OptimizePoseGraph(truth, closures, options, &report);
+  EXPECT_LT(AbsoluteTrajectoryError(out, truth).rmse_m, 0.05);  // the DR held
   EXPECT_TRUE(report.rejected_pairs.empty());
   EXPECT_TRUE(report.pair_rejected_closures.empty());
+  // The same error on the middle pair of four lines, which true closures of lines two apart tie
+  // through the others: now the pair is removed.
+  const std::vector<Trajectory> four = Lawnmower(4, 200.0, 30.0);
+  std::vector<LoopClosure> tied = NeighbourClosures(four, 200.0);
+  for (LoopClosure& c : tied)
+    if (c.swath_a == 1) c.a_from_b.translation().y() += 0.4;
+  const std::vector<LoopClosure> far = BiasedFarClosures(four, 200.0, 0.0);
+  tied.insert(tied.end(), far.begin(), far.end());
+  PoseGraphReport tied_report;
+  OptimizePoseGraph(four, tied, options, &tied_report);
+  ASSERT_EQ(tied_report.rejected_pairs.size(), 1u);
+  EXPECT_EQ(tied_report.rejected_pairs[0], std::make_pair(1, 2));
 }
 
 }  // namespace
