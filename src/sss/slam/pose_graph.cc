@@ -424,6 +424,30 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   }
   r.incremental_solves = r.solves;
   solve(o.final_iterations);
+  // Closure factor k's error (translation in ping a's frame, rotation vector) at the current
+  // solution, without the robust loss.
+  auto closure_error = [&](size_t k) {
+    double residual[6];
+    problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
+    return Eigen::Matrix<double, 6, 1>(closure_tests[k].first.triangularView<Eigen::Upper>().solve(
+        Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual)));
+  };
+  // Removes the closure factors marked in `remove` from the problem, listing them in `removed`.
+  auto remove_closures = [&](const std::vector<bool>& remove, std::vector<int>& removed) {
+    std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
+    std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
+    for (size_t k = 0; k < closure_blocks.size(); ++k) {
+      if (remove[k]) {
+        problem.RemoveResidualBlock(closure_blocks[k].second);
+        removed.push_back(closure_blocks[k].first);
+        --r.closure_factors;
+      } else {
+        kept.push_back(closure_blocks[k]), kept_tests.push_back(closure_tests[k]);
+      }
+    }
+    closure_blocks = std::move(kept);
+    closure_tests = std::move(kept_tests);
+  };
   // The graph's tests: the closures and the fixes whose residual the solution cannot explain are
   // removed together, and the graph is re-solved.
   const int rounds = std::max(o.closure_gate_chi2 > 0.0 ? o.closure_gate_rounds : 0,
@@ -435,17 +459,12 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
       problem.EvaluateResidualBlock(fix_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
       if (residual[0] * residual[0] + residual[1] * residual[1] > o.fix_gate_chi2) failing_fixes.push_back(k);
     }
-    std::vector<size_t> failing;
+    std::vector<bool> failing(closure_blocks.size(), false);
     for (size_t k = 0; o.closure_gate_chi2 > 0.0 && round < o.closure_gate_rounds && k < closure_blocks.size(); ++k) {
-      double residual[6];
-      problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
-      const auto& [sqrt_info, information] = closure_tests[k];
-      const Eigen::Matrix<double, 6, 1> error =
-          sqrt_info.triangularView<Eigen::Upper>().solve(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
-      const double chi2 = error.dot(information * error);
-      if (chi2 > o.closure_gate_chi2) failing.push_back(k);
+      const Eigen::Matrix<double, 6, 1> error = closure_error(k);
+      failing[k] = error.dot(closure_tests[k].second * error) > o.closure_gate_chi2;
     }
-    if (failing.empty() && failing_fixes.empty()) break;
+    if (std::find(failing.begin(), failing.end(), true) == failing.end() && failing_fixes.empty()) break;
     // Remove the failing closures and fixes from the solution; those pulled by the removed ones
     // may pass in the next round.
     std::vector<bool> remove_fix(fix_blocks.size(), false);
@@ -458,33 +477,18 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (size_t k = 0; k < fix_blocks.size(); ++k)
       if (!remove_fix[k]) kept_fixes.push_back(fix_blocks[k]);
     fix_blocks = std::move(kept_fixes);
-    std::vector<bool> remove(closure_blocks.size(), false);
-    for (const size_t k : failing) {
-      problem.RemoveResidualBlock(closure_blocks[k].second);
-      r.rejected_closures.push_back(closure_blocks[k].first);
-      remove[k] = true;
-      --r.closure_factors;
-    }
-    std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
-    std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
-    for (size_t k = 0; k < closure_blocks.size(); ++k)
-      if (!remove[k]) kept.push_back(closure_blocks[k]), kept_tests.push_back(closure_tests[k]);
-    closure_blocks = std::move(kept);
-    closure_tests = std::move(kept_tests);
+    remove_closures(failing, r.rejected_closures);
     solve(o.final_iterations);
   }
   // The pair test: the pair whose closures disagree most with the graph across track, in the
   // median, loses them all while that median exceeds the limit.
+  auto pair_of = [&](size_t k) {  // closure factor k's swath pair, lower swath first
+    const LoopClosure& c = closures[closure_blocks[k].first];
+    return std::make_pair(std::min(c.swath_a, c.swath_b), std::max(c.swath_a, c.swath_b));
+  };
   for (int round = 0; o.pair_gate_max_median_m > 0.0 && round < o.pair_gate_rounds; ++round) {
     std::map<std::pair<int, int>, std::vector<double>> across_of_pair;
-    for (size_t k = 0; k < closure_blocks.size(); ++k) {
-      double residual[6];
-      problem.EvaluateResidualBlock(closure_blocks[k].second, /*apply_loss_function=*/false, nullptr, residual, nullptr);
-      const Eigen::Matrix<double, 6, 1> error = closure_tests[k].first.triangularView<Eigen::Upper>().solve(
-          Eigen::Map<const Eigen::Matrix<double, 6, 1>>(residual));
-      const LoopClosure& c = closures[closure_blocks[k].first];
-      across_of_pair[{std::min(c.swath_a, c.swath_b), std::max(c.swath_a, c.swath_b)}].push_back(error(1));
-    }
+    for (size_t k = 0; k < closure_blocks.size(); ++k) across_of_pair[pair_of(k)].push_back(closure_error(k)(1));
     // Candidates over the limit, worst first. A pair is only removed while other closures still
     // tie its two swaths (through other swaths): without them its residual is its disagreement
     // with the DR alone, which the acceptance tests have judged already.
@@ -521,20 +525,9 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     r.rejected_pairs.push_back(worst);
     spdlog::debug("pose graph: swath pair {}-{} disagrees with the graph by {:.3f} m across track (median): its closures removed",
                   worst.first, worst.second, worst_median);
-    std::vector<std::pair<int, ceres::ResidualBlockId>> kept;
-    std::vector<std::pair<Eigen::Matrix<double, 6, 6>, Eigen::Matrix<double, 6, 6>>> kept_tests;
-    for (size_t k = 0; k < closure_blocks.size(); ++k) {
-      const LoopClosure& c = closures[closure_blocks[k].first];
-      if (std::make_pair(std::min(c.swath_a, c.swath_b), std::max(c.swath_a, c.swath_b)) == worst) {
-        problem.RemoveResidualBlock(closure_blocks[k].second);
-        r.pair_rejected_closures.push_back(closure_blocks[k].first);
-        --r.closure_factors;
-      } else {
-        kept.push_back(closure_blocks[k]), kept_tests.push_back(closure_tests[k]);
-      }
-    }
-    closure_blocks = std::move(kept);
-    closure_tests = std::move(kept_tests);
+    std::vector<bool> remove(closure_blocks.size(), false);
+    for (size_t k = 0; k < closure_blocks.size(); ++k) remove[k] = pair_of(k) == worst;
+    remove_closures(remove, r.pair_rejected_closures);
     solve(o.final_iterations);
   }
   std::sort(r.rejected_closures.begin(), r.rejected_closures.end());
