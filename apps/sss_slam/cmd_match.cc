@@ -143,6 +143,9 @@ CommandRunner RegisterMatch(CLI::App& app) {
   app.add_option("--cell", f.grid_cell_px, "FAST grid cell, matching-image px; default 16")->check(CLI::Range(4, 4096));
   app.add_option("--per-cell", f.per_cell, "corners kept per cell; default 4")->check(PositiveNumber());
   app.add_option("--fast-threshold", f.fast_threshold, "FAST threshold, grey levels; default 6")->check(CLI::Range(1, 255));
+  app.add_option("--min-corner-ratio", f.min_corner_ratio,
+                 "keypoints whose structure tensor eigenvalue ratio (smaller/larger) is below this are dropped as edges; 0 = keep all; default 0.1")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--size", f.keypoint_size_px, "SIFT keypoint size (the descriptor spans ~6x), px; default 4")
       ->check(PositiveNumber());
   app.add_option("--radius", m.radius_m, "geo search radius (floor of the DR-uncertainty radius), m; default 8")

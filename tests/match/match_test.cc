@@ -2,6 +2,7 @@
 // check against injected outliers, lines flown in opposite directions, and pairs without overlap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -205,6 +206,62 @@ TEST(MatchTest, MatchingImageHasSquarePixels) {
   // 257: their centres straddle nadir.
   EXPECT_DOUBLE_EQ(m.CanonicalColumn(m.columns_per_side - 1), m.bins_per_side - 1.5);
   EXPECT_DOUBLE_EQ(m.CanonicalColumn(m.columns_per_side), m.bins_per_side + 0.5);
+}
+
+// The structure tensor's eigenvalue ratio: 0 on a straight edge at any angle and on a flat patch,
+// near 1 at a right-angled corner and on a checkerboard.
+TEST(MatchTest, CornerRatioSeparatesCornersFromEdges) {
+  const int n = 41, c = 20;
+  cv::Mat_<uchar> vertical(n, n, uchar{40}), diagonal(n, n, uchar{40}), corner(n, n, uchar{40}),
+      checker(n, n, uchar{40}), flat(n, n, uchar{90});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      if (x >= c) vertical(y, x) = 200;
+      if (x + y >= 2 * c) diagonal(y, x) = 200;
+      if (x >= c && y >= c) corner(y, x) = 200;
+      if (((x / 2) + (y / 2)) % 2 == 0) checker(y, x) = 200;
+    }
+  EXPECT_LT(CornerRatio(vertical, c, c, 7), 1e-9);
+  EXPECT_LT(CornerRatio(diagonal, c, c, 7), 0.02);
+  EXPECT_GT(CornerRatio(corner, c, c, 7), 0.5);
+  EXPECT_GT(CornerRatio(checker, c, c, 7), 0.5);
+  EXPECT_EQ(CornerRatio(flat, c, c, 7), 0.0);
+  // A corner just outside the window is an edge inside it.
+  EXPECT_LT(CornerRatio(corner, c - 6, c + 6, 7), 1e-9);
+  FeatureOptions bad;
+  bad.corner_block_px = 6;
+  EXPECT_NE(bad.Check().find("corner_block_px"), std::string::npos);
+  bad = {};
+  bad.min_corner_ratio = 1.5;
+  EXPECT_NE(bad.Check().find("min_corner_ratio"), std::string::npos);
+}
+
+// Median displacement along a's look direction of the correct matches seen from opposite sides
+// (positive: each sonar places the point nearer itself), m.
+double OppositeSideDisplacement(const SmallRun& run) {
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<MatchError> errors;
+  EvaluateMatches(run.matches.pixel_matches, run.survey, pairs, {}, &errors);
+  std::vector<double> along_look;
+  for (const MatchError& e : errors)
+    if (e.correct && e.opposite_sides) along_look.push_back(e.along_look_a_m);
+  std::sort(along_look.begin(), along_look.end());
+  return along_look.empty() ? 0.0 : along_look[along_look.size() / 2];
+}
+
+// `small` seed 15 has trawl marks and ripples, whose lit and shaded walls swap between two sonars
+// looking from opposite sides: keypoints on those edges are matched nearer each sonar. Dropping
+// edge-like keypoints (the default corner test) removes most of that displacement. Measured:
+// +0.26 m without the test, +0.06 m with it.
+TEST(MatchTest, CornerTestRemovesTheDisplacementOfEdgeMatches) {
+  SurveyMatchOptions without;
+  without.features.min_corner_ratio = 0.0;
+  const SmallRun edges = MatchSmall(15, without), corners = MatchSmall(15);
+  EXPECT_GT(OppositeSideDisplacement(edges), 0.18);
+  EXPECT_LT(OppositeSideDisplacement(corners), 0.11);
+  EXPECT_GT(OppositeSideDisplacement(corners), -0.05);
+  // Most matches stay.
+  EXPECT_GT(corners.matches.pixel_matches.size(), 0.8 * edges.matches.pixel_matches.size());
 }
 
 }  // namespace

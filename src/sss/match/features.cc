@@ -64,6 +64,8 @@ std::string FeatureOptions::Check() const {
   if (fast_threshold < 1) return "fast_threshold: expected an integer >= 1";
   if (!(keypoint_size_px > 0.0)) return "keypoint_size_px: expected a number > 0";
   if (mask_margin_px < 0) return "mask_margin_px: expected an integer >= 0";
+  if (!(min_corner_ratio >= 0.0 && min_corner_ratio <= 1.0)) return "min_corner_ratio: expected a number in [0, 1]";
+  if (corner_block_px < 3 || corner_block_px % 2 == 0) return "corner_block_px: expected an odd integer >= 3";
   return "";
 }
 
@@ -117,6 +119,25 @@ MatchingImage MakeMatchingImage(const image::CanonicalSwath& canonical, const im
   return out;
 }
 
+double CornerRatio(const cv::Mat_<uchar>& image, int x, int y, int block) {
+  const int h = block / 2;
+  double xx = 0.0, yy = 0.0, xy = 0.0;
+  for (int r = std::max(y - h, 1); r <= std::min(y + h, image.rows - 2); ++r) {
+    const uchar* up = image[r - 1];
+    const uchar* mid = image[r];
+    const uchar* down = image[r + 1];
+    for (int c = std::max(x - h, 1); c <= std::min(x + h, image.cols - 2); ++c) {
+      const double gx = (up[c + 1] + 2.0 * mid[c + 1] + down[c + 1]) - (up[c - 1] + 2.0 * mid[c - 1] + down[c - 1]);
+      const double gy = (down[c - 1] + 2.0 * down[c] + down[c + 1]) - (up[c - 1] + 2.0 * up[c] + up[c + 1]);
+      xx += gx * gx, yy += gy * gy, xy += gx * gy;
+    }
+  }
+  const double half_trace = 0.5 * (xx + yy);
+  const double root = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+  const double larger = half_trace + root, smaller = half_trace - root;
+  return larger > 0.0 ? std::max(smaller, 0.0) / larger : 0.0;
+}
+
 SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
                              const FeatureOptions& o) {
   SwathFeatures out;
@@ -129,6 +150,13 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
   } else {
     cv::ORB::create(20000)->detect(m.image, keypoints, m.mask);
   }
+  // After the strongest per cell are chosen (dropping edges first, so that weaker corners fill
+  // the cells, was measured worse: small, 20 seeds, mean SLAM/DR ATE 0.60 against 0.51).
+  if (o.min_corner_ratio > 0.0)
+    std::erase_if(keypoints, [&](const cv::KeyPoint& kp) {
+      return CornerRatio(m.image, static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y), o.corner_block_px) <
+             o.min_corner_ratio;
+    });
   if (o.detector != Detector::kGridFast)
     for (cv::KeyPoint& kp : keypoints) kp.class_id = 0;  // no cell ranks: all take part in the coarse stage
   if (o.orient_by_heading) {

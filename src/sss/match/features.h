@@ -47,6 +47,13 @@ struct FeatureOptions {
   int fast_threshold = 6;           // FAST intensity threshold, grey levels
   double keypoint_size_px = 4.0;    // SIFT keypoint size; the descriptor spans ~6x this, px
   int mask_margin_px = 8;           // keypoints need this much usable image around them, px
+  // Keypoints on an edge rather than a corner are dropped: the smaller eigenvalue of the structure
+  // tensor (Sobel 3x3 gradients summed over corner_block_px x corner_block_px) over the larger
+  // must reach this. A straight edge (a trawl groove's wall, a shadow's rim, a ripple crest) fixes
+  // a position only across itself, and seen from the opposite side its lit and shaded faces swap:
+  // such matches sit up to the feature's width apart (docs/matching.md). 0 = keep all, 1.
+  double min_corner_ratio = 0.1;
+  int corner_block_px = 7;          // odd, matching-image px
   bool orient_by_heading = true;    // keypoint angle = heading (else SIFT/ORB's own or none)
 
   std::string Check() const;
@@ -76,6 +83,11 @@ struct SwathFeatures {
   std::vector<Eigen::Vector2d> position_m;  // geo-referenced (north, east) along the trajectory
   bool binary = false;                  // descriptors compare by Hamming distance
 };
+
+// The smaller over the larger eigenvalue of the structure tensor of `image` at pixel (x, y)
+// (Sobel 3x3 gradients, summed over a block x block window, clipped to the image): 0 on a
+// straight edge or a flat patch, 1 where gradients point every way alike.
+double CornerRatio(const cv::Mat_<uchar>& image, int x, int y, int block);
 
 SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical,
                              const image::SwathGeoreference& georeference,

@@ -34,6 +34,8 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"matching", "grid_cell_px", &f.grid_cell_px, "FAST grid cell, matching-image px"},
       {"matching", "per_cell", &f.per_cell, "corners kept per cell"},
       {"matching", "keypoint_size_px", &f.keypoint_size_px, "SIFT keypoint size, px"},
+      {"matching", "min_corner_ratio", &f.min_corner_ratio, "keypoints whose structure tensor's eigenvalue ratio is below this are dropped (edges), 1; 0 = keep all"},
+      {"matching", "corner_block_px", &f.corner_block_px, "window of that structure tensor, matching-image px (odd)"},
       {"matching", "radius_m", &m.radius_m, "search radius (floor of the DR-uncertainty radius), m"},
       {"matching", "drift_fraction", &m.drift_fraction, "radius growth per metre travelled, 1"},
       {"matching", "ratio", &m.ratio, "coarse-stage ratio test, 1"},
