@@ -172,9 +172,14 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
   }
   if (o.descriptor == Descriptor::kSift) {
     // Octave 0 for our own keypoints: describe at the matching image's resolution.
-    if (o.detector == Detector::kGridFast)
+    // They are described on the pyramid's first layer only, so one octave layer (3 + 1 blurred
+    // images instead of 3 + 3) gives the same descriptors with two Gaussian blurs fewer.
+    if (o.detector == Detector::kGridFast) {
       for (cv::KeyPoint& kp : keypoints) kp.octave = 0;
-    cv::SIFT::create()->compute(m.image, keypoints, out.descriptors);
+      cv::SIFT::create(0, 1)->compute(m.image, keypoints, out.descriptors);
+    } else {
+      cv::SIFT::create()->compute(m.image, keypoints, out.descriptors);
+    }
   } else {
     cv::ORB::create()->compute(m.image, keypoints, out.descriptors);
     out.binary = true;
