@@ -249,6 +249,17 @@ grep -q "group_window_m: 20" "$work/out" || fail "run --print-config does not li
 "$bin" run "$work/a" --print-config > "$work/run_config.yaml"
 expect 0 "" -- "$bin" run "$work/a" --config "$work/run_config.yaml" --no-mosaics --out "$work/run_cfg"
 cmp -s "$work/run1/trajectory_slam.csv" "$work/run_cfg/trajectory_slam.csv" || fail "run with its own printed config differs"
+# evaluate solves the run's problems again with the run's depth prior (run.json config).
+printf 'relative_pose:\n  depth_prior_between_sigma_per_m: 0.005\n' > "$work/run_prior.yaml"
+expect 0 "" -- "$bin" run "$work/a" --config "$work/run_prior.yaml" --no-mosaics --out "$work/run_prior"
+grep -q '"depth_prior_between_sigma_per_m": 0.005' "$work/run_prior/run.json" || fail "run.json lacks the depth prior's options"
+expect 0 "" -- "$bin" evaluate "$work/run_prior" --no-report
+expect 0 "" -- "$bin" evaluate "$work/run_cfg" --no-report
+python3 - "$work/run_prior/metrics.json" "$work/run_cfg/metrics.json" <<'PY' || fail "evaluate ignores the run's depth prior"
+import json, sys
+a, b = (json.load(open(p))["landmark_depth_error"]["with_prior"]["absolute"]["mean_m"] for p in sys.argv[1:])
+sys.exit(0 if a != b else 1)
+PY
 expect 2 "" -- "$bin" run "$work/missing" --out "$work/r"
 
 # Position fixes: --fixes and the survey folder's fixes.csv; bad files get one-line errors.
