@@ -7,7 +7,10 @@
 // view-dependent displacement of correct matches seen from opposite sides; with --pairs also the
 // per-pair table. Ends with the targets checked over all seeds.
 //
-// Usage: bench_closures SSS_SLAM_BINARY PRESET SEED [SEED...] [--pairs] [--no-reference]
+// Usage: bench_closures SSS_SLAM_BINARY PRESET SEED [SEED...] [--pairs] [--no-reference] [--config FILE]
+// --config: a `run --config` file for today's run (not the reference's), for before/after
+// comparisons of an option, e.g. `matching: {min_corner_ratio: 0}` (the front end before the
+// corner test).
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -86,15 +89,23 @@ Outcome RunAndEvaluate(const std::string& binary, const std::string& survey, con
 
 int main(int argc, char** argv) {
   std::vector<std::string> seeds;
-  bool pairs = false, reference = true;
+  bool pairs = false, reference = true, usage_error = false;
+  std::string now_config;
   for (int k = 3; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--pairs") pairs = true;
     else if (a == "--no-reference") reference = false;
+    else if (a == "--config" && k + 1 < argc) now_config = argv[++k];
+    else if (a.rfind("--", 0) == 0) usage_error = true;
     else seeds.push_back(a);
   }
-  if (argc < 4 || seeds.empty()) {
-    std::fprintf(stderr, "usage: %s SSS_SLAM_BINARY PRESET SEED [SEED...] [--pairs] [--no-reference]\n", argv[0]);
+  if (argc < 4 || seeds.empty() || usage_error) {
+    std::fprintf(stderr, "usage: %s SSS_SLAM_BINARY PRESET SEED [SEED...] [--pairs] [--no-reference] [--config FILE]\n",
+                 argv[0]);
+    return 2;
+  }
+  if (!now_config.empty() && !fs::is_regular_file(now_config)) {
+    std::fprintf(stderr, "%s: no such file (expected a `run --config` YAML file)\n", now_config.c_str());
     return 2;
   }
   const std::string binary = argv[1], preset = argv[2];
@@ -110,6 +121,7 @@ int main(int argc, char** argv) {
               "prec = correct matches; opp disp = the largest median displacement of correct matches seen from\n"
               "opposite sides, along the look direction, over ground-range bands (m; + = nearer each sonar).\n",
               preset.c_str());
+  if (!now_config.empty()) std::printf("Today's runs use --config %s.\n", now_config.c_str());
   std::printf("  %-5s %7s %7s %6s | %7s %7s %6s | %9s %14s %14s | %7s %7s | %6s %8s | %6s\n", "seed", "ATE DR", "SLAM",
               "ratio", "obs DR", "SLAM", "ratio", "accepted", "worst |median|", "worst RMS", "ref ATE", "ref obs",
               "prec", "opp disp", "run s");
@@ -124,7 +136,7 @@ int main(int argc, char** argv) {
       ++failures;
       continue;
     }
-    const Outcome now = RunAndEvaluate(binary, survey, (dir / ("run-" + seed)).string(), "");
+    const Outcome now = RunAndEvaluate(binary, survey, (dir / ("run-" + seed)).string(), now_config);
     const Outcome ref = reference ? RunAndEvaluate(binary, survey, (dir / ("ref-" + seed)).string(), config) : Outcome{};
     if (!now.ok || (reference && !ref.ok)) {
       std::printf("  %-5s run or evaluate failed\n", seed.c_str());
