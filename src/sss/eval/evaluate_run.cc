@@ -279,33 +279,8 @@ json ClosureQualityJson(const std::vector<slam::LoopClosure>& problems, const st
 slam::RelativePoseOptions RelativePoseOptionsOfRun(const json& run) {
   slam::RelativePoseOptions o;
   const json config = run.value("config", json::object());
-  o.group_window_m = config.value("group_window_m", o.group_window_m);
-  o.max_matches_per_problem = config.value("max_matches_per_problem", o.max_matches_per_problem);
-  o.min_disagreement_reduction = config.value("min_disagreement_reduction", o.min_disagreement_reduction);
-  o.accept_disagreement_m = config.value("accept_disagreement_m", o.accept_disagreement_m);
-  o.sigma_range_m = config.value("sigma_range_m", o.sigma_range_m);
-  o.beam_width_rad = config.value("beam_width_rad", o.beam_width_rad);
-  // The depth prior's own options (run.json since 2026-12-17; older runs: the defaults).
-  o.depth_prior_sigma_per_m = config.value("depth_prior_sigma_per_m", o.depth_prior_sigma_per_m);
-  o.depth_prior_interpolate = config.value("depth_prior_interpolate", o.depth_prior_interpolate);
-  o.depth_prior_between_sigma_per_m = config.value("depth_prior_between_sigma_per_m", o.depth_prior_between_sigma_per_m);
-  o.min_depth_prior_sigma_m = config.value("min_depth_prior_sigma_m", o.min_depth_prior_sigma_m);
-  o.depth_prior_any_swath = config.value("depth_prior_any_swath", o.depth_prior_any_swath);
-  o.depth_map_cell_m = config.value("depth_map_cell_m", o.depth_map_cell_m);
-  o.depth_map_min_sigma_m = config.value("depth_map_min_sigma_m", o.depth_map_min_sigma_m);
-  // The acceptance test's options, which decide whose landmarks count (the same era).
-  slam::ClosureConsistencyOptions& c = o.consistency;
-  c.max_sigma_m = config.value("consistency_max_sigma_m", c.max_sigma_m);
-  c.min_sigma_m = config.value("consistency_min_sigma_m", c.min_sigma_m);
-  c.min_sigma_yaw_rad = config.value("consistency_min_sigma_yaw_rad", c.min_sigma_yaw_rad);
-  c.dr_sigma_fraction = config.value("consistency_dr_sigma_fraction", c.dr_sigma_fraction);
-  c.dr_min_sigma_m = config.value("consistency_dr_min_sigma_m", c.dr_min_sigma_m);
-  c.dr_sigma_yaw_rad_per_sqrt_m = config.value("consistency_dr_sigma_yaw_rad_per_sqrt_m", c.dr_sigma_yaw_rad_per_sqrt_m);
-  c.dr_min_sigma_yaw_rad = config.value("consistency_dr_min_sigma_yaw_rad", c.dr_min_sigma_yaw_rad);
-  c.dr_gate_chi2 = config.value("consistency_dr_gate_chi2", c.dr_gate_chi2);
-  c.pair_drift_fraction = config.value("consistency_pair_drift_fraction", c.pair_drift_fraction);
-  c.pair_drift_yaw_rad_per_sqrt_m = config.value("consistency_pair_drift_yaw_rad_per_sqrt_m", c.pair_drift_yaw_rad_per_sqrt_m);
-  c.pair_gate_chi2 = config.value("consistency_pair_gate_chi2", c.pair_gate_chi2);
+  // Older runs store fewer of them: the rest stay at their defaults.
+  slam::VisitStoredOptions(o, [&](const char* name, auto& value) { value = config.value(name, value); });
   if (config.value("acceptance", std::string("consistency")) == "disagreement_reduction")
     o.acceptance = slam::ClosureAcceptance::kDisagreementReduction;
   if (const std::string e = o.Check(); !e.empty()) throw InputError("run.json", "config", e);

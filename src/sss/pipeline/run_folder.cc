@@ -193,39 +193,15 @@ json RunJson(const RunResult& r) {
   j["bins_per_side"] = survey.sonar.bins_per_side;  // after --bins: the pixels of matches.csv
   j["trajectory"] = r.trajectory_label;
   j["correspondences"] = o.oracle ? "oracle (truth/correspondences.csv)" : "detected";
-  j["config"] = {{"depth_prior", o.relative.depth_prior},
-                 {"depth_prior_sigma_per_m", o.relative.depth_prior_sigma_per_m},
-                 {"depth_prior_interpolate", o.relative.depth_prior_interpolate},
-                 {"depth_prior_between_sigma_per_m", o.relative.depth_prior_between_sigma_per_m},
-                 {"min_depth_prior_sigma_m", o.relative.min_depth_prior_sigma_m},
-                 {"depth_prior_any_swath", o.relative.depth_prior_any_swath},
-                 {"depth_map_cell_m", o.relative.depth_map_cell_m},
-                 {"depth_map_min_sigma_m", o.relative.depth_map_min_sigma_m},
-                 {"consistency_max_sigma_m", o.relative.consistency.max_sigma_m},
-                 {"consistency_min_sigma_m", o.relative.consistency.min_sigma_m},
-                 {"consistency_min_sigma_yaw_rad", o.relative.consistency.min_sigma_yaw_rad},
-                 {"consistency_dr_sigma_fraction", o.relative.consistency.dr_sigma_fraction},
-                 {"consistency_dr_min_sigma_m", o.relative.consistency.dr_min_sigma_m},
-                 {"consistency_dr_sigma_yaw_rad_per_sqrt_m", o.relative.consistency.dr_sigma_yaw_rad_per_sqrt_m},
-                 {"consistency_dr_min_sigma_yaw_rad", o.relative.consistency.dr_min_sigma_yaw_rad},
-                 {"consistency_dr_gate_chi2", o.relative.consistency.dr_gate_chi2},
-                 {"consistency_pair_drift_fraction", o.relative.consistency.pair_drift_fraction},
-                 {"consistency_pair_drift_yaw_rad_per_sqrt_m", o.relative.consistency.pair_drift_yaw_rad_per_sqrt_m},
-                 {"consistency_pair_gate_chi2", o.relative.consistency.pair_gate_chi2},
-                 {"group_window_m", o.relative.group_window_m},
-                 {"max_matches_per_problem", o.relative.max_matches_per_problem},
-                 {"acceptance", o.relative.acceptance == slam::ClosureAcceptance::kConsistency ? "consistency"
+  j["config"] = {{"acceptance", o.relative.acceptance == slam::ClosureAcceptance::kConsistency ? "consistency"
                                                                                                : "disagreement_reduction"},
-                 {"min_disagreement_reduction", o.relative.min_disagreement_reduction},
-                 {"accept_disagreement_m", o.relative.accept_disagreement_m},
-                 {"sigma_range_m", o.relative.sigma_range_m},
-                 {"beam_width_rad", o.relative.beam_width_rad},
                  {"incremental", o.graph.incremental},
                  {"key_poses_at_constraints", o.graph.key_poses_at_constraints},
                  {"key_pose_spacing_m", o.graph.key_pose_spacing_m},
                  {"closure_loss_scale", o.graph.closure_loss_scale},
                  {"odometry_translation_fraction", o.graph.odometry_translation_fraction},
                  {"mosaic_resolution_m", o.mosaic.resolution_m}};
+  slam::VisitStoredOptions(o.relative, [&](const char* name, const auto& value) { j["config"][name] = value; });
   j["counts"] = {{"swaths", survey.swaths.size()},
                  {"pings", survey.NumPings()},
                  {"overlapping_pairs", r.match.matched.overlapping_pairs.size()},

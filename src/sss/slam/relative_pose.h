@@ -93,6 +93,40 @@ struct RelativePoseOptions {
   std::string Check() const;
 };
 
+// The numeric and boolean options that decide a run's relative-pose problems and their
+// acceptance, each by the name `run.json` "config" stores it under: visit(name, field) for each,
+// `Options` = RelativePoseOptions or const RelativePoseOptions. `run` writes them, `evaluate`
+// reads them back to solve the run's problems again (the acceptance rule, an enum, goes apart).
+template <class Options, class Visit>
+void VisitStoredOptions(Options& o, Visit&& visit) {
+  visit("depth_prior", o.depth_prior);
+  visit("depth_prior_sigma_per_m", o.depth_prior_sigma_per_m);
+  visit("depth_prior_interpolate", o.depth_prior_interpolate);
+  visit("depth_prior_between_sigma_per_m", o.depth_prior_between_sigma_per_m);
+  visit("min_depth_prior_sigma_m", o.min_depth_prior_sigma_m);
+  visit("depth_prior_any_swath", o.depth_prior_any_swath);
+  visit("depth_map_cell_m", o.depth_map_cell_m);
+  visit("depth_map_min_sigma_m", o.depth_map_min_sigma_m);
+  visit("group_window_m", o.group_window_m);
+  visit("max_matches_per_problem", o.max_matches_per_problem);
+  visit("min_disagreement_reduction", o.min_disagreement_reduction);
+  visit("accept_disagreement_m", o.accept_disagreement_m);
+  visit("sigma_range_m", o.sigma_range_m);
+  visit("beam_width_rad", o.beam_width_rad);
+  auto& c = o.consistency;
+  visit("consistency_max_sigma_m", c.max_sigma_m);
+  visit("consistency_min_sigma_m", c.min_sigma_m);
+  visit("consistency_min_sigma_yaw_rad", c.min_sigma_yaw_rad);
+  visit("consistency_dr_sigma_fraction", c.dr_sigma_fraction);
+  visit("consistency_dr_min_sigma_m", c.dr_min_sigma_m);
+  visit("consistency_dr_sigma_yaw_rad_per_sqrt_m", c.dr_sigma_yaw_rad_per_sqrt_m);
+  visit("consistency_dr_min_sigma_yaw_rad", c.dr_min_sigma_yaw_rad);
+  visit("consistency_dr_gate_chi2", c.dr_gate_chi2);
+  visit("consistency_pair_drift_fraction", c.pair_drift_fraction);
+  visit("consistency_pair_drift_yaw_rad_per_sqrt_m", c.pair_drift_yaw_rad_per_sqrt_m);
+  visit("consistency_pair_gate_chi2", c.pair_gate_chi2);
+}
+
 struct LandmarkEstimate {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // solved, in the world frame of a's DR
   Eigen::Vector3d initial_m = Eigen::Vector3d::Zero();   // from the geo-referenced pixels
