@@ -9,6 +9,7 @@
 #include "sss/core/pose.h"
 #include "sss/slam/closure_consistency.h"
 #include "sss/slam/pose_graph.h"
+#include "sss/slam/speed_scale_pairs.h"
 #include "sss/slam/trajectory_error.h"
 #include "synthetic_lawnmower.h"
 
@@ -31,6 +32,26 @@ std::vector<Trajectory> WithSpeedScale(const std::vector<Trajectory>& truth, dou
       }
       previous_truth = &truth[s][p];
       previous_dr = &dr[s][p];
+    }
+  return dr;
+}
+
+// The DR of `truth` with a speed-scale error k and a world-frame velocity error (north, east) of
+// `drift_mps` whose direction turns by `turn_rad_per_s`: each step's horizontal motion x (1 + k),
+// plus the drift over the step's time.
+std::vector<Trajectory> WithScaleAndTurningDrift(const std::vector<Trajectory>& truth, double k, double drift_mps,
+                                                 double turn_rad_per_s) {
+  std::vector<Trajectory> dr = WithSpeedScale(truth, k);
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  const PingNav* previous = nullptr;
+  for (size_t s = 0; s < dr.size(); ++s)
+    for (size_t p = 0; p < dr[s].size(); ++p) {
+      if (previous) {
+        const double t = truth[s][p].time_s, dt = t - previous->time_s;
+        offset += drift_mps * dt * Eigen::Vector2d(std::cos(turn_rad_per_s * t), std::sin(turn_rad_per_s * t));
+      }
+      dr[s][p].position_m.head<2>() += offset;
+      previous = &truth[s][p];
     }
   return dr;
 }
@@ -97,8 +118,8 @@ TEST(ClosureConsistencyTest, ClosuresConfirmingTheDrAreAccepted) {
   for (const LoopClosure& c : closures) EXPECT_EQ(c.outcome, ProblemOutcome::kAccepted);
 }
 
-// A 0.5 % speed-scale error: the graph's variable finds it from neighbour-line closures, and the
-// corrected trajectory is far better than without the variable.
+// A 0.5 % speed-scale error: the graph's free variable finds it from neighbour-line closures, and
+// the corrected trajectory is far better than without the variable.
 TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   const std::vector<Trajectory> truth = Lawnmower(4, 300.0, 30.0);
   const double k = 0.005;
@@ -107,6 +128,7 @@ TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   PoseGraphReport report;
   PoseGraphOptions calibrated;
   calibrated.estimate_speed_scale = true;
+  calibrated.speed_scale_from_pairs = false;      // the graph's free variable alone
   calibrated.speed_scale_min_significance = 0.0;  // the marginal sigma here is 0.4 %: keep the estimate
   const std::vector<Trajectory> with = OptimizePoseGraph(dr, closures, calibrated, &report);
   EXPECT_TRUE(report.speed_scale_used);
@@ -122,6 +144,75 @@ TEST(PoseGraphSpeedScaleTest, EstimatesTheDrSpeedScaleErrorFromLoopClosures) {
   EXPECT_LT(ate_with, 0.25 * ate_dr) << "DR " << ate_dr << " m, without the variable " << ate_without << " m";
   EXPECT_LT(ate_with, 0.7 * ate_without);
   EXPECT_TRUE(report.rejected_closures.empty());
+}
+
+// Closures of a lawnmower with 5 lines of 400 m, 50 m apart, every 20 m between neighbours, each
+// off by a deterministic pseudo-random error of up to +-`error_m` across track (closures are
+// never exact).
+std::vector<LoopClosure> NoisyNeighbourClosures(const std::vector<Trajectory>& truth, double error_m) {
+  std::vector<LoopClosure> closures = NeighbourClosures(truth, 400.0);
+  for (size_t k = 0; k < closures.size(); ++k)
+    closures[k].a_from_b.translation().y() += error_m * std::sin(2.3 * static_cast<double>(k * k) + 0.7);
+  return closures;
+}
+
+// The pairs find a 0.5 % scale within 0.03 % under closure errors of 5 cm and a drift of 5 mm/s
+// that turns by a radian per hour (its own drift rate per pair); they find no scale in the same
+// survey without one.
+TEST(SpeedScalePairsTest, FindsAScaleErrorAndNoneWhereThereIsNone) {
+  const std::vector<Trajectory> truth = Lawnmower(5, 400.0, 50.0);
+  const std::vector<LoopClosure> closures = NoisyNeighbourClosures(truth, 0.05);
+  const double turn = 1.0 / 3600.0;
+  const SpeedScaleFromPairs scaled =
+      EstimateSpeedScaleFromPairs(WithScaleAndTurningDrift(truth, 0.005, 0.005, turn), closures, {});
+  ASSERT_EQ(scaled.pairs.size(), 4u);
+  EXPECT_NEAR(scaled.mean, 0.005, 0.0003);
+  EXPECT_TRUE(scaled.significant) << "t " << scaled.t;
+  for (const PairSpeedScale& p : scaled.pairs) EXPECT_EQ(p.swath_b, p.swath_a + 1);
+  const std::vector<Trajectory> unscaled_dr = WithScaleAndTurningDrift(truth, 0.0, 0.005, turn);
+  const SpeedScaleFromPairs unscaled = EstimateSpeedScaleFromPairs(unscaled_dr, closures, {});
+  ASSERT_EQ(unscaled.pairs.size(), 4u);
+  EXPECT_LT(std::abs(unscaled.mean), 0.0005);
+  EXPECT_FALSE(unscaled.significant) << "t " << unscaled.t << " mean " << unscaled.mean;
+  // Fewer pairs than min_pairs: never significant, however clear.
+  SpeedScalePairsOptions five;
+  five.min_pairs = 5;
+  EXPECT_FALSE(EstimateSpeedScaleFromPairs(WithScaleAndTurningDrift(truth, 0.005, 0.005, turn), closures, five).significant);
+  // Bad options are named.
+  SpeedScalePairsOptions bad;
+  bad.min_t = 0.0;
+  EXPECT_NE(bad.Check().find("min_t"), std::string::npos);
+}
+
+// In the pose graph (the defaults): the scale is used, at the pairs' mean, where the pairs find
+// it, and the result is far better than the DR; where they find none, the graph is exactly the
+// one without calibration.
+TEST(SpeedScalePairsTest, ThePoseGraphUsesTheScaleOnlyWhereThePairsFindIt) {
+  const std::vector<Trajectory> truth = Lawnmower(5, 400.0, 50.0);
+  const std::vector<LoopClosure> closures = NoisyNeighbourClosures(truth, 0.05);
+  const double turn = 1.0 / 3600.0;
+  const std::vector<Trajectory> scaled_dr = WithScaleAndTurningDrift(truth, 0.005, 0.005, turn);
+  PoseGraphReport report;
+  const std::vector<Trajectory> scaled = OptimizePoseGraph(scaled_dr, closures, {}, &report);
+  EXPECT_TRUE(report.speed_scale_used);
+  EXPECT_EQ(report.speed_scale_error, report.speed_scale_pairs.mean);
+  PoseGraphOptions off;
+  off.estimate_speed_scale = false;
+  const std::vector<Trajectory> scaled_off = OptimizePoseGraph(scaled_dr, closures, off);
+  const double ate_dr = AbsoluteTrajectoryError(scaled_dr, truth).rmse_m;
+  const double ate_on = AbsoluteTrajectoryError(scaled, truth).rmse_m;
+  const double ate_off = AbsoluteTrajectoryError(scaled_off, truth).rmse_m;
+  EXPECT_LT(ate_on, 0.5 * ate_off) << "DR " << ate_dr << " m";
+
+  const std::vector<Trajectory> unscaled_dr = WithScaleAndTurningDrift(truth, 0.0, 0.005, turn);
+  PoseGraphReport unscaled_report;
+  const std::vector<Trajectory> unscaled = OptimizePoseGraph(unscaled_dr, closures, {}, &unscaled_report);
+  EXPECT_FALSE(unscaled_report.speed_scale_used);
+  EXPECT_EQ(unscaled_report.speed_scale_error, 0.0);
+  const std::vector<Trajectory> unscaled_off = OptimizePoseGraph(unscaled_dr, closures, off);
+  for (size_t s = 0; s < unscaled.size(); ++s)
+    for (size_t p = 0; p < unscaled[s].size(); ++p)
+      ASSERT_EQ(unscaled[s][p].position_m, unscaled_off[s][p].position_m) << "swath " << s << " ping " << p;
 }
 
 // A closure 3 m off with 5 cm sigmas among true ones fails the graph's chi-square test and goes.

@@ -250,6 +250,18 @@ json RunJson(const RunResult& r) {
                            {"speed_scale_sigma", g.speed_scale_sigma},
                            {"speed_scale_used", g.speed_scale_used},
                            {"world_velocity_error_mps", {g.world_velocity_error_mps.x(), g.world_velocity_error_mps.y()}}};
+  if (o.graph.estimate_speed_scale && o.graph.speed_scale_from_pairs && !r.closures.closures.empty()) {
+    const slam::SpeedScaleFromPairs& p = g.speed_scale_pairs;
+    json pairs = json::array();
+    for (const slam::PairSpeedScale& q : p.pairs)
+      pairs.push_back({{"swaths", {q.swath_a, q.swath_b}},
+                       {"closures", q.closures},
+                       {"median_across_m", q.median_across_m},
+                       {"speed_scale", q.speed_scale},
+                       {"drift_mps", q.drift_mps}});
+    j["dr_calibration"]["pairs"] = {{"mean", p.mean}, {"sd", p.sd}, {"t", p.t}, {"significant", p.significant},
+                                    {"per_pair", pairs}};
+  }
   if (!r.graph.why_unchanged.empty()) j["trajectory_unchanged_because"] = r.graph.why_unchanged;
   if (r.every_ping)
     j["every_ping"] = {{"pings", r.every_ping->nav.size()},

@@ -64,6 +64,7 @@ std::string PoseGraphOptions::Check() const {
   if (!(world_velocity_prior_sigma_mps > 0.0) || !(fixes_world_velocity_prior_sigma_mps > 0.0))
     return "world_velocity_prior_sigma_mps, fixes_world_velocity_prior_sigma_mps: expected numbers > 0";
   if (!(speed_scale_min_significance >= 0.0)) return "speed_scale_min_significance: expected a number >= 0";
+  if (const std::string e = speed_scale_pairs.Check(); !e.empty()) return "speed_scale_pairs_" + e;
   if (!(closure_gate_chi2 >= 0.0)) return "closure_gate_chi2: expected a number >= 0 (0 = no test)";
   if (closure_gate_rounds < 0) return "closure_gate_rounds: expected an integer >= 0";
   if (!(pair_gate_max_median_m >= 0.0)) return "pair_gate_max_median_m: expected a number >= 0 (0 = no test)";
@@ -164,7 +165,16 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   const int m = static_cast<int>(keys.size());
   std::vector<PoseBlock> blocks(m);  // per key pose
   r.poses = m;
-  const bool calibrate = o.estimate_speed_scale || (with_fixes && o.calibrate_speed_scale_with_fixes);
+  if (o.estimate_speed_scale && o.speed_scale_from_pairs) {
+    std::vector<LoopClosure> usable;
+    for (const LoopClosure& c : closures)
+      if (valid(c)) usable.push_back(c);
+    r.speed_scale_pairs = EstimateSpeedScaleFromPairs(dr, usable, o.speed_scale_pairs);
+  }
+  const bool closures_calibrate =
+      o.estimate_speed_scale && (!o.speed_scale_from_pairs || r.speed_scale_pairs.significant);
+  const bool calibrate = closures_calibrate || (with_fixes && o.calibrate_speed_scale_with_fixes);
+  const bool scale_held = calibrate && !with_fixes && o.speed_scale_from_pairs && o.speed_scale_held_at_pairs;
   const bool estimate_heading = with_fixes && o.estimate_heading_bias;
   Eigen::Isometry3d aligned_from_dr = Eigen::Isometry3d::Identity();
   if (with_fixes) {
@@ -200,6 +210,10 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<1>, 1, 1>(
                                  new ZeroMeanPriorCost<1>(o.speed_scale_prior_sigma)),
                              nullptr, &scale_error);
+    if (scale_held) {
+      scale_error = r.speed_scale_pairs.mean;
+      problem.SetParameterBlockConstant(&scale_error);
+    }
     problem.AddParameterBlock(world_velocity, 2);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<2>, 2, 2>(
                                  new ZeroMeanPriorCost<2>(with_fixes ? o.fixes_world_velocity_prior_sigma_mps
@@ -543,11 +557,11 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> wanted;
-    if (calibrate) wanted.emplace_back(&scale_error, &scale_error);
+    if (calibrate && !scale_held) wanted.emplace_back(&scale_error, &scale_error);
     if (estimate_heading) wanted.emplace_back(&heading_bias, &heading_bias);
     if (covariance.Compute(wanted, &problem)) {
       double variance = 0.0;
-      if (calibrate && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
+      if (calibrate && !scale_held && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
         r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
       if (estimate_heading && covariance.GetCovarianceBlock(&heading_bias, &heading_bias, &variance))
         r.heading_bias_sigma_rad = std::sqrt(std::max(variance, 0.0));
@@ -555,7 +569,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   }
   if (calibrate) {
     r.speed_scale_used = true;  // kept also when its sigma could not be computed (sigma 0)
-    if (std::abs(scale_error) < o.speed_scale_min_significance * r.speed_scale_sigma) {
+    if (!scale_held && std::abs(scale_error) < o.speed_scale_min_significance * r.speed_scale_sigma) {
       scale_error = 0.0;
       problem.SetParameterBlockConstant(&scale_error);
       solve(o.final_iterations);

@@ -24,6 +24,7 @@
 #include "sss/core/survey.h"
 #include "sss/slam/position_fixes.h"
 #include "sss/slam/relative_pose.h"
+#include "sss/slam/speed_scale_pairs.h"
 
 namespace sss::slam {
 
@@ -38,19 +39,30 @@ struct PoseGraphOptions {
   // the whitened residual (sigmas).
   double closure_covariance_scale = 1.0;
   double closure_loss_scale = 2.0;
-  // The DR's speed-scale error k (its horizontal motion is (1 + k) x the truth) as one graph
-  // variable shared by all odometry factors, with a zero-mean prior of this sigma. It is
-  // observable from closures: a U-turn moves the vehicle across track by the line spacing,
-  // which closures measure in metres, and lines flown in opposite directions shear along track.
-  // Weakly observed (line spacing small against the closures' across-track errors), a free
-  // scale turns decimetres of closure bias into metres along track: an estimate smaller than
-  // speed_scale_min_significance x its sigma is dropped (set to 0, the graph re-solved).
-  // Off by default: measured, it removes most of a true 0.5 % error (rocky: ATE 1.9 -> 0.5 m)
-  // but finds 0.3 % where there is 0.04 % (paper seed 2: 0.5 -> 2.0 m) and +-2-3 % on three
-  // 70 m lines (small), and the significance test does not tell these apart (docs/slam.md).
-  bool estimate_speed_scale = false;
+  // The DR's speed-scale error k (its horizontal motion is (1 + k) x the truth), observable from
+  // closures: a U-turn moves the vehicle across track by the line spacing, which closures
+  // measure in metres. Weakly observed (line spacing small against the closures' across-track
+  // errors), a free scale turns decimetres of closure error into metres along track, so without
+  // fixes the consecutive swath pairs decide first (speed_scale_pairs.h): each pair's closures
+  // give one estimate of k, and only when their mean stands out from their spread (t >=
+  // speed_scale_pairs.min_t over >= min_pairs pairs) is k used; otherwise the graph is solved
+  // without the calibration variables, as with estimate_speed_scale false. Used, k is held at the
+  // pairs' mean (speed_scale_held_at_pairs) and the graph estimates the world-frame velocity
+  // error with it. Measured (docs/slam.md): on rocky and relief (true +0.5 %) the pairs find
+  // +0.43...+0.59 % at t 3.4-11 (raw ATE 0.16-0.33 x DR instead of 0.43-1.22); on paper and
+  // micro-auv |t| <= 2.0, so nothing changes there. The graph's own free estimate
+  // (speed_scale_held_at_pairs false: a variable with a zero-mean prior of
+  // speed_scale_prior_sigma, dropped when below speed_scale_min_significance x its marginal
+  // sigma) found +0.37 % on paper seeds 2 and 3 at 2.7 sigma, as significant as rocky's true
+  // scale: the DR's drift turns over the survey, the graph's model holds it constant, and the
+  // misfit leaks into k (speed_scale_from_pairs false: that estimate alone, as before).
+  // With fixes the scale is observable through them: calibrate_speed_scale_with_fixes below.
+  bool estimate_speed_scale = true;
   double speed_scale_prior_sigma = 0.02;      // 1 (fraction)
   double speed_scale_min_significance = 2.0;  // sigmas; 0 = always keep the estimate
+  bool speed_scale_from_pairs = true;
+  SpeedScalePairsOptions speed_scale_pairs;
+  bool speed_scale_held_at_pairs = true;
   // A constant world-frame DR velocity error (north, east) as a graph variable with a zero-mean
   // prior of this sigma per axis (only with estimate_speed_scale). It keeps the scale from
   // explaining drift: drift offsets between lines grow with the time between them, scale
@@ -142,6 +154,9 @@ struct PoseGraphReport {
   double speed_scale_error = 0.0, speed_scale_sigma = 0.0;
   // False when the estimate was not significant and the graph was re-solved with it at 0.
   bool speed_scale_used = false;
+  // The consecutive pairs' estimate (computed with estimate_speed_scale and
+  // speed_scale_from_pairs; empty otherwise).
+  SpeedScaleFromPairs speed_scale_pairs;
   Eigen::Vector2d world_velocity_error_mps = Eigen::Vector2d::Zero();  // north, east, m/s
   // Indices (into `closures`) of the closures the graph's test removed.
   std::vector<int> rejected_closures;
