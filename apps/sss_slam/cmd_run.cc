@@ -65,12 +65,8 @@ void PrintSummary(const pipeline::RunResult& r) {
                                                .c_str()
                                          : "");
   }
-  const bool fixes_in_graph = g.fixes_used + g.fixes_rejected > 0;
-  if ((r.options.graph.estimate_speed_scale && !r.closures.closures.empty()) ||
-      (fixes_in_graph && r.options.graph.calibrate_speed_scale_with_fixes))
-    std::printf("  DR speed-scale error estimated: %+.3f %% +- %.3f %%%s\n", 100.0 * g.speed_scale_error,
-                100.0 * g.speed_scale_sigma,
-                g.speed_scale_used ? "" : " (not significant: the trajectory keeps the DR's scale)");
+  if (const std::string speed_scale = slam::DescribeSpeedScale(g); !speed_scale.empty())
+    std::printf("  %s\n", speed_scale.c_str());
   std::printf("  wrote %s/: trajectory_dr.csv, trajectory_slam.csv, trajectory_slam_all.csv, matches.csv, loop_closures.csv, %s%s%srun.json\n",
               r.out.c_str(), r.fixes.files.empty() ? "" : "fix_residuals.csv, ",
               survey.origin ? "trajectories.geojson, loop_closures.geojson, run.gpkg (WGS 84), " : "",

@@ -196,6 +196,8 @@ TEST(SpeedScalePairsTest, ThePoseGraphUsesTheScaleOnlyWhereThePairsFindIt) {
   const std::vector<Trajectory> scaled = OptimizePoseGraph(scaled_dr, closures, {}, &report);
   EXPECT_TRUE(report.speed_scale_used);
   EXPECT_EQ(report.speed_scale_error, report.speed_scale_pairs.mean);
+  EXPECT_NEAR(report.speed_scale_sigma, report.speed_scale_pairs.sd / 2.0, 1e-12);  // 4 pairs
+  EXPECT_NE(DescribeSpeedScale(report).find("4 consecutive swath pairs"), std::string::npos) << DescribeSpeedScale(report);
   PoseGraphOptions off;
   off.estimate_speed_scale = false;
   const std::vector<Trajectory> scaled_off = OptimizePoseGraph(scaled_dr, closures, off);
@@ -209,6 +211,7 @@ TEST(SpeedScalePairsTest, ThePoseGraphUsesTheScaleOnlyWhereThePairsFindIt) {
   const std::vector<Trajectory> unscaled = OptimizePoseGraph(unscaled_dr, closures, {}, &unscaled_report);
   EXPECT_FALSE(unscaled_report.speed_scale_used);
   EXPECT_EQ(unscaled_report.speed_scale_error, 0.0);
+  EXPECT_EQ(DescribeSpeedScale(unscaled_report).rfind("no DR speed-scale error found", 0), 0u) << DescribeSpeedScale(unscaled_report);
   const std::vector<Trajectory> unscaled_off = OptimizePoseGraph(unscaled_dr, closures, off);
   for (size_t s = 0; s < unscaled.size(); ++s)
     for (size_t p = 0; p < unscaled[s].size(); ++p)

@@ -88,13 +88,14 @@ std::string GraphSummary(const GraphStage& g) {
   const slam::PoseGraphReport& r = g.report;
   const std::string poses =
       r.poses == r.pings ? fmt::format("{} poses", r.poses) : fmt::format("{} key poses of {} pings", r.poses, r.pings);
+  const std::string speed_scale = slam::DescribeSpeedScale(r);
   return fmt::format("{}, {} odometry and {} loop-closure factors ({} removed by the graph's test, {} with {} swath "
                      "pairs by the pair test), {} position "
-                     "fixes ({} rejected), {} solves, cost {:.4g} -> {:.4g}, DR speed-scale error {:+.3f} % +- {:.3f} %",
+                     "fixes ({} rejected), {} solves, cost {:.4g} -> {:.4g}{}",
                      poses, r.odometry_factors, r.closure_factors, r.rejected_closures.size(),
                      r.pair_rejected_closures.size(), r.rejected_pairs.size(), r.fixes_used,
-                     r.fixes_rejected, r.solves, r.initial_cost, r.final_cost, 100.0 * r.speed_scale_error,
-                     100.0 * r.speed_scale_sigma);
+                     r.fixes_rejected, r.solves, r.initial_cost, r.final_cost,
+                     speed_scale.empty() ? "" : ", " + speed_scale);
 }
 
 }  // namespace

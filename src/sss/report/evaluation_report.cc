@@ -688,10 +688,24 @@ std::string HeadlineTable(const json& m) {
                         Number(o["across"]["rms_m"], " m"), Number(o["along"]["median_m"], " m"),
                         Number(o["along"]["rms_m"], " m"));
   }
-  if (m.contains("dr_calibration"))
-    rows += fmt::format("<tr><td>DR speed-scale error (estimated)</td><td colspan=2>{} ± {}</td></tr>\n",
-                        Number(json(100.0 * m["dr_calibration"]["speed_scale_error"].get<double>()), " %", 3),
-                        Number(json(100.0 * m["dr_calibration"]["speed_scale_sigma"].get<double>()), " %", 3));
+  if (m.contains("dr_calibration")) {
+    const json& c = m["dr_calibration"];
+    std::string value = c.value("speed_scale_used", true)
+                            ? fmt::format("{} ± {}", Number(json(100.0 * c["speed_scale_error"].get<double>()), " %", 3),
+                                          Number(json(100.0 * c["speed_scale_sigma"].get<double>()), " %", 3))
+                            : std::string("not used (the DR's scale kept)");
+    if (c.contains("pairs")) {
+      const json& p = c["pairs"];
+      std::string per_pair;
+      for (const json& q : p["per_pair"])
+        per_pair += fmt::format("{}{}-{}: {:+.3f} %", per_pair.empty() ? "" : ", ", q["swaths"][0].get<int>(),
+                                q["swaths"][1].get<int>(), 100.0 * q["speed_scale"].get<double>());
+      value += fmt::format("; consecutive swath pairs: mean {:+.3f} %, t = {:.1f}{} ({})", 100.0 * p["mean"].get<double>(),
+                           p["t"].get<double>(), p["significant"].get<bool>() ? ", used" : ", not significant",
+                           per_pair);
+    }
+    rows += fmt::format("<tr><td>DR speed-scale error</td><td colspan=2>{}</td></tr>\n", Escape(value));
+  }
   if (m.contains("fixes")) {
     const json& f = m["fixes"];
     std::string bias;

@@ -7,6 +7,7 @@
 #include <map>
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "sss/core/parallel.h"
@@ -77,6 +78,21 @@ std::string PoseGraphOptions::Check() const {
   if (fix_gate_rounds < 0) return "fix_gate_rounds: expected an integer >= 0";
   if (!(heading_sigma_rad > 0.0) || !(heading_correlation_m > 0.0) || !(heading_bias_prior_sigma_rad > 0.0))
     return "heading_sigma_rad, heading_correlation_m, heading_bias_prior_sigma_rad: expected numbers > 0";
+  return "";
+}
+
+std::string DescribeSpeedScale(const PoseGraphReport& r) {
+  const SpeedScaleFromPairs& p = r.speed_scale_pairs;
+  const double k = 100.0 * r.speed_scale_error, sigma = 100.0 * r.speed_scale_sigma;
+  if (r.speed_scale_tested_by_pairs && !r.speed_scale_used)
+    return fmt::format("no DR speed-scale error found ({} consecutive swath pairs: mean {:+.3f} %, t = {:.1f})",
+                       p.pairs.size(), 100.0 * p.mean, p.t);
+  if (r.speed_scale_used && r.speed_scale_tested_by_pairs)
+    return fmt::format("DR speed-scale error {:+.3f} % +- {:.3f} % ({} consecutive swath pairs: mean {:+.3f} %, t = {:.1f})",
+                       k, sigma, p.pairs.size(), 100.0 * p.mean, p.t);
+  if (r.speed_scale_used) return fmt::format("DR speed-scale error {:+.3f} % +- {:.3f} %", k, sigma);
+  if (sigma > 0.0)
+    return fmt::format("DR speed-scale error {:+.3f} % +- {:.3f} %, not significant: the DR's scale kept", k, sigma);
   return "";
 }
 
@@ -170,6 +186,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     for (const LoopClosure& c : closures)
       if (valid(c)) usable.push_back(c);
     r.speed_scale_pairs = EstimateSpeedScaleFromPairs(dr, usable, o.speed_scale_pairs);
+    r.speed_scale_tested_by_pairs = !with_fixes || !o.calibrate_speed_scale_with_fixes;
   }
   const bool closures_calibrate =
       o.estimate_speed_scale && (!o.speed_scale_from_pairs || r.speed_scale_pairs.significant);
@@ -210,8 +227,9 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ZeroMeanPriorCost<1>, 1, 1>(
                                  new ZeroMeanPriorCost<1>(o.speed_scale_prior_sigma)),
                              nullptr, &scale_error);
-    if (scale_held) {
+    if (scale_held) {  // its sigma: the pairs' standard error
       scale_error = r.speed_scale_pairs.mean;
+      r.speed_scale_sigma = r.speed_scale_pairs.sd / std::sqrt(static_cast<double>(r.speed_scale_pairs.pairs.size()));
       problem.SetParameterBlockConstant(&scale_error);
     }
     problem.AddParameterBlock(world_velocity, 2);

@@ -150,13 +150,15 @@ struct PoseGraphReport {
   std::vector<double> solve_s;  // wall time per solve, s
   int incremental_solves = 0;   // the first solve_s entries: one per swath with new factors
   // The estimated DR speed-scale error (0 when not estimated) and its sigma (from the
-  // marginal covariance; 0 when not computed).
+  // marginal covariance, or the pairs' standard error when held at their mean; 0 when not
+  // computed).
   double speed_scale_error = 0.0, speed_scale_sigma = 0.0;
   // False when the estimate was not significant and the graph was re-solved with it at 0.
   bool speed_scale_used = false;
   // The consecutive pairs' estimate (computed with estimate_speed_scale and
   // speed_scale_from_pairs; empty otherwise).
   SpeedScaleFromPairs speed_scale_pairs;
+  bool speed_scale_tested_by_pairs = false;  // the pairs decided whether to use the scale
   Eigen::Vector2d world_velocity_error_mps = Eigen::Vector2d::Zero();  // north, east, m/s
   // Indices (into `closures`) of the closures the graph's test removed.
   std::vector<int> rejected_closures;
@@ -181,6 +183,11 @@ struct PoseGraphReport {
 // times, altitude and speed; positions and attitudes from the graph).
 // `fixes`: absolute position fixes in the world frame (any order; those outside the pings'
 // time span or in gaps are reported and ignored).
+// One line on the speed scale for logs and the run's summary, e.g. "DR speed-scale error +0.594 %
+// +- 0.080 % (4 consecutive swath pairs: mean +0.594 %, t = 7.4)" or "no DR speed-scale error
+// found (4 consecutive swath pairs: mean +0.009 %, t = 0.1)"; "" when it was not estimated.
+std::string DescribeSpeedScale(const PoseGraphReport& report);
+
 std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dead_reckoning,
                                           const std::vector<LoopClosure>& closures,
                                           const std::vector<PositionFix>& fixes, const PoseGraphOptions& options,
