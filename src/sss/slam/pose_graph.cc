@@ -84,7 +84,7 @@ std::string PoseGraphOptions::Check() const {
 std::string DescribeSpeedScale(const PoseGraphReport& r) {
   const SpeedScaleFromPairs& p = r.speed_scale_pairs;
   const double k = 100.0 * r.speed_scale_error, sigma = 100.0 * r.speed_scale_sigma;
-  if (r.speed_scale_tested_by_pairs && !r.speed_scale_used)
+  if (r.speed_scale_tested_by_pairs && !p.significant)
     return fmt::format("no DR speed-scale error found ({} consecutive swath pairs: mean {:+.3f} %, t = {:.1f})",
                        p.pairs.size(), 100.0 * p.mean, p.t);
   if (r.speed_scale_used && r.speed_scale_tested_by_pairs)
@@ -577,7 +577,7 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
     std::vector<std::pair<const double*, const double*>> wanted;
     if (calibrate && !scale_held) wanted.emplace_back(&scale_error, &scale_error);
     if (estimate_heading) wanted.emplace_back(&heading_bias, &heading_bias);
-    if (covariance.Compute(wanted, &problem)) {
+    if (!wanted.empty() && covariance.Compute(wanted, &problem)) {
       double variance = 0.0;
       if (calibrate && !scale_held && covariance.GetCovarianceBlock(&scale_error, &scale_error, &variance))
         r.speed_scale_sigma = std::sqrt(std::max(variance, 0.0));
