@@ -174,6 +174,23 @@ TEST(SpeedScalePairsTest, FindsAScaleErrorAndNoneWhereThereIsNone) {
   ASSERT_EQ(unscaled.pairs.size(), 4u);
   EXPECT_LT(std::abs(unscaled.mean), 0.0005);
   EXPECT_FALSE(unscaled.significant) << "t " << unscaled.t << " mean " << unscaled.mean;
+  // A wrong closure in pair 1-2 (3 m off across track, as the acceptance tests may pass) is
+  // dropped from its pair's fit; without that it moves the pair's k by 3 m / (19 x 50 m).
+  std::vector<LoopClosure> with_outlier = closures;
+  LoopClosure wrong = with_outlier[NeighbourClosures(truth, 400.0).size() / 4 + 5];
+  ASSERT_EQ(wrong.swath_a, 1);
+  wrong.a_from_b.translation().y() += 3.0;
+  with_outlier.push_back(wrong);
+  const std::vector<Trajectory> scaled_dr = WithScaleAndTurningDrift(truth, 0.005, 0.005, turn);
+  const SpeedScaleFromPairs robust = EstimateSpeedScaleFromPairs(scaled_dr, with_outlier, {});
+  ASSERT_EQ(robust.pairs.size(), 4u);
+  EXPECT_EQ(robust.pairs[1].outliers, 1);
+  EXPECT_NEAR(robust.pairs[1].speed_scale, scaled.pairs[1].speed_scale, 1e-4);
+  SpeedScalePairsOptions no_trim;
+  no_trim.outlier_mads = 1e9;
+  const SpeedScaleFromPairs trusting = EstimateSpeedScaleFromPairs(scaled_dr, with_outlier, no_trim);
+  EXPECT_EQ(trusting.pairs[1].outliers, 0);
+  EXPECT_GT(std::abs(trusting.pairs[1].speed_scale - scaled.pairs[1].speed_scale), 0.001);
   // Fewer pairs than min_pairs: never significant, however clear.
   SpeedScalePairsOptions five;
   five.min_pairs = 5;

@@ -91,6 +91,8 @@ std::vector<Field> Fields(const RunConfigTargets& t) {
       {"pose_graph", "speed_scale_pairs_min_pairs", &g.speed_scale_pairs.min_pairs, "consecutive pairs needed at least"},
       {"pose_graph", "speed_scale_pairs_min_closures_per_pair", &g.speed_scale_pairs.min_closures_per_pair, "closures a pair needs to count"},
       {"pose_graph", "speed_scale_pairs_min_across_m", &g.speed_scale_pairs.min_across_m, "a pair counts when its closures reach this far across track, m"},
+      {"pose_graph", "speed_scale_pairs_outlier_mads", &g.speed_scale_pairs.outlier_mads, "a closure whose residual in its pair's fit exceeds this many robust sigmas is dropped from it, 1"},
+      {"pose_graph", "speed_scale_pairs_min_outlier_m", &g.speed_scale_pairs.min_outlier_m, "... and this much at least, m"},
       {"pose_graph", "speed_scale_held_at_pairs", &g.speed_scale_held_at_pairs, "with them: k held at their mean, true; false = the graph estimates it as a free variable"},
       {"pose_graph", "closure_gate_chi2", &g.closure_gate_chi2, "closures with a larger squared whitened residual after the solve are removed (6 dof; 0 = no test)"},
       {"pose_graph", "closure_gate_rounds", &g.closure_gate_rounds, "rounds of that test, at most"},

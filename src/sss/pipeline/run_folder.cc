@@ -256,6 +256,7 @@ json RunJson(const RunResult& r) {
     for (const slam::PairSpeedScale& q : p.pairs)
       pairs.push_back({{"swaths", {q.swath_a, q.swath_b}},
                        {"closures", q.closures},
+                       {"outliers", q.outliers},
                        {"median_across_m", q.median_across_m},
                        {"speed_scale", q.speed_scale},
                        {"drift_mps", q.drift_mps}});

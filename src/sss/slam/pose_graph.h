@@ -185,7 +185,7 @@ struct PoseGraphReport {
 // time span or in gaps are reported and ignored).
 // One line on the speed scale for logs and the run's summary, e.g. "DR speed-scale error +0.594 %
 // +- 0.080 % (4 consecutive swath pairs: mean +0.594 %, t = 7.4)" or "no DR speed-scale error
-// found (4 consecutive swath pairs: mean +0.009 %, t = 0.1)"; "" when it was not estimated.
+// found (4 consecutive swath pairs: mean +0.014 %, t = 0.1)"; "" when it was not estimated.
 std::string DescribeSpeedScale(const PoseGraphReport& report);
 
 std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dead_reckoning,

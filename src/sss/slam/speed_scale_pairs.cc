@@ -13,6 +13,8 @@ std::string SpeedScalePairsOptions::Check() const {
   if (min_pairs < 2) return "min_pairs: expected an integer >= 2";
   if (!(min_t > 0.0) || !std::isfinite(min_t)) return "min_t: expected a number > 0";
   if (!(min_across_m >= 0.0) || !std::isfinite(min_across_m)) return "min_across_m: expected a number >= 0";
+  if (!(outlier_mads > 0.0)) return "outlier_mads: expected a number > 0";
+  if (!(min_outlier_m >= 0.0) || !std::isfinite(min_outlier_m)) return "min_outlier_m: expected a number >= 0";
   return "";
 }
 
@@ -27,6 +29,21 @@ struct Sample {
 double Median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// Least squares d = k y + beta dt over `samples` (normal equations of two unknowns); false when
+// y and dt are proportional (k and the drift inseparable).
+bool FitScaleAndDrift(const std::vector<Sample>& samples, double* k, double* beta) {
+  double yy = 0.0, yt = 0.0, tt = 0.0, yd = 0.0, td = 0.0;
+  for (const Sample& s : samples) {
+    yy += s.across_m * s.across_m, yt += s.across_m * s.dt_s, tt += s.dt_s * s.dt_s;
+    yd += s.across_m * s.disagreement_m, td += s.dt_s * s.disagreement_m;
+  }
+  const double det = yy * tt - yt * yt;
+  if (!(std::abs(det) > 1e-9 * yy * tt)) return false;
+  *k = (yd * tt - td * yt) / det;
+  *beta = (td * yy - yd * yt) / det;
+  return true;
 }
 
 }  // namespace
@@ -59,22 +76,22 @@ SpeedScaleFromPairs EstimateSpeedScaleFromPairs(const std::vector<Trajectory>& d
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const Sample& s : samples) lo = std::min(lo, s.across_m), hi = std::max(hi, s.across_m);
     if (std::max(std::abs(lo), std::abs(hi)) < o.min_across_m) continue;
-    // Least squares d = k y + beta dt (normal equations of two unknowns).
-    double yy = 0.0, yt = 0.0, tt = 0.0, yd = 0.0, td = 0.0;
-    for (const Sample& s : samples) {
-      yy += s.across_m * s.across_m, yt += s.across_m * s.dt_s, tt += s.dt_s * s.dt_s;
-      yd += s.across_m * s.disagreement_m, td += s.dt_s * s.disagreement_m;
-    }
-    const double det = yy * tt - yt * yt;
-    if (!(std::abs(det) > 1e-9 * yy * tt)) continue;  // y proportional to dt: k and drift inseparable
     PairSpeedScale p;
+    if (!FitScaleAndDrift(samples, &p.speed_scale, &p.drift_mps)) continue;
+    std::vector<double> residual;
+    for (const Sample& s : samples) residual.push_back(std::abs(s.disagreement_m - p.speed_scale * s.across_m - p.drift_mps * s.dt_s));
+    const double limit = std::max(o.outlier_mads * 1.4826 * Median(residual), o.min_outlier_m);
+    std::vector<Sample> kept;
+    for (size_t i = 0; i < samples.size(); ++i)
+      if (residual[i] <= limit) kept.push_back(samples[i]);
+    if (static_cast<int>(kept.size()) < o.min_closures_per_pair) continue;
+    if (kept.size() < samples.size() && !FitScaleAndDrift(kept, &p.speed_scale, &p.drift_mps)) continue;
     p.swath_a = pair.first, p.swath_b = pair.second;
-    p.closures = static_cast<int>(samples.size());
+    p.closures = static_cast<int>(kept.size());
+    p.outliers = static_cast<int>(samples.size() - kept.size());
     std::vector<double> across;
-    for (const Sample& s : samples) across.push_back(s.across_m);
+    for (const Sample& s : kept) across.push_back(s.across_m);
     p.median_across_m = Median(across);
-    p.speed_scale = (yd * tt - td * yt) / det;
-    p.drift_mps = (td * yy - yd * yt) / det;
     out.pairs.push_back(p);
   }
   const int n = static_cast<int>(out.pairs.size());

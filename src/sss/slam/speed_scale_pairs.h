@@ -9,8 +9,9 @@
 // between the two pings. Per consecutive pair, the closures' disagreements d = y_DR - y_closure
 // are fitted by least squares as d = k_pair y + beta_pair dt (one drift rate per pair, so a drift
 // that turns over the survey stays out of k). The pairs' estimates k_pair are independent
-// measurements of k; their spread, not the closures' covariances (which assume independent
-// matches), says how well k is known: k counts when |mean| / (sd / sqrt(n)) reaches min_t.
+// measurements of k (each fit once more without the closures it cannot explain); their spread,
+// not the closures' covariances (which assume independent matches), says how well k is known:
+// k counts when |mean| / (sd / sqrt(n)) reaches min_t.
 //
 // Measured (docs/slam.md): rocky and relief (true k +0.5 %): means +0.44...+0.60 %, t 3.4-11;
 // paper (true +-0.04 %): -0.05...+0.06 %, |t| <= 1.0; micro-auv (true +-0.39 %, with a drift of
@@ -32,13 +33,20 @@ struct SpeedScalePairsOptions {
   // A pair whose closures' across-track offsets span less than this carries no scale (its
   // offsets must vary, or lie away from zero, for k and the drift to separate), m.
   double min_across_m = 5.0;
+  // One wrong closure (the acceptance tests pass closures within metres of the DR; the graph's
+  // own test removes them later) would move a pair's k by its error / (closures x spacing): after
+  // the fit, closures whose residual exceeds outlier_mads x the pair's robust sigma (1.4826 x the
+  // median absolute residual), and at least min_outlier_m, are dropped and the pair refitted.
+  double outlier_mads = 4.0;
+  double min_outlier_m = 0.05;  // m
 
   std::string Check() const;
 };
 
 struct PairSpeedScale {
   int swath_a = 0, swath_b = 0;  // consecutive, a < b
-  int closures = 0;
+  int closures = 0;               // used in the fit
+  int outliers = 0;               // dropped from it
   double median_across_m = 0.0;  // b's across-track offset in a's frame, median over the closures
   double speed_scale = 0.0;      // k_pair, fraction
   double drift_mps = 0.0;        // beta_pair, m/s across track in a's frame
