@@ -30,8 +30,8 @@ struct SpeedScalePairsOptions {
   int min_closures_per_pair = 5;  // pairs with fewer closures are not used
   int min_pairs = 3;              // fewer usable pairs: never significant
   double min_t = 3.0;             // |mean| / (sd / sqrt(n)) for the scale to count
-  // A pair whose closures' across-track offsets span less than this carries no scale (its
-  // offsets must vary, or lie away from zero, for k and the drift to separate), m.
+  // A pair whose closures all lie nearer than this to a's track (|y| < min_across_m: lines that
+  // cross or fly over each other) carries no scale: k y is lost in the closures' noise, m.
   double min_across_m = 5.0;
   // One wrong closure (the acceptance tests pass closures within metres of the DR; the graph's
   // own test removes them later) would move a pair's k by its error / (closures x spacing): after
