@@ -181,11 +181,8 @@ std::vector<Trajectory> OptimizePoseGraph(const std::vector<Trajectory>& dr, con
   const int m = static_cast<int>(keys.size());
   std::vector<PoseBlock> blocks(m);  // per key pose
   r.poses = m;
-  if (o.estimate_speed_scale && o.speed_scale_from_pairs) {
-    std::vector<LoopClosure> usable;
-    for (const LoopClosure& c : closures)
-      if (valid(c)) usable.push_back(c);
-    r.speed_scale_pairs = EstimateSpeedScaleFromPairs(dr, usable, o.speed_scale_pairs);
+  if (o.estimate_speed_scale && o.speed_scale_from_pairs) {  // (it skips invalid closures itself)
+    r.speed_scale_pairs = EstimateSpeedScaleFromPairs(dr, closures, o.speed_scale_pairs);
     r.speed_scale_tested_by_pairs = !with_fixes || !o.calibrate_speed_scale_with_fixes;
   }
   const bool closures_calibrate =

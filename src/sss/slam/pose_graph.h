@@ -49,13 +49,14 @@ struct PoseGraphOptions {
   // without the calibration variables, as with estimate_speed_scale false. Used, k is held at the
   // pairs' mean (speed_scale_held_at_pairs) and the graph estimates the world-frame velocity
   // error with it. Measured (docs/slam.md): on rocky and relief (true +0.5 %) the pairs find
-  // +0.43...+0.59 % at t 3.4-11 (raw ATE 0.06-0.33 x DR instead of 0.43-1.22); on paper and
+  // +0.43...+0.59 % at t 3.1-11 (raw ATE 0.06-0.33 x DR instead of 0.43-1.22); on paper and
   // micro-auv |t| <= 2.0, so nothing changes there. The graph's own free estimate
   // (speed_scale_held_at_pairs false: a variable with a zero-mean prior of
   // speed_scale_prior_sigma, dropped when below speed_scale_min_significance x its marginal
   // sigma) found +0.37 % on paper seeds 2 and 3 at 2.7 sigma, as significant as rocky's true
-  // scale: the DR's drift turns over the survey, the graph's model holds it constant, and the
-  // misfit leaks into k (speed_scale_from_pairs false: that estimate alone, as before).
+  // scale; our reading: the DR's drift turns over the survey, the graph's model holds it
+  // constant, and the misfit goes into k (speed_scale_from_pairs false: that estimate alone, as
+  // before).
   // With fixes the scale is observable through them: calibrate_speed_scale_with_fixes below.
   bool estimate_speed_scale = true;
   double speed_scale_prior_sigma = 0.02;      // 1 (fraction)

@@ -6,6 +6,8 @@
 #include <map>
 #include <utility>
 
+#include "sss/core/statistics.h"
+
 namespace sss::slam {
 
 std::string SpeedScalePairsOptions::Check() const {
@@ -25,11 +27,6 @@ struct Sample {
   double disagreement_m;  // the DR's offset minus the closure's
   double dt_s;       // time between the two pings
 };
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Least squares d = k y + beta dt over `samples` (normal equations of two unknowns); false when
 // y and dt are proportional (k and the drift inseparable).
@@ -73,9 +70,9 @@ SpeedScaleFromPairs EstimateSpeedScaleFromPairs(const std::vector<Trajectory>& d
   SpeedScaleFromPairs out;
   for (const auto& [pair, samples] : by_pair) {
     if (static_cast<int>(samples.size()) < o.min_closures_per_pair) continue;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Sample& s : samples) lo = std::min(lo, s.across_m), hi = std::max(hi, s.across_m);
-    if (std::max(std::abs(lo), std::abs(hi)) < o.min_across_m) continue;
+    double farthest_m = 0.0;
+    for (const Sample& s : samples) farthest_m = std::max(farthest_m, std::abs(s.across_m));
+    if (farthest_m < o.min_across_m) continue;
     PairSpeedScale p;
     if (!FitScaleAndDrift(samples, &p.speed_scale, &p.drift_mps)) continue;
     std::vector<double> residual;

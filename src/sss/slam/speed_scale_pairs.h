@@ -13,7 +13,7 @@
 // not the closures' covariances (which assume independent matches), says how well k is known:
 // k counts when |mean| / (sd / sqrt(n)) reaches min_t.
 //
-// Measured (docs/slam.md): rocky and relief (true k +0.5 %): means +0.44...+0.60 %, t 3.4-11;
+// Measured (docs/slam.md): rocky and relief (true k +0.5 %): means +0.44...+0.60 %, t 3.1-11;
 // paper (true +-0.04 %): -0.05...+0.06 %, |t| <= 1.0; micro-auv (true +-0.39 %, with a drift of
 // 1 % that turns): |t| <= 2.0. Closures between non-consecutive swaths do not take part: the DR
 // between them spans a whole line and its drift is not linear in the time between them.
