@@ -28,12 +28,22 @@ std::vector<double> GainCurve(const cv::Mat_<float>& corrected, const cv::Mat_<u
                               int smoothing_bins, int threads) {
   const int cols = corrected.cols;
   std::vector<double> raw(cols, std::numeric_limits<double>::quiet_NaN());
-  ParallelFor(0, cols, [&](int c) {  // columns are independent
-    std::vector<float> column_values;
-    for (int r = 0; r < corrected.rows; ++r)
-      if (mask(r, c) && std::isfinite(corrected(r, c))) column_values.push_back(corrected(r, c));
-    if (column_values.size() >= 8) raw[c] = Median(std::move(column_values));
-  }, threads, 16);
+  // Columns are independent; each task gathers a block of them row by row (walking one column
+  // down the image would touch a cache line per value).
+  constexpr int kBlock = 32;
+  ParallelFor(0, (cols + kBlock - 1) / kBlock, [&](int block) {
+    const int c0 = block * kBlock, c1 = std::min(cols, c0 + kBlock);
+    std::vector<std::vector<float>> column_values(c1 - c0);
+    for (std::vector<float>& v : column_values) v.reserve(corrected.rows);
+    for (int r = 0; r < corrected.rows; ++r) {
+      const float* value = corrected[r];
+      const uchar* usable = mask[r];
+      for (int c = c0; c < c1; ++c)
+        if (usable[c] && std::isfinite(value[c])) column_values[c - c0].push_back(value[c]);
+    }
+    for (int c = c0; c < c1; ++c)
+      if (column_values[c - c0].size() >= 8) raw[c] = Median(std::move(column_values[c - c0]));
+  }, threads);
   // Smooth log(gain) with a local quadratic least-squares fit over +-smoothing_bins columns on
   // the same side: unlike a moving average it does not flatten the steep, curved gain near nadir.
   std::vector<double> smooth(cols, std::numeric_limits<double>::quiet_NaN());
@@ -127,8 +137,15 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
       const GroundSample nadir = geo.SampleGround(p, side, 0.0);
       const double first_usable_range = nadir.slant_range_m + o.masks.first_return_margin_bins * slant_axis.bin_size_m;
       const FlatSeabed seabed(geo.Frame(p, side));  // the flat model's slant ranges, without the seabed points
+      // Pixels along this side's row: column bins_per_side - 1 - bin (port) or bins_per_side + bin.
+      const int direction = side == Side::kPort ? -1 : 1;
+      const int first_col = axis.ColumnOfBin(0, side);
+      float* const intensity_row = out.intensity[p];
+      uchar* const with_turns_row = out.mask_with_turns[p];
+      uchar* const mask_row = out.mask[p];
+      const double slant_centre = slant_axis.bins_per_side - 0.5;  // RangeAxis::ColumnOfRange, inlined
       for (int bin = 0; bin < axis.bins_per_side; ++bin) {
-        const int col = axis.ColumnOfBin(bin, side);
+        const int col = first_col + direction * bin;
         const double ground_range_m = (bin + 0.5) * axis.bin_size_m;
         double slant_range_m = 0.0, cos_incidence = 1.0;
         if (flat) {
@@ -139,16 +156,17 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
           slant_range_m = g.slant_range_m;
           cos_incidence = g.cos_incidence;
         }
-        float value = SampleRow(raw, raw_cols, slant_axis.ColumnOfRange(slant_range_m, side));
+        const double offset = slant_range_m / slant_axis.bin_size_m;
+        float value = SampleRow(raw, raw_cols, side == Side::kPort ? slant_centre - offset : slant_centre + offset);
         if (lambertian && std::isfinite(value)) {
           const double c = std::max(cos_incidence, 0.0);
           value = static_cast<float>(value / std::max(c * c, min_cos2));
         }
         const bool usable = std::isfinite(value) && !glitch && bin >= nadir_bins &&
                             bin < outer_start && slant_range_m >= first_usable_range;
-        out.intensity(p, col) = value;
-        out.mask_with_turns(p, col) = usable ? 255 : 0;
-        out.mask(p, col) = usable && !turn ? 255 : 0;
+        intensity_row[col] = value;
+        with_turns_row[col] = usable ? 255 : 0;
+        mask_row[col] = usable && !turn ? 255 : 0;
       }
     }
   }, o.threads, 16);

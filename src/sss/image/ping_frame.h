@@ -46,7 +46,10 @@ struct FlatSeabed {
   double along_down_m = 0.0;  // height / down.z, m
   explicit FlatSeabed(const PingFrame& f)
       : height_m(f.seabed_depth_m - f.sensor_world_m.z()), along_down_m(height_m / f.down.z()) {}
-  double SlantRange(double ground_range_m) const { return std::hypot(ground_range_m, along_down_m); }
+  // sqrt, not std::hypot (which guards against overflow at ~15 ns a call; ranges here are metres).
+  double SlantRange(double ground_range_m) const {
+    return std::sqrt(ground_range_m * ground_range_m + along_down_m * along_down_m);
+  }
   double CosIncidence(double slant_range_m) const { return slant_range_m > 0.0 ? height_m / slant_range_m : 1.0; }
 };
 

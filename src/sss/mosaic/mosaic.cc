@@ -166,12 +166,13 @@ struct CanonicalRows {
   const float* value[2];
   const uchar* mask[2];
 };
-float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double column) {
+// `all_usable`: the caller knows the four neighbours are usable (the mask is not read).
+float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double column, bool all_usable = false) {
   const int c0 = std::clamp(static_cast<int>(std::floor(column)), 0, cols - 1);
   const int c1 = std::min(c0 + 1, cols - 1);
   tp = std::clamp(tp, 0.0, 1.0);
   const double tc = std::clamp(column - c0, 0.0, 1.0);
-  if (rows.mask[0][c0] && rows.mask[0][c1] && rows.mask[1][c0] && rows.mask[1][c1]) {
+  if (all_usable || (rows.mask[0][c0] && rows.mask[0][c1] && rows.mask[1][c0] && rows.mask[1][c1])) {
     const double top = (1 - tc) * rows.value[0][c0] + tc * rows.value[0][c1];
     const double bottom = (1 - tc) * rows.value[1][c0] + tc * rows.value[1][c1];
     return static_cast<float>((1 - tp) * top + tp * bottom);
@@ -182,16 +183,35 @@ float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double col
 
 // A swath's quads: the ground positions of its column-block edges, ping by ping and side by side,
 // and the blocks worth drawing (a usable pixel on either ping).
+enum QuadUse : uint8_t {
+  kNoPixel = 0,    // no usable pixel on either ping: not drawn
+  kSomePixels = 1,  // drawn, each sample's neighbours checked
+  kAllPixels = 2,   // every pixel a sample in it can reach is usable (the mask is not read)
+};
+
 struct SwathQuads {
   std::vector<int> edges;                                    // block edges, bins
   std::vector<std::vector<Eigen::Vector2d>> position[2];     // [side][ping][edge], world north/east
+  std::vector<QuadUse> use[2];                               // [side][ping * (edges - 1) + block]
   cv::Rect window;                                           // fine-grid cells the quads may touch
 };
 
-bool BlockUsable(const cv::Mat_<uchar>& mask, const RangeAxis& axis, Side side, int p, int b0, int b1) {
-  for (int b = b0; b <= b1; ++b)
-    if (mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side))) return true;
-  return false;
+// Pings p and p + 1 of bins [b0, b1] on `side`; a sample of the quad may also read the columns
+// next to them (the bilinear neighbour of an edge sample, whose block coordinate s may exceed
+// [0, 1] by QuadInverse's tolerance).
+QuadUse BlockUse(const cv::Mat_<uchar>& mask, const RangeAxis& axis, Side side, int p, int b0, int b1) {
+  bool any = false;
+  for (int b = b0; b <= b1 && !any; ++b)
+    any = mask(p, axis.ColumnOfBin(b, side)) || mask(p + 1, axis.ColumnOfBin(b, side));
+  if (!any) return kNoPixel;
+  const int c_first = axis.ColumnOfBin(b0, side), c_last = axis.ColumnOfBin(b1, side);
+  const int c_lo = std::max(0, std::min(c_first, c_last) - 1), c_hi = std::min(mask.cols - 1, std::max(c_first, c_last) + 1);
+  for (int row : {p, p + 1}) {
+    const uchar* m = mask[row];
+    for (int c = c_lo; c <= c_hi; ++c)
+      if (!m[c]) return kSomePixels;
+  }
+  return kAllPixels;
 }
 
 // Cell range of the quad (a, b, c, d) on `grid`, clipped: rows [r0, r1], cols [c0, c1].
@@ -216,22 +236,34 @@ SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathG
   const int step = std::max(1, o.columns_per_quad);
   for (int b = 0; b < bins - 1; b += step) q.edges.push_back(b);
   q.edges.push_back(bins - 1);
-  int r_lo = grid.rows, r_hi = -1, c_lo = grid.cols, c_hi = -1;
+  const int blocks = static_cast<int>(q.edges.size()) - 1;
+  // The corners of the drawn quads; their cells (QuadCells of the bounding box, which is the
+  // union of the quads' own cell ranges) are the window.
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   for (Side side : {Side::kPort, Side::kStarboard}) {
-    std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[side == Side::kPort ? 0 : 1];
+    const int si = side == Side::kPort ? 0 : 1;
+    std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[si];
     pos.resize(geo.NumPings());
-    for (int p = 0; p < geo.NumPings(); ++p)
+    for (int p = 0; p < geo.NumPings(); ++p) {
+      pos[p].reserve(q.edges.size());
       for (int b : q.edges) pos[p].push_back(geo.SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
+    }
+    q.use[si].assign(static_cast<size_t>(std::max(0, geo.NumPings() - 1)) * blocks, kNoPixel);
     for (int p = 0; p + 1 < geo.NumPings(); ++p)
-      for (size_t e = 0; e + 1 < q.edges.size(); ++e) {
-        if (!BlockUsable(mask, axis, side, p, q.edges[e], q.edges[e + 1])) continue;
-        int r0, r1, c0, c1;
-        QuadCells(grid, pos[p][e], pos[p][e + 1], pos[p + 1][e + 1], pos[p + 1][e], &r0, &r1, &c0, &c1);
-        if (r0 > r1 || c0 > c1) continue;
-        r_lo = std::min(r_lo, r0), r_hi = std::max(r_hi, r1), c_lo = std::min(c_lo, c0), c_hi = std::max(c_hi, c1);
+      for (int e = 0; e < blocks; ++e) {
+        const QuadUse use = BlockUse(mask, axis, side, p, q.edges[e], q.edges[e + 1]);
+        q.use[si][static_cast<size_t>(p) * blocks + e] = use;
+        if (use == kNoPixel) continue;
+        for (const Eigen::Vector2d& v : {pos[p][e], pos[p][e + 1], pos[p + 1][e + 1], pos[p + 1][e]}) {
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
       }
   }
-  if (r_hi < r_lo || c_hi < c_lo) return q;  // nothing to draw: an empty window
+  if (lo.x() > hi.x()) return q;  // nothing to draw: an empty window
+  int r_lo, r_hi, c_lo, c_hi;
+  QuadCells(grid, lo, lo, hi, hi, &r_lo, &r_hi, &c_lo, &c_hi);
+  if (r_hi < r_lo || c_hi < c_lo) return q;
   r_lo -= r_lo % align, c_lo -= c_lo % align;
   r_hi = std::min(grid.rows, (r_hi / align + 1) * align), c_hi = std::min(grid.cols, (c_hi / align + 1) * align);
   q.window = cv::Rect(c_lo, r_lo, c_hi - c_lo, r_hi - r_lo);
@@ -246,17 +278,20 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
   const int bins = axis.bins_per_side;
   const double preferred = o.preferred_range_fraction * bins * axis.bin_size_m;
   const int wr = q.window.y, wc = q.window.x;
+  const int blocks = static_cast<int>(q.edges.size()) - 1;
   for (Side side : {Side::kPort, Side::kStarboard}) {
     const std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[side == Side::kPort ? 0 : 1];
+    const std::vector<QuadUse>& use = q.use[side == Side::kPort ? 0 : 1];
     for (int p = 0; p + 1 < static_cast<int>(pos.size()); ++p) {
       const std::vector<Eigen::Vector2d>& current = pos[p];
       const std::vector<Eigen::Vector2d>& next = pos[p + 1];
       // The two canonical rows this ping pair samples (the last ping has no next: itself).
       const int p1 = std::min(p + 1, canonical.intensity.rows - 1);
       const CanonicalRows rows{{canonical.intensity[p], canonical.intensity[p1]}, {mask[p], mask[p1]}};
-      for (size_t e = 0; e + 1 < q.edges.size(); ++e) {
+      for (int e = 0; e < blocks; ++e) {
         const int b0 = q.edges[e], b1 = q.edges[e + 1];
-        if (!BlockUsable(mask, axis, side, p, b0, b1)) continue;  // no usable pixel on either ping
+        const QuadUse quad_use = use[static_cast<size_t>(p) * blocks + e];
+        if (quad_use == kNoPixel) continue;
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
         const QuadInverse inverse(a, bq, c, d, grid.resolution_m);
         if (!inverse.valid()) continue;
@@ -280,7 +315,7 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
             const Score score = ScoreOfSteps(std::abs(score0 + s * score1));
             Score& best = quality_row[col];
             if (score >= best) continue;
-            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column0 + s * column1);
+            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column0 + s * column1, quad_use == kAllPixels);
             if (!std::isfinite(v)) continue;
             value_row[col] = v;
             best = score;
@@ -352,42 +387,66 @@ struct SwathRaster {
 // Swaths must come in swath order (the best-range blend keeps the first of equal scores).
 void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder& b, SwathLayer& layer) {
   const cv::Rect& w = raster.window;
-  for (int r = 0; r < w.height; ++r)
-    for (int c = 0; c < w.width; ++c) {
-      const float v = raster.value(r, c);
-      if (!std::isfinite(v)) continue;
-      if (o.blend == Blend::kBestRange) {
-        Score& best = b.rank(w.y + r, w.x + c);
-        const Score rank = kWorst - raster.quality(r, c);
-        if (rank > best) best = rank, b.value(w.y + r, w.x + c) = v;
-      } else {
-        b.sum(w.y + r, w.x + c) += v;
-        ++b.count(w.y + r, w.x + c);
+  Mosaic& m = b.mosaic;
+  const bool count_here = b.k == 1;  // mosaic cells are the fine cells: count coverage in this pass
+  for (int r = 0; r < w.height; ++r) {
+    const float* value = raster.value[r];
+    const Score* quality = raster.quality[r];
+    uchar* coverage = count_here ? m.coverage[w.y + r] + w.x : nullptr;
+    if (o.blend == Blend::kBestRange) {
+      Score* best = b.rank[w.y + r] + w.x;
+      float* out = b.value[w.y + r] + w.x;
+      for (int c = 0; c < w.width; ++c) {
+        const float v = value[c];
+        if (!std::isfinite(v)) continue;
+        const Score rank = kWorst - quality[c];
+        if (rank > best[c]) best[c] = rank, out[c] = v;
+        if (count_here && coverage[c] < 255) ++coverage[c];
+      }
+    } else {
+      double* sum = b.sum[w.y + r] + w.x;
+      uint16_t* count = b.count[w.y + r] + w.x;
+      for (int c = 0; c < w.width; ++c) {
+        const float v = value[c];
+        if (!std::isfinite(v)) continue;
+        sum[c] += v;
+        ++count[c];
+        if (count_here && coverage[c] < 255) ++coverage[c];
       }
     }
+  }
   // The swath on mosaic cells (its window is aligned to k), then on consistency cells.
   const cv::Mat_<float> cells = BlockMean(raster.value, b.k);
   const cv::Rect mw(w.x / b.k, w.y / b.k, cells.cols, cells.rows);
-  Mosaic& m = b.mosaic;
-  for (int r = 0; r < mw.height; ++r)
-    for (int c = 0; c < mw.width; ++c)
-      if (std::isfinite(cells(r, c)) && m.coverage(mw.y + r, mw.x + c) < 255) ++m.coverage(mw.y + r, mw.x + c);
+  if (!count_here)
+    for (int r = 0; r < mw.height; ++r)
+      for (int c = 0; c < mw.width; ++c)
+        if (std::isfinite(cells(r, c)) && m.coverage(mw.y + r, mw.x + c) < 255) ++m.coverage(mw.y + r, mw.x + c);
   const int f = m.layer_factor;
   const int r_begin = mw.y / f, r_end = std::min(m.layer_rows, (mw.y + mw.height + f - 1) / f);
   const int c_begin = mw.x / f, c_end = std::min(m.layer_cols, (mw.x + mw.width + f - 1) / f);
   layer.cells = cv::Rect(c_begin, r_begin, std::max(0, c_end - c_begin), std::max(0, r_end - r_begin));
   layer.log_mean = cv::Mat_<float>(layer.cells.height, layer.cells.width, kNaN);
   layer.seen = cv::Mat_<uint16_t>(layer.cells.height, layer.cells.width, uint16_t{0});
+  // The sum of logs as the log of a product (one log per consistency cell instead of one per
+  // mosaic cell), renormalised before a double could overflow or underflow: a float factor is
+  // within [1e-45, 3e38], so the product stays within [1e-195, 1e189].
+  constexpr double kRenormaliseBelow = 1e-150, kRenormaliseAbove = 1e150;
   for (int r = r_begin; r < r_end; ++r)
     for (int c = c_begin; c < c_end; ++c) {
-      double sum = 0.0;
+      double log_sum = 0.0, product = 1.0;
       int n = 0;
-      for (int rr = std::max(r * f, mw.y); rr < std::min((r + 1) * f, mw.y + mw.height); ++rr)
+      for (int rr = std::max(r * f, mw.y); rr < std::min((r + 1) * f, mw.y + mw.height); ++rr) {
+        const float* row = cells[rr - mw.y] - mw.x;
         for (int cc = std::max(c * f, mw.x); cc < std::min((c + 1) * f, mw.x + mw.width); ++cc) {
-          const float v = cells(rr - mw.y, cc - mw.x);
-          if (std::isfinite(v) && v > 0.0f) sum += std::log(v), ++n;
+          const float v = row[cc];
+          if (!(std::isfinite(v) && v > 0.0f)) continue;
+          product *= v;
+          ++n;
+          if (product < kRenormaliseBelow || product > kRenormaliseAbove) log_sum += std::log(product), product = 1.0;
         }
-      if (n > 0) layer.log_mean(r - r_begin, c - c_begin) = static_cast<float>(sum / n);
+      }
+      if (n > 0) layer.log_mean(r - r_begin, c - c_begin) = static_cast<float>((log_sum + std::log(product)) / n);
       layer.seen(r - r_begin, c - c_begin) = static_cast<uint16_t>(n);
     }
 }
