@@ -144,24 +144,28 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
       uchar* const with_turns_row = out.mask_with_turns[p];
       uchar* const mask_row = out.mask[p];
       const double slant_centre = slant_axis.bins_per_side - 0.5;  // RangeAxis::ColumnOfRange, inlined
+      const double per_slant_bin = 1.0 / slant_axis.bin_size_m;
+      // Flat seabed: 1 / cos^2(incidence) = slant^2 / height^2, without a division per pixel.
+      const double along2 = seabed.along_down_m * seabed.along_down_m;
+      const double per_height2 = seabed.height_m > 0.0 ? 1.0 / (seabed.height_m * seabed.height_m) : 0.0;
+      const double max_lambert = 1.0 / min_cos2;
       for (int bin = 0; bin < axis.bins_per_side; ++bin) {
         const int col = first_col + direction * bin;
         const double ground_range_m = (bin + 0.5) * axis.bin_size_m;
-        double slant_range_m = 0.0, cos_incidence = 1.0;
+        double slant_range_m = 0.0, lambert = 1.0;  // lambert = 1 / max(cos^2(incidence), min_cos2)
         if (flat) {
-          slant_range_m = seabed.SlantRange(ground_range_m);
-          cos_incidence = seabed.CosIncidence(slant_range_m);
+          const double slant2 = ground_range_m * ground_range_m + along2;
+          slant_range_m = std::sqrt(slant2);  // FlatSeabed::SlantRange
+          lambert = seabed.height_m > 0.0 && slant2 > 0.0 ? std::min(slant2 * per_height2, max_lambert) : max_lambert;
         } else {
           const GroundSample g = geo.SampleGround(p, side, ground_range_m);
           slant_range_m = g.slant_range_m;
-          cos_incidence = g.cos_incidence;
+          const double c = std::max(g.cos_incidence, 0.0);
+          lambert = 1.0 / std::max(c * c, min_cos2);
         }
-        const double offset = slant_range_m / slant_axis.bin_size_m;
+        const double offset = slant_range_m * per_slant_bin;
         float value = SampleRow(raw, raw_cols, side == Side::kPort ? slant_centre - offset : slant_centre + offset);
-        if (lambertian && std::isfinite(value)) {
-          const double c = std::max(cos_incidence, 0.0);
-          value = static_cast<float>(value / std::max(c * c, min_cos2));
-        }
+        if (lambertian && std::isfinite(value)) value = static_cast<float>(value * lambert);
         const bool usable = std::isfinite(value) && !glitch && bin >= nadir_bins &&
                             bin < outer_start && slant_range_m >= first_usable_range;
         intensity_row[col] = value;

@@ -15,7 +15,7 @@ struct WrittenMosaic {
 };
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
-// `threads`: for the PNG overview, 0 = all cores.
+// `threads`: the four files written at a time, and the PNG overview's; 0 = all cores.
 WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey, int threads = 0);
 
 }  // namespace sss::mosaic
