@@ -42,6 +42,10 @@ TEST(StatisticsTest, OrderStatisticsEqualNthElement) {
     cases.push_back(values);
   }
   cases.push_back(std::vector<float>(5000, 2.5f));
+  std::vector<float> narrow(9666);  // a canonical column's size, over a narrow range (fine buckets)
+  std::uniform_real_distribution<float> near_one(1.0f, 1.001f);
+  for (float& v : narrow) v = near_one(rng);
+  cases.push_back(narrow);
   cases.push_back({0.0f, -0.0f, 1.0f, -1.0f, 0.0f, -2.0f, 3.0f});
   std::vector<float> ties(30000);
   for (size_t i = 0; i < ties.size(); ++i) ties[i] = static_cast<float>(i % 17) - 8.0f;

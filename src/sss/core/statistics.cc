@@ -1,6 +1,8 @@
 #include "sss/core/statistics.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <cstring>
 #include <numeric>
 
@@ -19,10 +21,21 @@ uint32_t OrderKey(float v) {
 std::vector<float> OrderStatistics(const std::vector<float>& values, const std::vector<size_t>& ranks) {
   std::vector<float> out;
   if (values.empty()) return out;
-  // Pass 1: counts per bucket of the key's top 16 bits; the bucket holding each rank.
-  constexpr int kShift = 16;
-  std::vector<size_t> count(size_t{1} << (32 - kShift), 0);
-  for (const float v : values) ++count[OrderKey(v) >> kShift];
+  // Pass 1: the keys' range, cut into about one bucket per 4 values (256 to 65536 buckets: a
+  // column of a few thousand values needs no 65536 counters, and values of a narrow range are
+  // spread over all buckets instead of a few).
+  uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0;
+  for (const float v : values) {
+    const uint32_t key = OrderKey(v);
+    lo = std::min(lo, key), hi = std::max(hi, key);
+  }
+  const uint64_t buckets_wanted = std::clamp<uint64_t>(values.size() / 4, 256, 65536);
+  int shift = 0;
+  while ((static_cast<uint64_t>(hi - lo) >> shift) >= buckets_wanted) ++shift;
+  const auto bucket_of = [lo, shift](float v) { return (OrderKey(v) - lo) >> shift; };
+  // Pass 2: counts per bucket; the bucket holding each rank.
+  std::vector<size_t> count(static_cast<size_t>((hi - lo) >> shift) + 1, 0);
+  for (const float v : values) ++count[bucket_of(v)];
   std::vector<uint32_t> bucket(ranks.size());
   std::vector<size_t> rank_in_bucket(ranks.size());
   for (size_t i = 0; i < ranks.size(); ++i) {
@@ -33,7 +46,7 @@ std::vector<float> OrderStatistics(const std::vector<float>& values, const std::
     bucket[i] = b;
     rank_in_bucket[i] = k - below;
   }
-  // Pass 2, per selected bucket: its values (a few per cent of all), selected exactly.
+  // Pass 3, per selected bucket: its values (a few per cent of all), selected exactly.
   std::vector<size_t> order(ranks.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return bucket[a] < bucket[b]; });
@@ -44,7 +57,7 @@ std::vector<float> OrderStatistics(const std::vector<float>& values, const std::
     members.clear();
     members.reserve(count[b]);
     for (const float v : values)
-      if ((OrderKey(v) >> kShift) == b) members.push_back(v);
+      if (bucket_of(v) == b) members.push_back(v);
     for (; g < order.size() && bucket[order[g]] == b; ++g) {
       const size_t i = order[g];
       std::nth_element(members.begin(), members.begin() + static_cast<long>(rank_in_bucket[i]), members.end());

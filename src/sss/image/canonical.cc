@@ -42,7 +42,8 @@ std::vector<double> GainCurve(const cv::Mat_<float>& corrected, const cv::Mat_<u
         if (usable[c] && std::isfinite(value[c])) column_values[c - c0].push_back(value[c]);
     }
     for (int c = c0; c < c1; ++c)
-      if (column_values[c - c0].size() >= 8) raw[c] = Median(std::move(column_values[c - c0]));
+      if (column_values[c - c0].size() >= 8)  // the median, as Median's rank (exactly its value)
+        raw[c] = OrderStatistics(column_values[c - c0], {QuartileRanks(column_values[c - c0].size())[1]})[0];
   }, threads);
   // Smooth log(gain) with a local quadratic least-squares fit over +-smoothing_bins columns on
   // the same side: unlike a moving average it does not flatten the steep, curved gain near nadir.
