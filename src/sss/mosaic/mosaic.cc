@@ -185,14 +185,15 @@ float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double col
   return rows.mask[pn][cn] ? rows.value[pn][cn] : kNaN;
 }
 
-// A swath's quads: the ground positions of its column-block edges, ping by ping and side by side,
-// and the blocks worth drawing (a usable pixel on either ping).
+// What a quad's samples may read of the canonical image.
 enum QuadUse : uint8_t {
-  kNoPixel = 0,    // no usable pixel on either ping: not drawn
+  kNoPixel = 0,     // no usable pixel on either ping: not drawn
   kSomePixels = 1,  // drawn, each sample's neighbours checked
   kAllPixels = 2,   // every pixel a sample in it can reach is usable (the mask is not read)
 };
 
+// A swath's quads: the ground positions of its column-block edges, ping by ping and side by side,
+// and what each block may read (its QuadUse; kNoPixel blocks are not drawn).
 struct SwathQuads {
   std::vector<int> edges;                                    // block edges, bins
   std::vector<std::vector<Eigen::Vector2d>> position[2];     // [side][ping][edge], world north/east
