@@ -25,10 +25,24 @@ using Score = uint16_t;
 constexpr double kScoreStep_m = 0.004;
 constexpr Score kWorst = std::numeric_limits<Score>::max();
 constexpr double kPerScoreStep = 1.0 / kScoreStep_m;
-// Sums of log intensities are taken as the log of a product (one log per sum instead of one per
-// value), renormalised before a double could overflow or underflow: a float factor is within
+// The mean log of positive values, as the log of their product (one log per mean instead of one
+// per value), renormalised before a double could overflow or underflow: a float factor is within
 // [1e-45, 3e38], so the product stays within [1e-195, 1e189].
-constexpr double kRenormaliseBelow = 1e-150, kRenormaliseAbove = 1e150;
+class LogMean {
+ public:
+  void Add(float v) {  // values that are not finite and > 0 are skipped
+    if (!(std::isfinite(v) && v > 0.0f)) return;
+    product_ *= v;
+    ++n_;
+    if (product_ < 1e-150 || product_ > 1e150) log_sum_ += std::log(product_), product_ = 1.0;
+  }
+  int count() const { return n_; }
+  double Mean() const { return (log_sum_ + std::log(product_)) / n_; }  // count() > 0
+
+ private:
+  double log_sum_ = 0.0, product_ = 1.0;
+  int n_ = 0;
+};
 Score ScoreOfSteps(double steps) {  // steps >= 0; rounds half up
   return static_cast<Score>(static_cast<int>(std::min(steps, static_cast<double>(kWorst - 1)) + 0.5));
 }
@@ -433,23 +447,15 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
   layer.cells = cv::Rect(c_begin, r_begin, std::max(0, c_end - c_begin), std::max(0, r_end - r_begin));
   layer.log_mean = cv::Mat_<float>(layer.cells.height, layer.cells.width, kNaN);
   layer.seen = cv::Mat_<uint16_t>(layer.cells.height, layer.cells.width, uint16_t{0});
-  // The sum of logs per consistency cell as the log of a product (kRenormaliseBelow).
   for (int r = r_begin; r < r_end; ++r)
     for (int c = c_begin; c < c_end; ++c) {
-      double log_sum = 0.0, product = 1.0;
-      int n = 0;
+      LogMean mean;
       for (int rr = std::max(r * f, mw.y); rr < std::min((r + 1) * f, mw.y + mw.height); ++rr) {
         const float* row = cells[rr - mw.y] - mw.x;
-        for (int cc = std::max(c * f, mw.x); cc < std::min((c + 1) * f, mw.x + mw.width); ++cc) {
-          const float v = row[cc];
-          if (!(std::isfinite(v) && v > 0.0f)) continue;
-          product *= v;
-          ++n;
-          if (product < kRenormaliseBelow || product > kRenormaliseAbove) log_sum += std::log(product), product = 1.0;
-        }
+        for (int cc = std::max(c * f, mw.x); cc < std::min((c + 1) * f, mw.x + mw.width); ++cc) mean.Add(row[cc]);
       }
-      if (n > 0) layer.log_mean(r - r_begin, c - c_begin) = static_cast<float>((log_sum + std::log(product)) / n);
-      layer.seen(r - r_begin, c - c_begin) = static_cast<uint16_t>(n);
+      if (mean.count() > 0) layer.log_mean(r - r_begin, c - c_begin) = static_cast<float>(mean.Mean());
+      layer.seen(r - r_begin, c - c_begin) = static_cast<uint16_t>(mean.count());
     }
 }
 
@@ -582,22 +588,13 @@ cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px, int threads) {
   const cv::Size size = OverviewSize(mosaic.grid, max_size_px);
   cv::Mat_<float> overview(size, kNaN);
   ParallelFor(0, size.height, [&](int r) {
-    // The sum of logs as the log of a product, renormalised as in MergeSwath's layers.
-    std::vector<double> log_sum(size.width, 0.0), product(size.width, 1.0);
-    std::vector<int> count(size.width, 0);
+    std::vector<LogMean> means(size.width);
     for (int rr = r * f; rr < std::min((r + 1) * f, mosaic.intensity.rows); ++rr) {
       const float* row = mosaic.intensity[rr];
-      for (int c = 0; c < mosaic.intensity.cols; ++c) {
-        const float v = row[c];
-        if (!(std::isfinite(v) && v > 0.0f)) continue;
-        double& p = product[c / f];
-        p *= v;
-        ++count[c / f];
-        if (p < kRenormaliseBelow || p > kRenormaliseAbove) log_sum[c / f] += std::log(p), p = 1.0;
-      }
+      for (int c = 0; c < mosaic.intensity.cols; ++c) means[c / f].Add(row[c]);
     }
     for (int c = 0; c < size.width; ++c)
-      if (count[c] > 0) overview(r, c) = static_cast<float>(std::exp((log_sum[c] + std::log(product[c])) / count[c]));
+      if (means[c].count() > 0) overview(r, c) = static_cast<float>(std::exp(means[c].Mean()));
   }, threads, 16);
   options.max_width_px = size.width;
   return viz::RenderWaterfallPreview(overview, options);
