@@ -34,7 +34,7 @@ int RunCanonical(const CanonicalArgs& args) {
     const image::SwathGeoreference geo = image::MakeCanonicalGeoreference(
         trajectories[s], survey.sonar, options, survey.bathymetry ? &*survey.bathymetry : nullptr);
     const image::CanonicalSwath c = image::MakeCanonical(survey.swaths[s], survey.sonar, geo, options);
-    io::WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + ".png")).string(), c.image8);
+    io::WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + ".png")).string(), image::Image8(c, options));
     io::WriteImageFile((fs::path(args.out) / (survey.swaths[s].name + "_mask.png")).string(), c.mask);
     usable_percent_sum += static_cast<int>(100.0 * cv::countNonZero(c.mask) / c.mask.total());
   }

@@ -37,10 +37,11 @@ struct MatchArgs {
 };
 
 // The two canonical images side by side, a line between the pixels of every match.
-cv::Mat MatchPicture(const image::CanonicalSwath& a, const image::CanonicalSwath& b, const match::PairMatches& pair) {
+cv::Mat MatchPicture(const image::CanonicalSwath& a, const image::CanonicalSwath& b, const match::PairMatches& pair,
+                     const image::CanonicalOptions& options) {
   cv::Mat left, right, canvas;
-  cv::cvtColor(a.image8, left, cv::COLOR_GRAY2BGR);
-  cv::cvtColor(b.image8, right, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(image::Image8(a, options), left, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(image::Image8(b, options), right, cv::COLOR_GRAY2BGR);
   const int rows = std::max(left.rows, right.rows);
   cv::copyMakeBorder(left, left, 0, rows - left.rows, 0, 20, cv::BORDER_CONSTANT);
   cv::copyMakeBorder(right, right, 0, rows - right.rows, 0, 0, cv::BORDER_CONSTANT);
@@ -81,7 +82,7 @@ int RunMatch(MatchArgs args) {
     io::CreateOutputFolder(fs::path(args.out) / "pairs");
     for (const match::PairMatches& pair : result.pairs)
       io::WriteImageFile((fs::path(args.out) / "pairs" / fmt::format("matches_{}_{}.jpg", pair.swath_a, pair.swath_b)).string(),
-                     MatchPicture(result.canonical[pair.swath_a], result.canonical[pair.swath_b], pair));
+                     MatchPicture(result.canonical[pair.swath_a], result.canonical[pair.swath_b], pair, args.options.canonical));
   }
   std::vector<match::MatchQuality> quality;
   if (survey.truth && survey.bathymetry) {

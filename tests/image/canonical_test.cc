@@ -1,5 +1,6 @@
 #include "sss/image/canonical.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -149,6 +150,50 @@ TEST(CanonicalTest, MasksTurnsGlitchesNadirAndOuterRange) {
   EXPECT_EQ(c.mask(mid, centre + 30), 255);
   EXPECT_EQ(c.mask(mid, c.mask.cols - 1), 0);
   EXPECT_EQ(c.mask(150, centre + 50), 0);
+}
+
+// The picture's stretch: with black_spreads = white_spreads, the median usable log intensity is
+// mid-grey, a pixel at median + white_spreads spreads or brighter is 255, no data is 0; and the
+// same picture when `mask` was released (mask_with_turns then gives the levels: turn pings add a
+// little data, so the grey moves by at most a few levels).
+TEST(CanonicalTest, Image8StretchesTheLogIntensityAroundItsMedian) {
+  const sim::SimulationResult r = sim::Simulate(test::SmallOn(Relief::kFlat, Texture::kTextured));
+  CanonicalOptions o;
+  CanonicalSwath c = Canonical(r, 1, o);
+  const cv::Mat_<uchar> image = Image8(c, o);
+  ASSERT_EQ(image.rows, c.intensity.rows);
+  ASSERT_EQ(image.cols, c.intensity.cols);
+  std::vector<int> usable;
+  int nan_pixels = 0;
+  for (int p = 0; p < image.rows; ++p)
+    for (int col = 0; col < image.cols; ++col) {
+      if (!std::isfinite(c.intensity(p, col))) {
+        EXPECT_EQ(image(p, col), 0);
+        ++nan_pixels;
+      }
+      if (c.mask(p, col)) usable.push_back(image(p, col));
+    }
+  EXPECT_GT(nan_pixels, 0);  // near nadir, before the first return
+  ASSERT_GT(usable.size(), 10000u);
+  std::nth_element(usable.begin(), usable.begin() + usable.size() / 2, usable.end());
+  EXPECT_NEAR(usable[usable.size() / 2], 127.5, 2.0);
+  // The brightest usable pixel is far above median + 3 spreads in speckle: clipped to white.
+  float brightest = 0.0f;
+  int row = 0, col = 0;
+  for (int p = 0; p < c.intensity.rows; ++p)
+    for (int k = 0; k < c.intensity.cols; ++k)
+      if (c.mask(p, k) && c.intensity(p, k) > brightest) brightest = c.intensity(p, k), row = p, col = k;
+  EXPECT_EQ(image(row, col), 255);
+  o.black_spreads = o.white_spreads = 6.0;  // a wider stretch: less contrast
+  EXPECT_LT(Image8(c, o)(row, col), 255);
+  o.black_spreads = o.white_spreads = 3.0;
+  c.mask.release();
+  const cv::Mat_<uchar> without_mask = Image8(c, o);
+  double largest_change = 0.0;
+  for (int p = 0; p < image.rows; ++p)
+    for (int k = 0; k < image.cols; ++k)
+      largest_change = std::max(largest_change, std::abs(double(image(p, k)) - without_mask(p, k)));
+  EXPECT_LE(largest_change, 8.0);
 }
 
 TEST(DownsampleTest, AveragesAndKeepsRangesOfOraclePixels) {

@@ -184,20 +184,27 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
     }, o.threads, 64);
   }
 
-  // 8-bit image: log intensity, robust stretch from the usable pixels.
+  return out;
+}
+
+cv::Mat_<uchar> Image8(const CanonicalSwath& canonical, const CanonicalOptions& o) {
+  const cv::Mat_<float>& intensity = canonical.intensity;
+  const cv::Mat_<uchar>& mask = canonical.mask.empty() ? canonical.mask_with_turns : canonical.mask;
+  const int rows = intensity.rows, cols = intensity.cols;
+  // The stretch from the usable pixels of every other ping.
   std::vector<float> logs;
   logs.reserve(static_cast<size_t>(rows) * cols / 4);
   for (int p = 0; p < rows; p += 2)
     for (int c = 0; c < cols; ++c)
-      if (out.mask(p, c) && out.intensity(p, c) > 0.0f) logs.push_back(std::log(out.intensity(p, c)));
+      if (mask(p, c) && intensity(p, c) > 0.0f) logs.push_back(std::log(intensity(p, c)));
   const RobustLevels levels = RobustLevelsOf(logs);
   const double lo = levels.median - o.black_spreads * levels.spread, hi = levels.median + o.white_spreads * levels.spread;
-  out.image8.create(rows, cols);
+  cv::Mat_<uchar> out(rows, cols);
   ParallelFor(0, rows, [&](int p) {
     for (int c = 0; c < cols; ++c) {
-      const float v = out.intensity(p, c);
+      const float v = intensity(p, c);
       const double level = std::isfinite(v) ? (std::log(std::max(v, 1e-12f)) - lo) / (hi - lo) : 0.0;
-      out.image8(p, c) = static_cast<uchar>(std::clamp(level, 0.0, 1.0) * 255.0 + 0.5);
+      out(p, c) = static_cast<uchar>(std::clamp(level, 0.0, 1.0) * 255.0 + 0.5);
     }
   }, o.threads, 64);
   return out;

@@ -45,7 +45,6 @@ struct CanonicalOptions {
 struct CanonicalSwath {
   RangeAxis ground_axis;          // columns of the images below
   cv::Mat_<float> intensity;      // canonical intensity, ~1 on median seabed; NaN = no data
-  cv::Mat_<uchar> image8;         // log intensity stretched to 0..255, for feature detection
   cv::Mat_<uchar> mask;           // 255 = usable for matching (not nadir, outer, turn, glitch, no data)
   cv::Mat_<uchar> mask_with_turns;  // the same, but keeping turn pings (for mosaics)
   std::vector<double> gain;       // across-track gain per column (1 without gain correction)
@@ -60,6 +59,12 @@ RangeAxis CanonicalGroundAxis(const SonarDescription& sonar, const CanonicalOpti
 // the seabed model and the ground axis; see MakeCanonicalGeoreference).
 CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
                              const SwathGeoreference& georeference, const CanonicalOptions& options);
+
+// A picture of the canonical intensity: log intensity stretched to 0..255, median - black_spreads
+// x robust spread -> 0 and median + white_spreads x spread -> 255, the levels taken from the usable
+// pixels (`mask`, or `mask_with_turns` when `mask` was released) of every other ping; NaN -> 0.
+// (For viewing: the matching makes its own image, match::MakeMatchingImage.)
+cv::Mat_<uchar> Image8(const CanonicalSwath& canonical, const CanonicalOptions& options);
 
 // The georeference MakeCanonical expects for `options`, along `trajectory`.
 SwathGeoreference MakeCanonicalGeoreference(const Trajectory& trajectory, const SonarDescription& sonar,

@@ -54,8 +54,8 @@ CanonicalSwaths MakeCanonicalSwaths(const Survey& survey, const std::vector<Traj
 // The same from canonical images made already (along `trajectories`, with options.canonical),
 // which it keeps in the result: the survey's waterfalls are not read (the caller may have
 // released them). canonical_s is 0. `detected`, when given, is called once per swath, on a worker
-// thread, as soon as its keypoints are detected: the matching does not read that swath's image8
-// or mask again, so the callback may release them.
+// thread, as soon as its keypoints are detected: the matching does not read that swath's mask
+// again, so the callback may release them.
 SurveyMatches MatchCanonicalSwaths(
     std::vector<image::SwathGeoreference> georeferences, std::vector<image::CanonicalSwath> canonical,
     const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& options,

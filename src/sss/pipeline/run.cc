@@ -290,12 +290,11 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                   r.fixes.files.empty() ? "" : fmt::format(", {} position fixes", r.fixes.fixes.size())));
 
   stages.Progress("canonical images, keypoints, matching", 0.1);
-  // Without keep_features, the 8-bit image and the mask are released as soon as the swath's
+  // Without keep_features, the mask is released as soon as the swath's
   // keypoints are detected (the mosaics draw turn pings with mask_with_turns; `mask` stays only
   // for mosaics that leave turns out).
   const bool mosaics_use_mask = options.mosaics && options.mosaic.turns == mosaic::TurnPings::kExclude;
   auto release_detection_images = [mosaics_use_mask](int, image::CanonicalSwath& c) {
-    c.image8.release();
     if (!mosaics_use_mask) c.mask.release();
   };
   if (options.loop_closures)
