@@ -1,6 +1,9 @@
 #include "sss/mosaic/mosaic.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -122,6 +125,54 @@ TEST(MosaicTest, OnePassOverBothTrajectoriesEqualsTwoMosaics) {
       EXPECT_GT(cv::countNonZero(one.coverage >= 2), 1000);  // the swaths overlap
     }
   }
+}
+
+// From a SwathSource (swaths loaded one at a time, as from disk) the mosaics are the in-memory
+// ones, each swath is loaded once, in order, and let go before the next but one is loaded.
+TEST(MosaicTest, SwathSourceGivesTheSameMosaicsOneSwathAtATime) {
+  const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
+  const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
+  const Front dr = MakeFront(r.survey, Logged(r.survey));
+  MosaicOptions o;
+  o.threads = 2;
+  const std::vector<Mosaic> memory = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+  std::vector<int> loads;
+  std::vector<std::weak_ptr<const image::CanonicalSwath>> handed(dr.canonical.size());
+  int most_alive = 0;
+  SwathSource source;
+  source.swaths = static_cast<int>(dr.canonical.size());
+  source.usable = [&](int s) { return UsableBinsOf(dr.canonical[s], o.turns); };
+  source.load = [&](int s) {
+    loads.push_back(s);
+    auto copy = std::make_shared<const image::CanonicalSwath>(dr.canonical[s]);
+    handed[s] = copy;
+    int alive = 0;
+    for (const auto& w : handed) alive += !w.expired();
+    most_alive = std::max(most_alive, alive);
+    return copy;
+  };
+  const std::vector<Mosaic> streamed = BuildMosaics(source, {dr.geos, truth.geos}, o);
+  EXPECT_EQ(loads, std::vector<int>({0, 1, 2}));
+  EXPECT_EQ(most_alive, 1);  // two mosaics on two threads: one swath per batch
+  for (const auto& w : handed) EXPECT_TRUE(w.expired());
+  ASSERT_EQ(streamed.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(streamed[k].intensity.size(), memory[k].intensity.size());
+    EXPECT_EQ(std::memcmp(streamed[k].intensity.data, memory[k].intensity.data,
+                          memory[k].intensity.total() * sizeof(float)), 0);
+    EXPECT_EQ(cv::norm(streamed[k].coverage, memory[k].coverage, cv::NORM_INF), 0.0);
+    EXPECT_EQ(MeasureConsistency(streamed[k], {}).mean_ncc, MeasureConsistency(memory[k], {}).mean_ncc);
+  }
+  // The grid's extent comes from UsableBins alone: a swath whose bins say "nothing usable" leaves
+  // the grid smaller.
+  source.usable = [&](int s) {
+    UsableBins u = UsableBinsOf(dr.canonical[s], o.turns);
+    if (s == 2) u.per_ping.assign(u.per_ping.size(), {-1, -1, -1, -1});
+    return u;
+  };
+  const std::vector<Mosaic> without_last = BuildMosaics(source, {dr.geos}, o);
+  EXPECT_LT(static_cast<double>(without_last[0].grid.rows) * without_last[0].grid.cols,
+            static_cast<double>(memory[0].grid.rows) * memory[0].grid.cols);
 }
 
 TEST(MosaicTest, TruthIsMoreConsistentThanDeadReckoningOnSmall) {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <memory>
+#include <string>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -48,22 +51,17 @@ Score ScoreOfSteps(double steps) {  // steps >= 0; rounds half up
 }
 
 // The grid around every usable canonical pixel (turns and other masked pings do not count).
-GroundGrid GridAround(const std::vector<image::CanonicalSwath>& canonical,
-                      const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
+GroundGrid GridAround(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
+                      const MosaicOptions& o) {
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   for (size_t s = 0; s < geos.size(); ++s) {
-    const RangeAxis& axis = canonical[s].ground_axis;
-    const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical[s].mask_with_turns : canonical[s].mask;
-    for (int p = 0; p < geos[s].NumPings(); ++p)
+    const RangeAxis& axis = geos[s].ground_axis();
+    const UsableBins usable = swaths.usable(static_cast<int>(s));
+    for (int p = 0; p < geos[s].NumPings() && p < static_cast<int>(usable.per_ping.size()); ++p)
       for (Side side : {Side::kPort, Side::kStarboard}) {
-        int farthest = -1, nearest = -1;
-        for (int b = 0; b < axis.bins_per_side; ++b)
-          if (mask(p, axis.ColumnOfBin(b, side))) {
-            if (nearest < 0) nearest = b;
-            farthest = b;
-          }
-        if (farthest < 0) continue;
-        for (int b : {nearest, farthest}) {
+        const int k = side == Side::kPort ? 0 : 2;
+        if (usable.per_ping[p][k] < 0) continue;
+        for (int b : {usable.per_ping[p][k], usable.per_ping[p][k + 1]}) {
           const Eigen::Vector2d v = geos[s].SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>();
           lo = lo.cwiseMin(v);
           hi = hi.cwiseMax(v);
@@ -459,11 +457,11 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
     }
 }
 
-MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
-                          const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
+MosaicBuilder StartMosaic(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
+                          const MosaicOptions& o) {
   MosaicBuilder b;
   Mosaic& m = b.mosaic;
-  m.grid = GridAround(canonical, geos, o);
+  m.grid = GridAround(swaths, geos, o);
   // Rasterise on sub-cells of at most max_sample_spacing_m, then average them into the cells.
   b.k = std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
   b.fine = m.grid;
@@ -482,7 +480,7 @@ MosaicBuilder StartMosaic(const std::vector<image::CanonicalSwath>& canonical,
   m.layer_factor = std::max(1, static_cast<int>(std::lround(o.consistency_cell_m / m.grid.resolution_m)));
   m.layer_rows = m.grid.rows / m.layer_factor;
   m.layer_cols = m.grid.cols / m.layer_factor;
-  m.layers.resize(canonical.size());
+  m.layers.resize(swaths.swaths);
   return b;
 }
 
@@ -511,19 +509,46 @@ Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
 
 }  // namespace
 
+UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns) {
+  const RangeAxis& axis = canonical.ground_axis;
+  const cv::Mat_<uchar>& mask = turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
+  UsableBins out;
+  out.per_ping.assign(mask.rows, {-1, -1, -1, -1});
+  for (int p = 0; p < mask.rows; ++p)
+    for (Side side : {Side::kPort, Side::kStarboard}) {
+      int* const bins = &out.per_ping[p][side == Side::kPort ? 0 : 2];
+      for (int b = 0; b < axis.bins_per_side; ++b)
+        if (mask(p, axis.ColumnOfBin(b, side))) {
+          if (bins[0] < 0) bins[0] = b;
+          bins[1] = b;
+        }
+    }
+  return out;
+}
+
 std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
                                  const std::vector<std::vector<image::SwathGeoreference>>& geos,
                                  const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
+  SwathSource source;
+  source.swaths = static_cast<int>(canonical.size());
+  source.usable = [&](int s) { return UsableBinsOf(canonical[s], o.turns); };
+  // Not owned: the caller's images.
+  source.load = [&](int s) { return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]); };
+  return BuildMosaics(source, geos, o, swath_drawn);
+}
+
+std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<std::vector<image::SwathGeoreference>>& geos,
+                                 const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
   for (const std::vector<image::SwathGeoreference>& g : geos)
-    if (g.size() != canonical.size()) throw std::invalid_argument("BuildMosaics: one georeference per swath");
+    if (static_cast<int>(g.size()) != swaths.swaths) throw std::invalid_argument("BuildMosaics: one georeference per swath");
   std::vector<Mosaic> out(geos.size());
-  if (canonical.empty()) return out;
+  if (swaths.swaths == 0) return out;
   std::vector<MosaicBuilder> builders;
-  for (const std::vector<image::SwathGeoreference>& g : geos) builders.push_back(StartMosaic(canonical, g, o));
+  for (const std::vector<image::SwathGeoreference>& g : geos) builders.push_back(StartMosaic(swaths, g, o));
   // Jobs swath-major (every mosaic of swath 0, then of swath 1, ...), `threads` at a time;
   // each batch is merged in job order, which is swath order within each mosaic.
   const int mosaics = static_cast<int>(geos.size());
-  const int jobs = static_cast<int>(canonical.size()) * mosaics;
+  const int jobs = swaths.swaths * mosaics;
   const int batch = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
   std::vector<SwathRaster> rasters(batch);
   // Each batch slot's window buffers are kept from batch to batch (fresh ones cost a page fault
@@ -531,12 +556,19 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
   std::vector<std::vector<float>> slot_value(batch);
   std::vector<std::vector<Score>> slot_quality(batch);
   int drawn = 0;  // swaths merged into every mosaic so far
+  std::map<int, std::shared_ptr<const image::CanonicalSwath>> loaded;  // the swaths of this batch (and the next)
   for (int first = 0; first < jobs; first += batch) {
     const int last = std::min(jobs, first + batch);
+    for (int s = first / mosaics; s <= (last - 1) / mosaics; ++s)
+      if (!loaded.count(s)) {
+        loaded[s] = swaths.load(s);
+        if (loaded[s] == nullptr) throw std::invalid_argument("BuildMosaics: the source has no swath " + std::to_string(s));
+      }
     ParallelFor(first, last, [&](int job) {
       const int s = job / mosaics, m = job % mosaics;
       const MosaicBuilder& b = builders[m];
-      const SwathQuads quads = MakeQuads(canonical[s], geos[m][s], b.fine, o, b.k);
+      const image::CanonicalSwath& canonical = *loaded.at(s);
+      const SwathQuads quads = MakeQuads(canonical, geos[m][s], b.fine, o, b.k);
       const int slot = job - first;
       SwathRaster& raster = rasters[slot];
       raster.window = quads.window;
@@ -546,15 +578,17 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
       std::fill_n(slot_quality[slot].begin(), cells, kWorst);
       raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, slot_value[slot].data());
       raster.quality = cv::Mat_<Score>(quads.window.height, quads.window.width, slot_quality[slot].data());
-      RasteriseSwath(canonical[s], quads, b.fine, o, raster.value, raster.quality);
+      RasteriseSwath(canonical, quads, b.fine, o, raster.value, raster.quality);
     }, o.threads);
     // Merges of different mosaics touch different memory: one thread per mosaic.
     ParallelFor(0, mosaics, [&](int m) {
       for (int job = first; job < last; ++job)
         if (job % mosaics == m) MergeSwath(rasters[job - first], o, builders[m], builders[m].mosaic.layers[job / mosaics]);
     }, o.threads);
-    if (swath_drawn)
-      for (; drawn < last / mosaics; ++drawn) swath_drawn(drawn);
+    for (; drawn < last / mosaics; ++drawn) {  // swath `drawn` is in every mosaic
+      loaded.erase(drawn);
+      if (swath_drawn) swath_drawn(drawn);
+    }
   }
   for (int m = 0; m < mosaics; ++m) out[m] = FinishMosaic(builders[m], o);
   return out;

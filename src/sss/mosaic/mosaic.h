@@ -3,7 +3,9 @@
 // trajectory (DR, truth or corrected), one layer per swath, blended into one picture; and a
 // mosaic-consistency number that needs no ground truth.
 
+#include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,23 @@ struct Mosaic {
   std::vector<SwathLayer> layers;      // per swath
 };
 
+// A swath's usable pixels in short, enough to size a mosaic's grid without its images: per ping,
+// the nearest and farthest usable ground bin of the mask a mosaic draws (mask_with_turns or mask,
+// by `turns`), port then starboard; -1 where the side has none.
+struct UsableBins {
+  std::vector<std::array<int, 4>> per_ping;  // {port nearest, port farthest, starboard nearest, starboard farthest}
+};
+UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns);
+
+// The swaths of BuildMosaics when they need not all be in memory at once (e.g. held on disk):
+// how many, each one's UsableBins (for the grid, before any is drawn), and each one's canonical
+// images, asked for once, in swath order, and let go as soon as it is drawn into every mosaic.
+struct SwathSource {
+  int swaths = 0;
+  std::function<UsableBins(int swath)> usable;
+  std::function<std::shared_ptr<const image::CanonicalSwath>(int swath)> load;
+};
+
 // Renders every swath's usable canonical pixels (mask_with_turns or mask, by options.turns)
 // along its georeference.
 // Preconditions: canonical.size() == georeferences.size(), matching ping counts.
@@ -88,6 +107,12 @@ Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
 // `swath_drawn`, when given, is called (on the calling thread, in swath order) once swath s is in
 // every mosaic; canonical[s] is not read after that, so the caller may release its images.
 std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
+                                 const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
+                                 const MosaicOptions& options,
+                                 const std::function<void(int swath)>& swath_drawn = {});
+// The same from a SwathSource: the memory is the mosaics plus the swaths of one batch of
+// `threads` jobs (one swath when two mosaics are drawn on two threads).
+std::vector<Mosaic> BuildMosaics(const SwathSource& swaths,
                                  const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
                                  const MosaicOptions& options,
                                  const std::function<void(int swath)>& swath_drawn = {});
