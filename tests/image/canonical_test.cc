@@ -2,9 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "sss/core/error.h"
+#include "sss/image/canonical_file.h"
 
 #include "sss/image/downsample.h"
 #include "test_surveys.h"
@@ -194,6 +201,56 @@ TEST(CanonicalTest, Image8StretchesTheLogIntensityAroundItsMedian) {
     for (int k = 0; k < image.cols; ++k)
       largest_change = std::max(largest_change, std::abs(double(image(p, k)) - without_mask(p, k)));
   EXPECT_LE(largest_change, 8.0);
+}
+
+// The scratch file gives back every field but the picture, bit for bit; a truncated file or
+// another file is refused naming the file and the part that was expected.
+TEST(CanonicalFileTest, RoundTripAndDamagedFiles) {
+  const sim::SimulationResult r = sim::Simulate(test::SmallOn(Relief::kFlat, Texture::kTextured));
+  const CanonicalOptions o;
+  CanonicalSwath c = Canonical(r, 1, o);
+  c.intensity(3, 5) = std::nanf("");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("canonical_file_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "swath.canonical";
+  for (const bool with_mask : {true, false}) {
+    if (!with_mask) c.mask.release();
+    WriteCanonicalFile(file, c);
+    const CanonicalSwath back = ReadCanonicalFile(file);
+    EXPECT_EQ(back.ground_axis.bins_per_side, c.ground_axis.bins_per_side);
+    EXPECT_EQ(back.ground_axis.bin_size_m, c.ground_axis.bin_size_m);
+    ASSERT_EQ(back.intensity.size(), c.intensity.size());
+    EXPECT_EQ(std::memcmp(back.intensity.data, c.intensity.data, c.intensity.total() * sizeof(float)), 0);
+    EXPECT_EQ(back.mask.empty(), !with_mask);
+    if (with_mask) {
+      EXPECT_EQ(cv::norm(back.mask, c.mask, cv::NORM_INF), 0.0);
+    }
+    EXPECT_EQ(cv::norm(back.mask_with_turns, c.mask_with_turns, cv::NORM_INF), 0.0);
+    EXPECT_EQ(back.gain, c.gain);
+    EXPECT_EQ(back.turn_pings, c.turn_pings);
+    EXPECT_EQ(back.glitch_pings, c.glitch_pings);
+  }
+  const auto size = std::filesystem::file_size(file);
+  std::filesystem::resize_file(file, size - 10);  // the glitch pings cut short
+  try {
+    ReadCanonicalFile(file);
+    ADD_FAILURE() << "a truncated file was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_EQ(e.where(), "glitch_pings");
+  }
+  std::filesystem::resize_file(file, 20);  // inside the header
+  EXPECT_THROW(ReadCanonicalFile(file), InputError);
+  { std::ofstream(file) << "not a canonical image, but long enough to hold a header of forty bytes"; }
+  try {
+    ReadCanonicalFile(file);
+    ADD_FAILURE() << "another file was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "header");
+  }
+  EXPECT_THROW(ReadCanonicalFile(dir / "missing.canonical"), InputError);
+  EXPECT_THROW(WriteCanonicalFile(dir / "no" / "such" / "folder.canonical", c), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(DownsampleTest, AveragesAndKeepsRangesOfOraclePixels) {

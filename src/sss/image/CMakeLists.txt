@@ -1,3 +1,3 @@
 sss_add_library(image
-  SOURCES canonical.cc downsample.cc footprint.cc georeference.cc masks.cc ping_frame.cc
+  SOURCES canonical.cc canonical_file.cc downsample.cc footprint.cc georeference.cc masks.cc ping_frame.cc
   DEPS sss::core opencv_imgproc)
