@@ -86,7 +86,10 @@ void PrintSummary(const pipeline::RunResult& r) {
   else if (r.options.mosaics)
     std::printf("  mosaic consistency: not scored (no overlapping swaths)\n");
   PrintNotes(r.notes);
-  std::printf("  time: %.1f s, peak memory %.0f MiB\n", r.seconds, pipeline::PeakRssMib());
+  std::printf("  time: %.1f s, peak memory %.0f MiB%s\n", r.seconds, pipeline::PeakRssMib(),
+              r.canonical_on_disk_mib > 0.0
+                  ? fmt::format(" (canonical images held on disk: {:.0f} MiB)", r.canonical_on_disk_mib).c_str()
+                  : "");
 }
 
 int RunRun(RunArgs args) {
@@ -192,6 +195,10 @@ CommandRunner RegisterRun(CLI::App& app) {
   app.add_option("--resolution", args->options.mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
   app.add_flag("!--no-mosaics", args->options.mosaics, "do not write the DR and SLAM mosaics");
   app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
+  app.add_option("--canonical-memory", args->options.canonical_memory_mib,
+                 "when the canonical images of all swaths would take more, they are held on disk (in $TMPDIR) "
+                 "between matching and mosaics, MiB; 0 = always; default 1024")
+      ->check(NonNegativeNumber());
   app.add_option("--config", args->config, "YAML file of back-end options (sections matching, relative_pose, pose_graph; see --print-config)")
       ->check(CLI::ExistingFile);
   app.add_flag("--print-config", args->print_config, "print every config key with its value, unit and meaning, and exit");

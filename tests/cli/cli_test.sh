@@ -230,6 +230,19 @@ for f in trajectory_dr.csv trajectory_slam.csv matches.csv loop_closures.csv run
 done
 grep -q "ATE against truth: DR" "$work/out" || fail "run does not print the ATE: $(cat "$work/out")"
 grep -q '"loop_closures"' "$work/run1/run.json" || fail "run.json has no loop-closure count"
+# The canonical images held on disk between matching and mosaics (--canonical-memory 0): the
+# same files as in memory, and nothing left in the temporary directory.
+mkdir -p "$work/tmp"
+expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --canonical-memory 0 --out "$work/run_disk"
+grep -q "canonical images held on disk" "$work/err" "$work/out" || fail "run --canonical-memory 0 does not say the images were on disk"
+for f in trajectory_slam.csv matches.csv loop_closures.csv mosaic_dr.tif mosaic_slam.tif mosaic_slam.png mosaic_slam_coverage.tif; do
+  cmp -s "$work/run1/$f" "$work/run_disk/$f" || fail "run --canonical-memory 0 wrote a different $f"
+done
+[ -z "$(ls -A "$work/tmp")" ] || fail "run --canonical-memory 0 left files in TMPDIR: $(ls -A "$work/tmp")"
+expect 0 "" -- "$bin" run "$work/a" --no-loop-closures --out "$work/run_nolc"
+expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --no-loop-closures --canonical-memory 0 --out "$work/run_nolc_disk"
+cmp -s "$work/run_nolc/mosaic_dr.tif" "$work/run_nolc_disk/mosaic_dr.tif" || fail "run --no-loop-closures --canonical-memory 0 wrote a different mosaic"
+expect 2 "canonical-memory" -- "$bin" run "$work/a" --canonical-memory -1 --out "$work/r"
 expect 0 "" -- "$bin" run "$work/a" --oracle --no-mosaics --out "$work/run_oracle"
 printf 'plan:\n  lines: 1\n' > "$work/one_line.yaml"
 expect 0 "" -- "$bin" simulate --preset small --config "$work/one_line.yaml" --no-previews --out "$work/one"

@@ -56,30 +56,17 @@ SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& t
   return out;
 }
 
-SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
-                                   std::vector<image::CanonicalSwath> canonical,
-                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
-                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
-  if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
-    throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
-  SurveyMatches out;
-  const int n = static_cast<int>(canonical.size());
-  out.georeferences = std::move(georeferences);
-  out.canonical = std::move(canonical);
-  auto t = std::chrono::steady_clock::now();
-  out.features.resize(n);
-  ParallelFor(0, n, [&](int s) {
-    out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
-    if (detected) detected(s, out.canonical[s]);
-  }, o.threads);
-  out.features_s = SecondsSince(t);
+namespace {
 
-  t = std::chrono::steady_clock::now();
+// The pairs of `out` (georeferences and features made) matched.
+void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
+  const int n = static_cast<int>(out.georeferences.size());
+  const auto t = std::chrono::steady_clock::now();
   // Pairs are matched where their *usable* footprints overlap: by default out to the outer
   // range mask, beyond which no keypoint is detected.
   image::FootprintOptions footprint = o.footprint;
-  if (footprint.max_ground_range_m == 0.0 && !out.canonical.empty()) {
-    const RangeAxis& axis = out.canonical.front().ground_axis;
+  if (footprint.max_ground_range_m == 0.0 && n > 0) {
+    const RangeAxis& axis = out.georeferences.front().ground_axis();
     footprint.max_ground_range_m = std::max(axis.bins_per_side - o.canonical.masks.outer_mask_bins, 1) * axis.bin_size_m;
   }
   std::vector<std::vector<Eigen::Vector2d>> footprints;
@@ -102,6 +89,64 @@ SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georefe
                                    m.descriptor_distance});
     }
   out.matching_s = SecondsSince(t);
+}
+
+// Keypoints of swaths [first, last) of `out`, one swath per core.
+void DetectGroup(SurveyMatches& out, int first, int last, const SurveyMatchOptions& o,
+                 const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
+  const auto t = std::chrono::steady_clock::now();
+  ParallelFor(first, last, [&](int s) {
+    out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
+    if (detected) detected(s, out.canonical[s]);
+  }, o.threads);
+  out.features_s += SecondsSince(t);
+}
+
+}  // namespace
+
+SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
+                                   std::vector<image::CanonicalSwath> canonical,
+                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
+                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
+  if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
+    throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
+  SurveyMatches out;
+  const int n = static_cast<int>(canonical.size());
+  out.georeferences = std::move(georeferences);
+  out.canonical = std::move(canonical);
+  out.features.resize(n);
+  DetectGroup(out, 0, n, o, detected);
+  MatchPairs(out, trajectories, o);
+  return out;
+}
+
+SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
+                                  const SurveyMatchOptions& o, int group, const std::function<void(int swath)>& swath_done,
+                                  const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
+  const int n = static_cast<int>(survey.swaths.size());
+  if (static_cast<int>(trajectories.size()) != n)
+    throw std::invalid_argument("MatchSurveyInGroups: one trajectory per swath");
+  image::CanonicalOptions canonical_options = o.canonical;
+  canonical_options.threads = o.threads;
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  SurveyMatches out;
+  out.canonical.resize(n);
+  out.features.resize(n);
+  for (int s = 0; s < n; ++s)
+    out.georeferences.push_back(
+        image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
+  const int size = group > 0 ? group : std::max(n, 1);
+  for (int first = 0; first < n; first += size) {
+    const int last = std::min(n, first + size);
+    const auto t = std::chrono::steady_clock::now();
+    for (int s = first; s < last; ++s) {
+      out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], canonical_options);
+      if (swath_done) swath_done(s);
+    }
+    out.canonical_s += SecondsSince(t);
+    DetectGroup(out, first, last, o, detected);
+  }
+  MatchPairs(out, trajectories, o);
   return out;
 }
 

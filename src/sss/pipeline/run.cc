@@ -24,6 +24,7 @@
 #include "sss/io/csv.h"
 #include "sss/io/fixes_csv.h"
 #include "sss/mosaic/mosaic_files.h"
+#include "sss/pipeline/canonical_scratch.h"
 #include "sss/pipeline/run_folder.h"
 
 namespace sss::pipeline {
@@ -126,6 +127,7 @@ image::CanonicalOptions ResolveCanonicalOptions(const FrontEndOptions& front_end
 
 std::string RunOptions::Check() const {
   if (threads < 0) return "threads: expected 0 (all cores) or more, got " + std::to_string(threads);
+  if (!(canonical_memory_mib >= 0.0)) return "canonical_memory_mib: expected a number >= 0";
   for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check()})
     if (!e.empty()) return e;
   return "";
@@ -166,17 +168,20 @@ namespace {
 
 // The match stage; `release` (the same survey, writable), when given, loses each swath's
 // waterfall as soon as its canonical image is made, and a bathymetry grid a flat seabed ignores.
+// `group`: swaths made and detected at a time (match::MatchSurveyInGroups; 0 = all).
 MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options, Survey* release,
-                 const std::function<void(int, image::CanonicalSwath&)>& detected) {
+                 const std::function<void(int, image::CanonicalSwath&)>& detected, int group = 0) {
+  const int n = static_cast<int>(survey.swaths.size());
   std::function<void(int)> swath_done;
-  if (release) swath_done = [release](int s) { release->swaths[s].waterfall.release(); };
-  match::CanonicalSwaths made = match::MakeCanonicalSwaths(survey, dr, options.matching, swath_done);
-  if (release && options.matching.canonical.seabed == image::SeabedModel::kFlat) release->bathymetry.reset();
-  if (release) ReturnFreedMemory();
+  if (release)
+    swath_done = [&](int s) {
+      release->swaths[s].waterfall.release();
+      const bool group_made = s == n - 1 || (group > 0 && s % group == group - 1);
+      if (s == n - 1 && options.matching.canonical.seabed == image::SeabedModel::kFlat) release->bathymetry.reset();
+      if (group_made) ReturnFreedMemory();
+    };
   MatchStage out;
-  out.matched =
-      match::MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), dr, options.matching, detected);
-  out.matched.canonical_s = made.seconds;
+  out.matched = match::MatchSurveyInGroups(survey, dr, options.matching, group, swath_done, detected);
   out.matches = options.oracle ? OracleMatches(survey) : out.matched.pixel_matches;
   return out;
 }
@@ -188,8 +193,8 @@ MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, 
 }
 
 MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
-                                          const std::function<void(int, image::CanonicalSwath&)>& detected) {
-  return Match(*survey, dr, options, survey, detected);
+                                          const std::function<void(int, image::CanonicalSwath&)>& detected, int group) {
+  return Match(*survey, dr, options, survey, detected, group);
 }
 
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
@@ -223,16 +228,29 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
                                       const image::CanonicalOptions& canonical_options,
                                       const mosaic::MosaicOptions& options,
                                       std::vector<image::CanonicalSwath>* release) {
+  mosaic::SwathSource source;
+  source.swaths = static_cast<int>(canonical.size());
+  source.usable = [&](int s) { return mosaic::UsableBinsOf(canonical[s], options.turns); };
+  source.load = [&](int s) { return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]); };
+  std::function<void(int)> swath_drawn;
+  if (release) swath_drawn = [release](int s) { (*release)[s] = {}; };
+  std::vector<MosaicStage> out = BuildMosaics(survey, trajectories, source, canonical_options, options, swath_drawn);
+  if (release) ReturnFreedMemory();
+  return out;
+}
+
+std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
+                                      const mosaic::SwathSource& swaths,
+                                      const image::CanonicalOptions& canonical_options,
+                                      const mosaic::MosaicOptions& options,
+                                      const std::function<void(int swath)>& swath_drawn) {
   const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
   std::vector<std::vector<image::SwathGeoreference>> geos(trajectories.size());
   for (size_t t = 0; t < trajectories.size(); ++t)
     for (size_t s = 0; s < survey.swaths.size(); ++s)
       geos[t].push_back(image::MakeCanonicalGeoreference((*trajectories[t])[s], survey.sonar, canonical_options, bathymetry));
-  std::function<void(int)> swath_drawn;
-  if (release) swath_drawn = [release](int s) { (*release)[s] = {}; };
   const auto start = std::chrono::steady_clock::now();
-  std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(canonical, geos, options, swath_drawn);
-  if (release) ReturnFreedMemory();
+  std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(swaths, geos, options, swath_drawn);
   const double draw_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<MosaicStage> out(mosaics.size());
   for (size_t t = 0; t < mosaics.size(); ++t) {
@@ -294,31 +312,62 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   // keypoints are detected (the mosaics draw turn pings with mask_with_turns; `mask` stays only
   // for mosaics that leave turns out).
   const bool mosaics_use_mask = options.mosaics && options.mosaic.turns == mosaic::TurnPings::kExclude;
-  auto release_detection_images = [mosaics_use_mask](int, image::CanonicalSwath& c) {
+  auto release_mask = [mosaics_use_mask](image::CanonicalSwath& c) {
     if (!mosaics_use_mask) c.mask.release();
   };
-  if (options.loop_closures)
-    r.match = request.keep_waterfalls
-                  ? MatchSwaths(survey, r.dr, options)
-                  : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options,
-                                                   request.keep_features ? std::function<void(int, image::CanonicalSwath&)>{}
-                                                                         : release_detection_images);
-  else if (options.mosaics)  // the canonical images only, for the mosaics
+  // Canonical images too large to hold together go to disk after their keypoints, a few swaths
+  // at a time, until the mosaics read them back (the waterfalls are released as they go).
+  const double canonical_bytes = CanonicalImageBytes(
+      survey, image::CanonicalGroundAxis(survey.sonar, options.matching.canonical), mosaics_use_mask);
+  std::unique_ptr<CanonicalScratch> scratch;
+  if (options.mosaics && !request.keep_canonical && !request.keep_waterfalls &&
+      canonical_bytes > options.canonical_memory_mib * 1024.0 * 1024.0)
+    scratch = std::make_unique<CanonicalScratch>(static_cast<int>(survey.swaths.size()), options.mosaic.turns);
+  const int group = scratch ? (options.threads > 0 ? options.threads : HardwareThreads()) : 0;
+  std::function<void(int, image::CanonicalSwath&)> detected;
+  if (scratch)
+    detected = [&](int s, image::CanonicalSwath& c) {
+      if (!request.keep_features) release_mask(c);
+      scratch->Put(s, c);
+      c = {};
+    };
+  else if (!request.keep_features)
+    detected = [&](int, image::CanonicalSwath& c) { release_mask(c); };
+  if (options.loop_closures) {
+    r.match = request.keep_waterfalls ? MatchSwaths(survey, r.dr, options)
+                                      : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options, detected, group);
+  } else if (options.mosaics && scratch) {  // the canonical images only, for the mosaics, one by one to disk
+    const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+    image::CanonicalOptions canonical_options = options.matching.canonical;
+    canonical_options.threads = options.threads;
+    for (size_t s = 0; s < survey.swaths.size(); ++s) {
+      const image::SwathGeoreference geo =
+          image::MakeCanonicalGeoreference(r.dr[s], survey.sonar, canonical_options, bathymetry);
+      image::CanonicalSwath c = image::MakeCanonical(survey.swaths[s], survey.sonar, geo, canonical_options);
+      survey_owned->swaths[s].waterfall.release();
+      detected(static_cast<int>(s), c);
+    }
+  } else if (options.mosaics) {  // the canonical images only, for the mosaics
     r.match.matched.canonical = CanonicalImages(survey, r.dr, options.matching.canonical);
+  }
+  if (scratch) r.canonical_on_disk_mib = scratch->bytes_written() / (1024.0 * 1024.0);
   if (!request.keep_features) {  // the matches are taken: keypoints and descriptors are not needed again
     r.match.matched.features = {};
     r.match.matched.pairs = {};
-    for (image::CanonicalSwath& c : r.match.matched.canonical) release_detection_images(0, c);  // (if not yet)
+    for (image::CanonicalSwath& c : r.match.matched.canonical) release_mask(c);  // (if not yet)
     ReturnFreedMemory();
   }
   if (!options.mosaics && !request.keep_canonical) {  // nothing draws them
     r.match.matched.canonical = {};
     ReturnFreedMemory();
   }
+  const std::string on_disk =
+      scratch ? fmt::format(", canonical images held on disk ({:.0f} MiB)", r.canonical_on_disk_mib) : "";
   stages.Done("match", !options.loop_closures
-                           ? std::string("skipped (--no-loop-closures)")
-                           : fmt::format("{} overlapping pairs, {} {}", r.match.matched.overlapping_pairs.size(),
-                                         r.match.matches.size(), options.oracle ? "oracle correspondences" : "matches"),
+                           ? "skipped (--no-loop-closures)" + on_disk
+                           : fmt::format("{} overlapping pairs, {} {}{}", r.match.matched.overlapping_pairs.size(),
+                                         r.match.matches.size(), options.oracle ? "oracle correspondences" : "matches",
+                                         on_disk),
               {{"canonical images", r.match.matched.canonical_s},
                {"keypoints", r.match.matched.features_s},
                {"matching", r.match.matched.matching_s}});
@@ -383,8 +432,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   if (options.mosaics) {
     stages.Progress("mosaics", 0.8);
     std::vector<MosaicStage> m =
-        BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical, options.matching.canonical,
-                     options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical);
+        scratch ? BuildMosaics(survey, {&r.dr, &r.graph.corrected}, scratch->Source(), options.matching.canonical,
+                               options.mosaic)
+                : BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical,
+                               options.matching.canonical, options.mosaic,
+                               request.keep_canonical ? nullptr : &r.match.matched.canonical);
+    scratch.reset();  // the files are removed
     const auto files_start = std::chrono::steady_clock::now();
     if (folder) {  // the two mosaics' files are independent: one thread each
       const char* const bases[] = {"mosaic_dr", "mosaic_slam"};

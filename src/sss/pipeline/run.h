@@ -52,6 +52,10 @@ struct RunOptions {
   bool loop_closures = true;   // false: no matching, the graph holds odometry and fixes only
   bool mosaics = true;         // build (and write) the DR and SLAM mosaics
   int threads = 0;             // worker threads of every stage, 0 = all cores
+  // When the canonical images of all swaths would take more than this, they are made and matched
+  // a few swaths at a time and held on disk until the mosaics draw them (CanonicalScratch), MiB;
+  // 0 = always on disk. Not with RunRequest::keep_canonical (then they stay in memory).
+  double canonical_memory_mib = 1024.0;
 
   // "" when valid, else what is wrong (one line).
   std::string Check() const;
@@ -138,9 +142,11 @@ MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, 
 // The same, releasing each swath's waterfall once its canonical image is made (and the
 // bathymetry grid when the canonical images assume a flat seabed); `detected` as in
 // match::MatchCanonicalSwaths (e.g. to release the images keypoints were detected on).
+// `group`: swaths whose canonical images are made and detected at a time (0 = all; see
+// match::MatchSurveyInGroups).
 MatchStage MatchSwathsReleasingWaterfalls(
     Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
-    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {});
+    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {}, int group = 0);
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
                               const SonarDescription& sonar, const slam::RelativePoseOptions& options);
 // Marks the closures the graph's test rejects on `closures` (problems and report).
@@ -159,6 +165,12 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
                                       const image::CanonicalOptions& canonical_options,
                                       const mosaic::MosaicOptions& options,
                                       std::vector<image::CanonicalSwath>* release = nullptr);
+// The same from swaths that need not be in memory together (e.g. CanonicalScratch::Source()).
+std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
+                                      const mosaic::SwathSource& swaths,
+                                      const image::CanonicalOptions& canonical_options,
+                                      const mosaic::MosaicOptions& options,
+                                      const std::function<void(int swath)>& swath_drawn = {});
 
 struct RunResult {
   std::shared_ptr<const Survey> survey;
@@ -170,6 +182,7 @@ struct RunResult {
   ClosureStage closures;
   GraphStage graph;
   std::optional<MosaicStage> mosaic_dr, mosaic_slam;
+  double canonical_on_disk_mib = 0.0;  // canonical images held on disk (RunOptions::canonical_memory_mib), MiB
   std::optional<slam::TrajectoryError> ate_dr, ate_slam;  // when the survey has truth
   Trajectory recorded_every_ping;           // the recorded navigation of every ping (turns too), time order
   std::optional<slam::EveryPingNavigation> every_ping;  // its correction (trajectory_slam_all.csv)

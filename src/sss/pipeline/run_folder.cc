@@ -302,6 +302,7 @@ json RunJson(const RunResult& r) {
                   {"slam_horizontal", r.ate_slam->horizontal_rmse_m}};
   j["seconds"] = r.seconds;
   j["peak_rss_mib"] = r.peak_rss_mib;
+  j["canonical_on_disk_mib"] = r.canonical_on_disk_mib;  // 0: the canonical images stayed in memory
   return j;
 }
 
