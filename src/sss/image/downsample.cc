@@ -26,8 +26,8 @@ Survey DownsampleSurvey(Survey survey, int bins_per_side) {
   if (bins_per_side < 1) throw std::invalid_argument("bins_per_side must be >= 1");
   const int raw = survey.sonar.bins_per_side;
   if (bins_per_side >= raw) return survey;
-  for (Swath& swath : survey.swaths)
-    swath.waterfall = DownsampleWaterfall(swath.waterfall, raw, bins_per_side);
+  for (Swath& swath : survey.swaths)  // (a waterfall not read yet stays empty)
+    if (!swath.waterfall.empty()) swath.waterfall = DownsampleWaterfall(swath.waterfall, raw, bins_per_side);
   survey.sonar.bins_per_side = bins_per_side;
   // Oracle pixels follow the new bin size (pings are unchanged).
   if (survey.truth) {

@@ -15,7 +15,8 @@ cv::Mat_<float> DownsampleWaterfall(const cv::Mat_<float>& raw, int raw_bins_per
                                     int bins_per_side);
 
 // The survey with every waterfall downsampled to `bins_per_side` (no-op when it already has
-// that many or fewer); the sonar description follows. Throws std::invalid_argument for < 1.
+// that many or fewer; empty waterfalls stay empty); the sonar description follows. Throws
+// std::invalid_argument for < 1.
 Survey DownsampleSurvey(Survey survey, int bins_per_side);
 
 }  // namespace sss::image

@@ -21,6 +21,7 @@ Survey LoadSurvey(const SurveySource& args, std::vector<std::string>* notes, Tra
     io::SurveyReadOptions read;
     read.bathymetry = args.bathymetry;
     read.threads = args.threads;
+    read.waterfalls = !args.defer_waterfalls;
     survey = io::ReadSurvey(args.input, read);
     if (every_ping) {  // a folder holds only its swaths' pings: every ping is in a swath
       every_ping->clear();
@@ -35,6 +36,13 @@ Survey LoadSurvey(const SurveySource& args, std::vector<std::string>* notes, Tra
   }
   if (args.bins_per_side > 0) survey = image::DownsampleSurvey(std::move(survey), args.bins_per_side);
   return survey;
+}
+
+cv::Mat_<float> LoadWaterfall(const SurveySource& args, const Survey& survey, int swath) {
+  cv::Mat_<float> raw = io::ReadSurveyWaterfall(args.input, swath);
+  const int raw_bins = raw.cols / 2;
+  return raw_bins > survey.sonar.bins_per_side ? image::DownsampleWaterfall(raw, raw_bins, survey.sonar.bins_per_side)
+                                               : raw;
 }
 
 std::vector<Trajectory> ChooseTrajectories(const Survey& survey, const SurveySource& args,

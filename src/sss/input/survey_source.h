@@ -18,6 +18,9 @@ struct SurveySource {
   RecordingOptions xtf;      // conversion of XTF/JSF input
   bool bathymetry = true;    // survey folders: read the bathymetry grid if there is one
   int threads = 0;           // survey folders: waterfalls decoded at once, 0 = all cores
+  // Survey folders: leave the waterfalls unread (LoadWaterfall reads one when it is needed);
+  // recordings (XTF, JSF) are decoded whole regardless.
+  bool defer_waterfalls = false;
 };
 
 // Reads the input (survey folder, or an XTF/JSF file converted on the fly), downsampled if asked.
@@ -26,6 +29,10 @@ struct SurveySource {
 // every ping in time order: for a recording, the turn and gap pings left out of the swaths too;
 // for a folder, its swaths' pings.
 Survey LoadSurvey(const SurveySource& source, std::vector<std::string>* notes, Trajectory* every_ping = nullptr);
+
+// Swath `swath`'s waterfall, for a survey LoadSurvey read with defer_waterfalls from a folder:
+// read and downsampled to the survey's bins as LoadSurvey would have. InputErrors name the file.
+cv::Mat_<float> LoadWaterfall(const SurveySource& source, const Survey& survey, int swath);
 
 // The trajectory of every swath `source` chooses; `label` gets "dead reckoning", "truth" or the
 // CSV path.

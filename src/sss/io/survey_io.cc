@@ -593,14 +593,15 @@ GroundTruth ReadTruth(const fs::path& dir, const TruthEntry& entry, const Survey
     const Correspondence& c = truth.correspondences[i];
     // A pixel covers [centre - 0.5, centre + 0.5]; points must lie on the waterfall.
     const auto check = [&](int swath, double ping, double bin, const char* suffix) {
-      const cv::Mat_<float>& waterfall = survey.swaths[swath].waterfall;
-      if (ping < -0.5 || ping > waterfall.rows - 0.5 || bin < -0.5 || bin > waterfall.cols - 0.5) {
+      // The waterfall's size (read or not: ReadSurvey has checked it against these).
+      const cv::Size waterfall(survey.sonar.NumColumns(), survey.swaths[swath].NumPings());
+      if (ping < -0.5 || ping > waterfall.height - 0.5 || bin < -0.5 || bin > waterfall.width - 0.5) {
         throw InputError(correspondences_path.string(),
                          fmt::format("line {}", table.rows()[i].line),
                          fmt::format("pixel (ping_{0} {1}, bin_{0} {2}) is outside swath {3}'s "
                                      "waterfall (pings [-0.5, {4}], bins [-0.5, {5}])",
                                      suffix, FormatCsvNumber(ping), FormatCsvNumber(bin), swath,
-                                     waterfall.rows - 0.5, waterfall.cols - 0.5));
+                                     waterfall.height - 0.5, waterfall.width - 0.5));
       }
     };
     check(c.swath_a, c.ping_a, c.bin_a, "a");
@@ -659,7 +660,7 @@ Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
   // reported (not the one a thread happens to find first).
   std::vector<cv::Mat_<float>> waterfalls(num_swaths);
   std::vector<std::exception_ptr> errors(num_swaths);
-  ParallelFor(0, num_swaths, [&](int k) {
+  if (options.waterfalls) ParallelFor(0, num_swaths, [&](int k) {
     try {
       waterfalls[k] = ReadWaterfall(waterfall_paths[k], survey.sonar, manifest.swaths[k].pings, manifest.navigation);
     } catch (...) {
@@ -678,6 +679,15 @@ Survey ReadSurvey(const fs::path& dir, const SurveyReadOptions& options) {
   if (manifest.bathymetry && options.bathymetry) survey.bathymetry = ReadBathymetry(dir, *manifest.bathymetry);
   if (manifest.truth) survey.truth = ReadTruth(dir, *manifest.truth, survey, manifest.navigation);
   return survey;
+}
+
+cv::Mat_<float> ReadSurveyWaterfall(const fs::path& dir, int swath) {
+  const Manifest manifest = ReadManifest(dir / kSurveyJson);
+  if (swath < 0 || swath >= static_cast<int>(manifest.swaths.size()))
+    throw std::invalid_argument("ReadSurveyWaterfall: no swath " + std::to_string(swath));
+  const SwathEntry& entry = manifest.swaths[swath];
+  return ReadWaterfall(RequireFile(dir, entry.waterfall, entry.key + ".waterfall"), manifest.sonar, entry.pings,
+                       manifest.navigation);
 }
 
 }  // namespace sss::io

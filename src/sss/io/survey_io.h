@@ -37,11 +37,18 @@ struct SurveyReadOptions {
   // Survey::bathymetry empty (a flat-seabed run does not use it: on `campaign` it is 511 MB).
   bool bathymetry = true;
   int threads = 0;  // waterfalls decoded at once, 0 = all cores (the result is the same for any)
+  // false: the waterfall files are checked to exist but not decoded (every Swath::waterfall stays
+  // empty; ReadSurveyWaterfall reads one when it is needed), so that a run holds a few at a time.
+  bool waterfalls = true;
 };
 
 // Reads and validates the survey folder at `dir`. Every problem (missing file, bad JSON, wrong
 // key or type, inconsistent sizes, non-finite values, unordered times, correspondences outside
 // the waterfalls) throws sss::InputError naming the file, the record or line, and the expectation.
 Survey ReadSurvey(const std::filesystem::path& dir, const SurveyReadOptions& options = {});
+
+// Swath `swath`'s waterfall of the survey folder at `dir`, read and validated as ReadSurvey does
+// (its raw bins: the manifest's sonar). InputErrors as ReadSurvey's.
+cv::Mat_<float> ReadSurveyWaterfall(const std::filesystem::path& dir, int swath);
 
 }  // namespace sss::io

@@ -121,7 +121,9 @@ SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georefe
 }
 
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
-                                  const SurveyMatchOptions& o, int group, const std::function<void(int swath)>& swath_done,
+                                  const SurveyMatchOptions& o, int group,
+                                  const std::function<void(int first, int last)>& group_needed,
+                                  const std::function<void(int swath)>& swath_done,
                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
   const int n = static_cast<int>(survey.swaths.size());
   if (static_cast<int>(trajectories.size()) != n)
@@ -138,6 +140,7 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
   const int size = group > 0 ? group : std::max(n, 1);
   for (int first = 0; first < n; first += size) {
     const int last = std::min(n, first + size);
+    if (group_needed) group_needed(first, last);
     const auto t = std::chrono::steady_clock::now();
     for (int s = first; s < last; ++s) {
       out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], canonical_options);

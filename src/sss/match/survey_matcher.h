@@ -65,10 +65,12 @@ SurveyMatches MatchCanonicalSwaths(
 // swaths in one group): each group's canonical images are made (one swath after another, each on
 // every core), then its keypoints (one swath per core), and `detected` is called for each of its
 // swaths before the next group is made, so a caller that moves the canonical images away there
-// (e.g. to disk) holds one group's images at most. `swath_done` as in MakeCanonicalSwaths. The
-// matches do not depend on `group`.
+// (e.g. to disk) holds one group's images at most. `group_needed(first, last)`, when given, is
+// called before swaths [first, last) are made (e.g. to read their waterfalls); `swath_done` as in
+// MakeCanonicalSwaths. The matches do not depend on `group`.
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
                                   const SurveyMatchOptions& options, int group,
+                                  const std::function<void(int first, int last)>& group_needed = {},
                                   const std::function<void(int swath)>& swath_done = {},
                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {});
 

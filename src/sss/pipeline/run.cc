@@ -170,7 +170,8 @@ namespace {
 // waterfall as soon as its canonical image is made, and a bathymetry grid a flat seabed ignores.
 // `group`: swaths made and detected at a time (match::MatchSurveyInGroups; 0 = all).
 MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const RunOptions& options, Survey* release,
-                 const std::function<void(int, image::CanonicalSwath&)>& detected, int group = 0) {
+                 const std::function<void(int, image::CanonicalSwath&)>& detected, int group = 0,
+                 const std::function<void(int, int)>& group_needed = {}) {
   const int n = static_cast<int>(survey.swaths.size());
   std::function<void(int)> swath_done;
   if (release)
@@ -181,7 +182,7 @@ MatchStage Match(const Survey& survey, const std::vector<Trajectory>& dr, const 
       if (group_made) ReturnFreedMemory();
     };
   MatchStage out;
-  out.matched = match::MatchSurveyInGroups(survey, dr, options.matching, group, swath_done, detected);
+  out.matched = match::MatchSurveyInGroups(survey, dr, options.matching, group, group_needed, swath_done, detected);
   out.matches = options.oracle ? OracleMatches(survey) : out.matched.pixel_matches;
   return out;
 }
@@ -193,8 +194,22 @@ MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, 
 }
 
 MatchStage MatchSwathsReleasingWaterfalls(Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
-                                          const std::function<void(int, image::CanonicalSwath&)>& detected, int group) {
-  return Match(*survey, dr, options, survey, detected, group);
+                                          const std::function<void(int, image::CanonicalSwath&)>& detected, int group,
+                                          const std::function<void(int first, int last)>& group_needed) {
+  return Match(*survey, dr, options, survey, detected, group, group_needed);
+}
+
+void ReadWaterfalls(const input::SurveySource& source, Survey* survey, int first, int last, int threads) {
+  std::vector<std::exception_ptr> errors(std::max(0, last - first));
+  ParallelFor(first, last, [&](int s) {
+    try {
+      survey->swaths[s].waterfall = input::LoadWaterfall(source, *survey, s);
+    } catch (...) {
+      errors[s - first] = std::current_exception();
+    }
+  }, threads);
+  for (const std::exception_ptr& error : errors)  // the first swath's, whichever thread found it
+    if (error) std::rethrow_exception(error);
 }
 
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
@@ -291,6 +306,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   source.xtf.options.waterfall.threads = source.xtf.options.bottom_track.threads = source.threads = options.threads;
   // A flat-seabed run never reads the bathymetry grid; unless the survey is kept whole, it is not loaded.
   if (options.front_end.seabed == "flat" && !request.keep_waterfalls) source.bathymetry = false;
+  // A folder's waterfalls are read below: all at once, or group by group when the canonical
+  // images go to disk.
+  source.defer_waterfalls = !request.keep_waterfalls && fs::is_directory(request.source.input);
   auto survey_owned = std::make_shared<Survey>(input::LoadSurvey(source, &r.notes, &r.recorded_every_ping));
   r.survey = survey_owned;
   const Survey& survey = *survey_owned;
@@ -304,6 +322,24 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   if (fix_files.empty() && request.folder_fixes && fs::is_directory(request.source.input) && fs::exists(folder_fixes))
     fix_files.push_back(folder_fixes.string());
   r.fixes = LoadFixes(fix_files, survey, request.source.xtf.crs);
+  // Canonical images too large to hold together are made and detected a few swaths at a time
+  // (their waterfalls read and released as they go), then go to disk until the mosaics read them
+  // back (or are dropped when there are no mosaics).
+  const double canonical_bytes =
+      CanonicalImageBytes(survey, image::CanonicalGroundAxis(survey.sonar, options.matching.canonical),
+                          options.mosaics && options.mosaic.turns == mosaic::TurnPings::kExclude);
+  const bool in_groups = !request.keep_canonical && !request.keep_waterfalls &&
+                         canonical_bytes > options.canonical_memory_mib * 1024.0 * 1024.0;
+  std::unique_ptr<CanonicalScratch> scratch;
+  if (in_groups && options.mosaics)
+    scratch = std::make_unique<CanonicalScratch>(static_cast<int>(survey.swaths.size()), options.mosaic.turns);
+  const int group = in_groups ? (options.threads > 0 ? options.threads : HardwareThreads()) : 0;
+  // A folder's waterfalls: group by group then, else all of them now (a recording's are decoded whole).
+  if (source.defer_waterfalls && !in_groups)
+    ReadWaterfalls(source, survey_owned.get(), 0, static_cast<int>(survey.swaths.size()), options.threads);
+  std::function<void(int, int)> group_needed;
+  if (source.defer_waterfalls && in_groups)
+    group_needed = [&](int first, int last) { ReadWaterfalls(source, survey_owned.get(), first, last, options.threads); };
   stages.Done("read", fmt::format("{} swaths, {} pings{}", survey.swaths.size(), survey.NumPings(),
                                   r.fixes.files.empty() ? "" : fmt::format(", {} position fixes", r.fixes.fixes.size())));
 
@@ -315,32 +351,22 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   auto release_mask = [mosaics_use_mask](image::CanonicalSwath& c) {
     if (!mosaics_use_mask) c.mask.release();
   };
-  // Canonical images too large to hold together go to disk after their keypoints, a few swaths
-  // at a time, until the mosaics read them back (the waterfalls are released as they go).
-  const double canonical_bytes = CanonicalImageBytes(
-      survey, image::CanonicalGroundAxis(survey.sonar, options.matching.canonical), mosaics_use_mask);
-  std::unique_ptr<CanonicalScratch> scratch;
-  if (options.mosaics && !request.keep_canonical && !request.keep_waterfalls &&
-      canonical_bytes > options.canonical_memory_mib * 1024.0 * 1024.0)
-    scratch = std::make_unique<CanonicalScratch>(static_cast<int>(survey.swaths.size()), options.mosaic.turns);
-  const int group = scratch ? (options.threads > 0 ? options.threads : HardwareThreads()) : 0;
-  std::function<void(int, image::CanonicalSwath&)> detected;
-  if (scratch)
-    detected = [&](int s, image::CanonicalSwath& c) {
-      if (!request.keep_features) release_mask(c);
-      scratch->Put(s, c);
-      c = {};
-    };
-  else if (!request.keep_features)
-    detected = [&](int, image::CanonicalSwath& c) { release_mask(c); };
+  const bool drop_after_detection = !options.mosaics && !request.keep_canonical;  // nothing draws them
+  std::function<void(int, image::CanonicalSwath&)> detected = [&](int s, image::CanonicalSwath& c) {
+    if (!request.keep_features) release_mask(c);
+    if (scratch) scratch->Put(s, c);
+    if (scratch || drop_after_detection) c = {};
+  };
   if (options.loop_closures) {
     r.match = request.keep_waterfalls ? MatchSwaths(survey, r.dr, options)
-                                      : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options, detected, group);
+                                      : MatchSwathsReleasingWaterfalls(survey_owned.get(), r.dr, options, detected, group,
+                                                                       group_needed);
   } else if (options.mosaics && scratch) {  // the canonical images only, for the mosaics, one by one to disk
     const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
     image::CanonicalOptions canonical_options = options.matching.canonical;
     canonical_options.threads = options.threads;
     for (size_t s = 0; s < survey.swaths.size(); ++s) {
+      if (group_needed) group_needed(static_cast<int>(s), static_cast<int>(s) + 1);
       const image::SwathGeoreference geo =
           image::MakeCanonicalGeoreference(r.dr[s], survey.sonar, canonical_options, bathymetry);
       image::CanonicalSwath c = image::MakeCanonical(survey.swaths[s], survey.sonar, geo, canonical_options);
@@ -431,28 +457,48 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   }
   if (options.mosaics) {
     stages.Progress("mosaics", 0.8);
-    std::vector<MosaicStage> m =
-        scratch ? BuildMosaics(survey, {&r.dr, &r.graph.corrected}, scratch->Source(), options.matching.canonical,
-                               options.mosaic)
-                : BuildMosaics(survey, {&r.dr, &r.graph.corrected}, r.match.matched.canonical,
-                               options.matching.canonical, options.mosaic,
-                               request.keep_canonical ? nullptr : &r.match.matched.canonical);
+    const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
+    const std::vector<const std::vector<Trajectory>*> along = {&r.dr, &r.graph.corrected};
+    std::vector<MosaicStage> m(2);
+    double files_s = 0.0;
+    auto since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    if (scratch && folder && !request.keep_mosaics) {
+      // One mosaic at a time, each reading the swaths back from disk: half the memory of one pass
+      // (on `campaign` the mosaics' grids are most of the run's memory).
+      double draw_s = 0.0;
+      for (int k = 0; k < 2; ++k) {
+        m[k] = std::move(BuildMosaics(survey, {along[k]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+        draw_s += m[k].draw_s;
+        const auto files_start = std::chrono::steady_clock::now();
+        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, options.threads);
+        files_s += since(files_start);
+        m[k].mosaic.reset();
+        ReturnFreedMemory();
+      }
+      for (MosaicStage& stage : m) stage.draw_s = draw_s;
+    } else {
+      m = scratch ? BuildMosaics(survey, along, scratch->Source(), options.matching.canonical, options.mosaic)
+                  : BuildMosaics(survey, along, r.match.matched.canonical, options.matching.canonical, options.mosaic,
+                                 request.keep_canonical ? nullptr : &r.match.matched.canonical);
+      const auto files_start = std::chrono::steady_clock::now();
+      if (folder) {  // the two mosaics' files are independent: one thread each
+        ParallelFor(0, 2, [&](int k) {
+          mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, /*threads=*/1);
+        }, options.threads);
+        if (!request.keep_mosaics)
+          for (MosaicStage& stage : m) stage.mosaic.reset();
+      }
+      files_s = since(files_start);
+    }
     scratch.reset();  // the files are removed
-    const auto files_start = std::chrono::steady_clock::now();
-    if (folder) {  // the two mosaics' files are independent: one thread each
-      const char* const bases[] = {"mosaic_dr", "mosaic_slam"};
-      ParallelFor(0, 2, [&](int k) {
-        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, /*threads=*/1);
-      }, options.threads);
+    if (folder)
       for (const char* base : bases)
         for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
           r.files_written.push_back(std::string(base) + suffix);
-      if (!request.keep_mosaics)
-        for (MosaicStage& stage : m) stage.mosaic.reset();
-    }
     r.mosaic_dr = std::move(m[0]);
     r.mosaic_slam = std::move(m[1]);
-    const double files_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
     stages.Done("mosaics",
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
                 {{"draw", r.mosaic_dr->draw_s},

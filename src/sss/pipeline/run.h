@@ -53,8 +53,9 @@ struct RunOptions {
   bool mosaics = true;         // build (and write) the DR and SLAM mosaics
   int threads = 0;             // worker threads of every stage, 0 = all cores
   // When the canonical images of all swaths would take more than this, they are made and matched
-  // a few swaths at a time and held on disk until the mosaics draw them (CanonicalScratch), MiB;
-  // 0 = always on disk. Not with RunRequest::keep_canonical (then they stay in memory).
+  // `threads` swaths at a time (a survey folder's waterfalls read group by group) and held on disk
+  // until the mosaics draw them (CanonicalScratch), MiB; 0 = always. Not with
+  // RunRequest::keep_canonical or keep_waterfalls (then everything stays in memory).
   double canonical_memory_mib = 1024.0;
 
   // "" when valid, else what is wrong (one line).
@@ -142,11 +143,15 @@ MatchStage MatchSwaths(const Survey& survey, const std::vector<Trajectory>& dr, 
 // The same, releasing each swath's waterfall once its canonical image is made (and the
 // bathymetry grid when the canonical images assume a flat seabed); `detected` as in
 // match::MatchCanonicalSwaths (e.g. to release the images keypoints were detected on).
-// `group`: swaths whose canonical images are made and detected at a time (0 = all; see
-// match::MatchSurveyInGroups).
+// `group`: swaths whose canonical images are made and detected at a time (0 = all), and
+// `group_needed` (e.g. ReadWaterfalls) called before each group: see match::MatchSurveyInGroups.
 MatchStage MatchSwathsReleasingWaterfalls(
     Survey* survey, const std::vector<Trajectory>& dr, const RunOptions& options,
-    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {}, int group = 0);
+    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {}, int group = 0,
+    const std::function<void(int first, int last)>& group_needed = {});
+// Reads the waterfalls of swaths [first, last) of a survey LoadSurvey read with defer_waterfalls
+// (input::LoadWaterfall), `threads` at a time; of several bad files, the first swath's InputError.
+void ReadWaterfalls(const input::SurveySource& source, Survey* survey, int first, int last, int threads);
 ClosureStage EstimateClosures(const std::vector<PixelMatch>& matches, const std::vector<Trajectory>& dr,
                               const SonarDescription& sonar, const slam::RelativePoseOptions& options);
 // Marks the closures the graph's test rejects on `closures` (problems and report).
