@@ -243,6 +243,17 @@ expect 0 "" -- "$bin" run "$work/a" --no-loop-closures --out "$work/run_nolc"
 expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --no-loop-closures --canonical-memory 0 --out "$work/run_nolc_disk"
 cmp -s "$work/run_nolc/mosaic_dr.tif" "$work/run_nolc_disk/mosaic_dr.tif" || fail "run --no-loop-closures --canonical-memory 0 wrote a different mosaic"
 expect 2 "canonical-memory" -- "$bin" run "$work/a" --canonical-memory -1 --out "$work/r"
+# Read group by group, a bad waterfall is still one line naming the file, and no run folder.
+cp -r "$work/a" "$work/a_bad"
+bad_waterfall=$(ls "$work/a_bad/waterfalls" | sed -n 2p)
+printf 'not a tiff' > "$work/a_bad/waterfalls/$bad_waterfall"
+# (Found after the read stage, so its "info:" line comes before the error.)
+env TMPDIR="$work/tmp" "$bin" run "$work/a_bad" --canonical-memory 0 --out "$work/run_bad" > "$work/out" 2> "$work/err"
+[ $? -eq 2 ] || fail "run on a bad waterfall read group by group did not exit 2"
+[ "$(grep -c '^error:' "$work/err")" -eq 1 ] && grep -q "^error: .*$bad_waterfall: cannot decode" "$work/err" \
+  || fail "run on a bad waterfall read group by group: not one error line naming the file: $(cat "$work/err")"
+[ -e "$work/run_bad" ] && fail "a run stopped by a bad waterfall left $work/run_bad behind"
+[ -z "$(ls -A "$work/tmp")" ] || fail "a run stopped by a bad waterfall left files in TMPDIR: $(ls -A "$work/tmp")"
 expect 0 "" -- "$bin" run "$work/a" --oracle --no-mosaics --out "$work/run_oracle"
 printf 'plan:\n  lines: 1\n' > "$work/one_line.yaml"
 expect 0 "" -- "$bin" simulate --preset small --config "$work/one_line.yaml" --no-previews --out "$work/one"

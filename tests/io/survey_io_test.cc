@@ -243,6 +243,33 @@ TEST_F(SurveyReadErrorTest, OfTwoBadWaterfallsTheFirstIsReported) {
     EXPECT_TRUE(Contains(ReadError(), "waterfalls/line_01.tif: expected 8 columns (2 x bins_per_side), got 6"));
 }
 
+// Read without the waterfalls, a survey is the same but for them (the truth's correspondences
+// still checked against their sizes), and ReadSurveyWaterfall gives each as ReadSurvey would; a bad
+// waterfall is then found when it is read, with the same message.
+TEST_F(SurveyReadErrorTest, WaterfallsReadOneAtATime) {
+  const Survey whole = ReadSurvey(dir_);
+  const Survey deferred = ReadSurvey(dir_, {.waterfalls = false});
+  ASSERT_EQ(deferred.swaths.size(), whole.swaths.size());
+  ASSERT_TRUE(deferred.truth);
+  EXPECT_EQ(deferred.truth->correspondences.size(), whole.truth->correspondences.size());
+  for (size_t s = 0; s < whole.swaths.size(); ++s) {
+    EXPECT_TRUE(deferred.swaths[s].waterfall.empty());
+    EXPECT_EQ(deferred.swaths[s].NumPings(), whole.swaths[s].NumPings());
+    const cv::Mat_<float> one = ReadSurveyWaterfall(dir_, static_cast<int>(s));
+    ASSERT_EQ(one.size(), whole.swaths[s].waterfall.size());
+    EXPECT_EQ(cv::norm(one, whole.swaths[s].waterfall, cv::NORM_INF), 0.0);
+  }
+  cv::Mat_<float> waterfall = survey_.swaths[1].waterfall.clone();
+  waterfall(3, 5) = std::numeric_limits<float>::infinity();
+  cv::imwrite((dir_ / "waterfalls/line_02.tif").string(), waterfall);
+  EXPECT_NO_THROW(ReadSurvey(dir_, {.waterfalls = false}));
+  EXPECT_TRUE(Contains(InputErrorMessage([&] { ReadSurveyWaterfall(dir_, 1); }),
+                       "waterfalls/line_02.tif: ping 3, column 5: sample is inf"));
+  EXPECT_NO_THROW(ReadSurveyWaterfall(dir_, 0));
+  fs::remove(dir_ / "waterfalls/line_01.tif");  // a missing file is still found up front
+  EXPECT_THROW(ReadSurvey(dir_, {.waterfalls = false}), InputError);
+}
+
 TEST_F(SurveyReadErrorTest, NavigationProblems) {
   std::vector<Trajectory> navigation = Navigation(survey_);
   navigation.push_back({PingNav{.time_s = 100.0}});
