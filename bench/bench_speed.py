@@ -140,6 +140,10 @@ def main():
     for preset in args.presets:
         line += f"{results[preset]['current'][-1][2]['counts']['pings']:14d}{'':16s}"
     print(line)
+    line = f"    {'canonical on disk':16s}"  # run.json's canonical_on_disk_mib (--canonical-memory)
+    for preset in args.presets:
+        line += f"{'':14s}{results[preset]['current'][-1][2].get('canonical_on_disk_mib', 0.0):16.0f}"
+    print(line)
     for preset in args.presets[1:]:
         a, b = median(results[first]["current"], 0), median(results[preset]["current"], 0)
         pa = results[first]["current"][-1][2]["counts"]["pings"]

@@ -139,7 +139,8 @@ int RunRun(RunArgs args) {
 
 CommandRunner RegisterRun(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  AddSurveyInputOptions(app, args->input);
+  // Required unless --print-config (checked below).
+  AddSurveyInputOptions(app, args->input)->required(false);
   AddFrontEndOptions(app, args->options.front_end);
   slam::RelativePoseOptions& r = args->options.relative;
   slam::PoseGraphOptions& g = args->options.graph;
@@ -204,6 +205,8 @@ CommandRunner RegisterRun(CLI::App& app) {
   app.add_flag("--print-config", args->print_config, "print every config key with its value, unit and meaning, and exit");
   app.add_option("--out", args->out, "output folder (required unless --print-config)");
   return [args] {
+    if (args->input.input.empty() && !args->print_config)
+      throw InputError("", "input", "a survey folder, or an XTF or JSF recording, is required");
     if (args->out.empty() && !args->print_config) throw InputError("", "--out", "an output folder is required");
     return RunRun(*args);
   };

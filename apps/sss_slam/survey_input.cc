@@ -19,8 +19,9 @@ namespace sss::app {
 
 namespace fs = std::filesystem;
 
-void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
-  app.add_option("input", args.input, "a survey folder, or an XTF or JSF recording")->required()->check(CLI::ExistingPath);
+CLI::Option* AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
+  CLI::Option* input =
+      app.add_option("input", args.input, "a survey folder, or an XTF or JSF recording")->required()->check(CLI::ExistingPath);
   app.add_option("--trajectory", args.trajectory,
                  "trajectory CSV (docs/formats.md) to use instead of the logged navigation")
       ->check(CLI::ExistingFile);
@@ -29,6 +30,7 @@ void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args) {
                  "downsample raw pings with more bins per side to this many, by averaging (the paper: 1301); 0 = keep; default 1301")
       ->check(NonNegativeNumber());
   AddXtfOptions(app, args.xtf);
+  return input;
 }
 
 void PrintNotes(const std::vector<std::string>& notes) {

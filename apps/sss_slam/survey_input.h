@@ -16,7 +16,8 @@ namespace sss::app {
 using SurveyInputArgs = input::SurveySource;
 
 // Registers INPUT, --trajectory, --truth, --bins and the XTF conversion options on `app`.
-void AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
+// Returns the INPUT option (required; a command may relax that, e.g. for --print-config).
+CLI::Option* AddSurveyInputOptions(CLI::App& app, SurveyInputArgs& args);
 
 inline Survey LoadSurveyInput(const SurveyInputArgs& args, std::vector<std::string>* notes) {
   return input::LoadSurvey(args, notes);

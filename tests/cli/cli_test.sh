@@ -262,6 +262,10 @@ grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" ||
 cmp -s "$work/run_one/trajectory_dr.csv" "$work/run_one/trajectory_slam.csv" || fail "run on one line changed the trajectory"
 expect 0 "" -- "$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --out "$work/run_real"
 grep -q "trajectory unchanged (= DR): no overlapping swath pairs" "$work/out" || fail "run on the one-line Iver2 file does not say why"
+# A recording is decoded whole, but its canonical images can still go to disk: the same mosaic.
+expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$data/real/opensidescan/scotsman-iver2.xtf" --canonical-memory 0 --out "$work/run_real_disk"
+cmp -s "$work/run_real/mosaic_dr.tif" "$work/run_real_disk/mosaic_dr.tif" || fail "run on the Iver2 file with --canonical-memory 0 wrote a different mosaic"
+[ -z "$(ls -A "$work/tmp")" ] || fail "run on the Iver2 file with --canonical-memory 0 left files in TMPDIR"
 expect 2 "" -- "$bin" run "$work/a" --window -1 --out "$work/r"
 expect 2 "" -- "$bin" run "$work/a" --acceptance sometimes --out "$work/r"
 printf 'relative_pose:\n  acceptance: maybe\n' > "$work/run_acceptance.yaml"
@@ -270,6 +274,9 @@ printf 'pose_graph:\n  closure_los: 3\n' > "$work/run_typo.yaml"
 expect 2 "run_typo.yaml: line 2: unknown key 'pose_graph.closure_los'" -- "$bin" run "$work/a" --config "$work/run_typo.yaml" --out "$work/r"
 expect 0 "" -- "$bin" run "$work/a" --print-config
 grep -q "group_window_m: 20" "$work/out" || fail "run --print-config does not list group_window_m"
+expect 0 "" -- "$bin" run --print-config  # no input needed to print the config
+grep -q "group_window_m: 20" "$work/out" || fail "run --print-config without an input does not list group_window_m"
+expect 2 "input: a survey folder, or an XTF or JSF recording, is required" -- "$bin" run --out "$work/r"
 "$bin" run "$work/a" --print-config > "$work/run_config.yaml"
 expect 0 "" -- "$bin" run "$work/a" --config "$work/run_config.yaml" --no-mosaics --out "$work/run_cfg"
 cmp -s "$work/run1/trajectory_slam.csv" "$work/run_cfg/trajectory_slam.csv" || fail "run with its own printed config differs"
