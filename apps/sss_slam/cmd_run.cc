@@ -200,6 +200,10 @@ CommandRunner RegisterRun(CLI::App& app) {
                  "when the canonical images of all swaths would take more, they are held on disk (in $TMPDIR) "
                  "between matching and mosaics, MiB; 0 = always; default 1024")
       ->check(NonNegativeNumber());
+  app.add_option("--mosaic-memory", args->options.mosaic_memory_mib,
+                 "with the canonical images on disk: when the two mosaics' grids would take more, they are drawn "
+                 "one after the other, MiB; 0 = always; default 2048")
+      ->check(NonNegativeNumber());
   app.add_option("--config", args->config, "YAML file of back-end options (sections matching, relative_pose, pose_graph; see --print-config)")
       ->check(CLI::ExistingFile);
   app.add_flag("--print-config", args->print_config, "print every config key with its value, unit and meaning, and exit");

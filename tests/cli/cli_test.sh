@@ -239,6 +239,13 @@ for f in trajectory_slam.csv matches.csv loop_closures.csv mosaic_dr.tif mosaic_
   cmp -s "$work/run1/$f" "$work/run_disk/$f" || fail "run --canonical-memory 0 wrote a different $f"
 done
 [ -z "$(ls -A "$work/tmp")" ] || fail "run --canonical-memory 0 left files in TMPDIR: $(ls -A "$work/tmp")"
+# ... and with the two mosaics drawn one after the other (--mosaic-memory 0).
+expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --canonical-memory 0 --mosaic-memory 0 --out "$work/run_disk_seq"
+for f in trajectory_slam.csv mosaic_dr.tif mosaic_dr.png mosaic_slam.tif mosaic_slam.png mosaic_slam_coverage.tif mosaic_dr_coverage.png; do
+  cmp -s "$work/run1/$f" "$work/run_disk_seq/$f" || fail "run --canonical-memory 0 --mosaic-memory 0 wrote a different $f"
+done
+[ -z "$(ls -A "$work/tmp")" ] || fail "run --mosaic-memory 0 left files in TMPDIR: $(ls -A "$work/tmp")"
+expect 2 "mosaic-memory" -- "$bin" run "$work/a" --mosaic-memory -1 --out "$work/r"
 expect 0 "" -- "$bin" run "$work/a" --no-loop-closures --out "$work/run_nolc"
 expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --no-loop-closures --canonical-memory 0 --out "$work/run_nolc_disk"
 cmp -s "$work/run_nolc/mosaic_dr.tif" "$work/run_nolc_disk/mosaic_dr.tif" || fail "run --no-loop-closures --canonical-memory 0 wrote a different mosaic"

@@ -62,7 +62,7 @@ void CheckWritable(const cv::Mat& image, const RasterGeoreference& georef) {
 
 // Creates the GeoTIFF at `temp_path`; GDAL errors become an InputError naming `path`.
 void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
-                   const RasterGeoreference& georef, std::optional<double> nodata, int threads) {
+                   const RasterGeoreference& georef, std::optional<double> nodata) {
   ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe(what));
@@ -82,7 +82,6 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
   // Measured on a 2022 x 5018 float mosaic (paper): level 1 writes in 0.48 s instead of 0.73 s;
   // sonar speckle barely compresses at any level.
   create_options.SetNameValue("ZLEVEL", "1");
-  if (threads > 1) create_options.SetNameValue("NUM_THREADS", std::to_string(threads).c_str());
   GdalDatasetPtr dataset(driver->Create(temp_path.c_str(), image.cols, image.rows, 1,
                                         GdalTypeOf(image.depth()), create_options.List()));
   if (dataset == nullptr) fail("GDAL cannot create the file (does the directory exist?)");
@@ -108,11 +107,11 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
 }  // namespace
 
 void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoreference& georef,
-                  std::optional<double> nodata, int threads) {
+                  std::optional<double> nodata) {
   CheckWritable(image, georef);
   RegisterGdalOnce();
   WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
-    WriteWithGdal(temp_path, path, image, georef, nodata, threads);
+    WriteWithGdal(temp_path, path, image, georef, nodata);
     return true;
   });
 }

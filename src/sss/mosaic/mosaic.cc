@@ -457,13 +457,18 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
     }
 }
 
+// Sub-cells per mosaic cell side: the rasterised cells are at most max_sample_spacing_m.
+int SubCells(const MosaicOptions& o) {
+  return std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
+}
+
 MosaicBuilder StartMosaic(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
                           const MosaicOptions& o) {
   MosaicBuilder b;
   Mosaic& m = b.mosaic;
   m.grid = GridAround(swaths, geos, o);
   // Rasterise on sub-cells of at most max_sample_spacing_m, then average them into the cells.
-  b.k = std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
+  b.k = SubCells(o);
   b.fine = m.grid;
   b.fine.resolution_m = m.grid.resolution_m / b.k;
   b.fine.rows *= b.k;
@@ -508,6 +513,15 @@ Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
 }
 
 }  // namespace
+
+double MosaicBytes(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
+                   const MosaicOptions& o) {
+  const GroundGrid grid = GridAround(swaths, geos, o);
+  const double k = SubCells(o);
+  const double cells = static_cast<double>(grid.rows) * grid.cols;
+  const double per_fine_cell = o.blend == Blend::kBestRange ? sizeof(float) + sizeof(Score) : sizeof(double) + sizeof(uint16_t);
+  return cells * (k * k * per_fine_cell + 1.0);
+}
 
 UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns) {
   const RangeAxis& axis = canonical.ground_axis;

@@ -110,6 +110,13 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
                                  const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
                                  const MosaicOptions& options,
                                  const std::function<void(int swath)>& swath_drawn = {});
+// The bytes a mosaic of `swaths` along `georeferences` holds at most while it is drawn: its
+// accumulators over the grid's bounding box (best range: 4 + 2 bytes per sub-cell, average: 8 + 2)
+// and the coverage (1 per cell); pages no swath reaches are not taken (LazyZeroMat), so the
+// resident memory is less. For deciding how many mosaics to draw at once.
+double MosaicBytes(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
+                   const MosaicOptions& options);
+
 // The same from a SwathSource: the memory is the mosaics plus the swaths of one batch of
 // `threads` jobs (one swath when two mosaics are drawn on two threads).
 std::vector<Mosaic> BuildMosaics(const SwathSource& swaths,

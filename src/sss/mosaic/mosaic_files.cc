@@ -24,7 +24,7 @@ WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& m, const S
   ParallelFor(0, 4, [&](int file) {
     switch (file) {
       case 0:
-        io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""), threads > 0 ? threads : HardwareThreads());
+        io::WriteGeoTiff(base + ".tif", m.intensity, georef, std::nan(""));
         break;
       case 1:
         io::WriteImageFile(base + ".png", RenderMosaic(m, kOverviewMaxSizePx, threads));

@@ -128,6 +128,7 @@ image::CanonicalOptions ResolveCanonicalOptions(const FrontEndOptions& front_end
 std::string RunOptions::Check() const {
   if (threads < 0) return "threads: expected 0 (all cores) or more, got " + std::to_string(threads);
   if (!(canonical_memory_mib >= 0.0)) return "canonical_memory_mib: expected a number >= 0";
+  if (!(mosaic_memory_mib >= 0.0)) return "mosaic_memory_mib: expected a number >= 0";
   for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check()})
     if (!e.empty()) return e;
   return "";
@@ -238,6 +239,20 @@ GraphStage SolveGraph(const std::vector<Trajectory>& dr, ClosureStage* closures,
   return out;
 }
 
+namespace {
+
+// The georeference of every swath along `trajectory`, as the mosaics draw them.
+std::vector<image::SwathGeoreference> MosaicGeoreferences(const Survey& survey, const std::vector<Trajectory>& trajectory,
+                                                          const image::CanonicalOptions& canonical_options) {
+  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
+  std::vector<image::SwathGeoreference> geos;
+  for (size_t s = 0; s < survey.swaths.size(); ++s)
+    geos.push_back(image::MakeCanonicalGeoreference(trajectory[s], survey.sonar, canonical_options, bathymetry));
+  return geos;
+}
+
+}  // namespace
+
 std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<const std::vector<Trajectory>*>& trajectories,
                                       const std::vector<image::CanonicalSwath>& canonical,
                                       const image::CanonicalOptions& canonical_options,
@@ -259,11 +274,9 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
                                       const image::CanonicalOptions& canonical_options,
                                       const mosaic::MosaicOptions& options,
                                       const std::function<void(int swath)>& swath_drawn) {
-  const BathymetryGrid* bathymetry = survey.bathymetry ? &*survey.bathymetry : nullptr;
-  std::vector<std::vector<image::SwathGeoreference>> geos(trajectories.size());
-  for (size_t t = 0; t < trajectories.size(); ++t)
-    for (size_t s = 0; s < survey.swaths.size(); ++s)
-      geos[t].push_back(image::MakeCanonicalGeoreference((*trajectories[t])[s], survey.sonar, canonical_options, bathymetry));
+  std::vector<std::vector<image::SwathGeoreference>> geos;
+  for (const std::vector<Trajectory>* trajectory : trajectories)
+    geos.push_back(MosaicGeoreferences(survey, *trajectory, canonical_options));
   const auto start = std::chrono::steady_clock::now();
   std::vector<mosaic::Mosaic> mosaics = mosaic::BuildMosaics(swaths, geos, options, swath_drawn);
   const double draw_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -464,7 +477,16 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     auto since = [](std::chrono::steady_clock::time_point t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
+    bool one_at_a_time = false;
     if (scratch && folder && !request.keep_mosaics) {
+      const mosaic::SwathSource swaths = scratch->Source();
+      double bytes = 0.0;
+      for (const std::vector<Trajectory>* trajectory : along)
+        bytes += mosaic::MosaicBytes(swaths, MosaicGeoreferences(survey, *trajectory, options.matching.canonical),
+                                     options.mosaic);
+      one_at_a_time = bytes > options.mosaic_memory_mib * 1024.0 * 1024.0;
+    }
+    if (one_at_a_time) {
       // One mosaic at a time, each reading the swaths back from disk: half the memory of one pass
       // (on `campaign` the mosaics' grids are most of the run's memory).
       double draw_s = 0.0;
