@@ -50,10 +50,7 @@ CanonicalSwaths MakeCanonicalSwaths(const Survey& survey, const std::vector<Traj
 
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
                           const SurveyMatchOptions& o) {
-  CanonicalSwaths made = MakeCanonicalSwaths(survey, trajectories, o);
-  SurveyMatches out = MatchCanonicalSwaths(std::move(made.georeferences), std::move(made.canonical), trajectories, o);
-  out.canonical_s = made.seconds;
-  return out;
+  return MatchSurveyInGroups(survey, trajectories, o, /*group=*/0);
 }
 
 namespace {

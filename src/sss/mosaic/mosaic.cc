@@ -543,12 +543,18 @@ UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns)
 std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canonical,
                                  const std::vector<std::vector<image::SwathGeoreference>>& geos,
                                  const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
+  return BuildMosaics(InMemory(canonical, o.turns), geos, o, swath_drawn);
+}
+
+SwathSource InMemory(const std::vector<image::CanonicalSwath>& canonical, TurnPings turns) {
   SwathSource source;
   source.swaths = static_cast<int>(canonical.size());
-  source.usable = [&](int s) { return UsableBinsOf(canonical[s], o.turns); };
+  source.usable = [&canonical, turns](int s) { return UsableBinsOf(canonical[s], turns); };
   // Not owned: the caller's images.
-  source.load = [&](int s) { return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]); };
-  return BuildMosaics(source, geos, o, swath_drawn);
+  source.load = [&canonical](int s) {
+    return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]);
+  };
+  return source;
 }
 
 std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<std::vector<image::SwathGeoreference>>& geos,

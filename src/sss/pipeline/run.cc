@@ -258,13 +258,10 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
                                       const image::CanonicalOptions& canonical_options,
                                       const mosaic::MosaicOptions& options,
                                       std::vector<image::CanonicalSwath>* release) {
-  mosaic::SwathSource source;
-  source.swaths = static_cast<int>(canonical.size());
-  source.usable = [&](int s) { return mosaic::UsableBinsOf(canonical[s], options.turns); };
-  source.load = [&](int s) { return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]); };
   std::function<void(int)> swath_drawn;
   if (release) swath_drawn = [release](int s) { (*release)[s] = {}; };
-  std::vector<MosaicStage> out = BuildMosaics(survey, trajectories, source, canonical_options, options, swath_drawn);
+  std::vector<MosaicStage> out = BuildMosaics(survey, trajectories, mosaic::InMemory(canonical, options.turns),
+                                              canonical_options, options, swath_drawn);
   if (release) ReturnFreedMemory();
   return out;
 }
