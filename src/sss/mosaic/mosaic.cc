@@ -95,7 +95,10 @@ class QuadInverse {
     valid_ = std::abs(det) > 1e-12;
     if (valid_) {
       inverse_ << ad_.y() / det, -ad_.x() / det, -ab_.y() / det, ab_.x() / det;
-      margin_ = (inverse_ * twist_).cwiseAbs().maxCoeff() + kEps;
+      twist_in_quad_ = inverse_ * twist_;
+      margin_ = twist_in_quad_.cwiseAbs().maxCoeff() + kEps;
+      // Chord steps until the error, <= margin^(steps + 1), is below kOneStep^2 (1e-4 of the quad).
+      for (double e = margin_ * margin_; e > kOneStep * kOneStep && chord_steps_ < 16; e *= margin_) ++chord_steps_;
       step_ = inverse_.col(1) * cell_m;  // per column (east)
       for (int k = 0; k < 2; ++k) inverse_step_[k] = std::abs(step_[k]) < 1e-15 ? 0.0 : 1.0 / step_[k];
     }
@@ -131,21 +134,31 @@ class QuadInverse {
     return out->c0 <= out->c1;
   }
 
-  // (s, t) of the point A + offset, from its affine guess `st0` = M offset.
+  // How a row's affine guesses are refined (see Invert).
+  enum class Refine { kNone, kChord, kNewton };
+  Refine refine() const { return margin_ <= kNegligible ? Refine::kNone : margin_ < kChordMax ? Refine::kChord : Refine::kNewton; }
+
+  // (s, t) of the point A + offset, from its affine guess `st0` = M offset (within the margin:
+  // RowSpan's columns). The affine guess is off by e <= margin (in quad fractions). As the guess
+  // solves the affine part exactly (A + s AB + t AD = x), the residual of the bilinear map is
+  // s t W, and mapping it back through the same affine inverse gives the fixed-point iteration
+  // (s, t) = guess - s t M W (a chord step: the Jacobian differs from the affine one by t W and
+  // s W), each step multiplying the error by <= margin, without a division per cell. Where
+  // neighbouring pings barely turn (margin < 1e-2) one step leaves < 1e-4 of the quad, as a
+  // Newton step would; more twisted quads take the steps that reach the same bound, and strongly
+  // twisted ones (sharp turns, margin >= kChordMax) Newton steps.
+  template <Refine kRefine>
   bool Invert(const Eigen::Vector2d& offset, const Eigen::Vector2d& st0, double* s_out, double* t_out) const {
     double s = st0.x(), t = st0.y();
-    if (s < -margin_ || s > 1 + margin_ || t < -margin_ || t > 1 + margin_) return false;
-    // The affine guess is off by e <= margin (in quad fractions). Where the margin is small (the
-    // common case: neighbouring pings barely turn), one chord step, the residual
-    // f(s, t) = X(s, t) - x mapped back through the same affine inverse, leaves at most e * margin
-    // (the Jacobian differs from the affine one by t W and s W): below 1e-4 of the quad (0.1 mm on
-    // a metre-wide quad), as a Newton step would, without a division per cell. Strongly twisted
-    // quads (sharp turns) take Newton steps.
-    if (margin_ > kNegligible && margin_ < kOneStep) {
-      const Eigen::Vector2d d = inverse_ * (s * ab_ + t * ad_ + (s * t) * twist_ - offset);
-      s -= d.x();
-      t -= d.y();
-    } else if (margin_ >= kOneStep) {
+    if constexpr (kRefine == Refine::kChord) {
+      // Fixed-point iteration (s, t) = guess - s t M W: each step multiplies the error by <= margin.
+      const double s0 = s, t0 = t;
+      for (int k = 0; k < chord_steps_; ++k) {
+        const double st = s * t;
+        s = s0 - st * twist_in_quad_.x();
+        t = t0 - st * twist_in_quad_.y();
+      }
+    } else if constexpr (kRefine == Refine::kNewton) {
       for (int it = 0; it < 3; ++it) {
         const double fx = s * ab_.x() + t * ad_.x() + s * t * twist_.x() - offset.x();
         const double fy = s * ab_.y() + t * ad_.y() + s * t * twist_.y() - offset.y();
@@ -167,11 +180,14 @@ class QuadInverse {
  private:
   static constexpr double kEps = 1e-6;         // a cell centre on an edge belongs to both quads
   static constexpr double kNegligible = 2e-6;  // margin (in quad fractions) left to the affine guess
-  static constexpr double kOneStep = 1e-2;     // margin below which one chord step is taken
+  static constexpr double kOneStep = 1e-2;     // margin below which one chord step is enough
+  static constexpr double kChordMax = 0.2;     // margin below which chord steps are taken (above: Newton)
   Eigen::Vector2d a_, ab_, ad_, twist_;
   Eigen::Matrix2d inverse_;
+  Eigen::Vector2d twist_in_quad_ = Eigen::Vector2d::Zero();  // M W
   Eigen::Vector2d step_ = Eigen::Vector2d::Zero(), inverse_step_ = Eigen::Vector2d::Zero();
   double margin_ = 0.0;
+  int chord_steps_ = 1;
   bool valid_ = false;
 };
 
@@ -182,13 +198,15 @@ struct CanonicalRows {
   const float* value[2];
   const uchar* mask[2];
 };
-// `all_usable`: the caller knows the four neighbours are usable (the mask is not read).
-float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double column, bool all_usable = false) {
+// `kAllUsable`: the caller knows the four neighbours are usable (the mask is not read). Inlined:
+// it runs once per drawn cell.
+template <bool kAllUsable>
+[[gnu::always_inline]] inline float SampleCanonical(const CanonicalRows& rows, int cols, double tp, double column) {
   const int c0 = std::clamp(static_cast<int>(std::floor(column)), 0, cols - 1);
   const int c1 = std::min(c0 + 1, cols - 1);
   tp = std::clamp(tp, 0.0, 1.0);
   const double tc = std::clamp(column - c0, 0.0, 1.0);
-  if (all_usable || (rows.mask[0][c0] && rows.mask[0][c1] && rows.mask[1][c0] && rows.mask[1][c1])) {
+  if (kAllUsable || (rows.mask[0][c0] && rows.mask[0][c1] && rows.mask[1][c0] && rows.mask[1][c1])) {
     const double top = (1 - tc) * rows.value[0][c0] + tc * rows.value[0][c1];
     const double bottom = (1 - tc) * rows.value[1][c0] + tc * rows.value[1][c1];
     return static_cast<float>((1 - tp) * top + tp * bottom);
@@ -250,7 +268,7 @@ SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathG
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
   const int bins = axis.bins_per_side;
-  const int step = std::max(1, o.columns_per_quad);
+  const int step = std::max(1, geo.model() == image::SeabedModel::kFlat ? o.columns_per_quad : o.bathymetry_columns_per_quad);
   for (int b = 0; b < bins - 1; b += step) q.edges.push_back(b);
   q.edges.push_back(bins - 1);
   const int blocks = static_cast<int>(q.edges.size()) - 1;
@@ -320,23 +338,34 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
         const double score1 = (b1 - b0) * axis.bin_size_m * kPerScoreStep;
         const double column0 = side == Side::kPort ? bins - 1 - b0 : bins + b0;
         const double column1 = side == Side::kPort ? -(b1 - b0) : (b1 - b0);
-        for (int r = row_min; r <= row_max; ++r) {
-          QuadInverse::Row row;
-          if (!inverse.RowSpan(grid, r, col_min, col_max, &row)) continue;
-          Score* const quality_row = quality[r - wr] - wc;  // indexed by grid column
-          float* const value_row = value[r - wr] - wc;
-          for (int col = row.c0; col <= row.c1; ++col) {
-            const Eigen::Vector2d offset(row.offset0.x(), row.offset0.y() + col * grid.resolution_m);
-            double s = 0.0, t = 0.0;
-            if (!inverse.Invert(offset, row.st0 + col * inverse.step(), &s, &t)) continue;
-            const Score score = ScoreOfSteps(std::abs(score0 + s * score1));
-            Score& best = quality_row[col];
-            if (score >= best) continue;
-            const float v = SampleCanonical(rows, canonical.intensity.cols, t, column0 + s * column1, quad_use == kAllPixels);
-            if (!std::isfinite(v)) continue;
-            value_row[col] = v;
-            best = score;
+        // The cells of the quad, one row span at a time; the refinement and the mask test are
+        // chosen once per quad (template arguments), not per cell.
+        auto draw = [&]<QuadInverse::Refine kRefine, bool kAllUsable>() {
+          for (int r = row_min; r <= row_max; ++r) {
+            QuadInverse::Row row;
+            if (!inverse.RowSpan(grid, r, col_min, col_max, &row)) continue;
+            Score* const quality_row = quality[r - wr] - wc;  // indexed by grid column
+            float* const value_row = value[r - wr] - wc;
+            for (int col = row.c0; col <= row.c1; ++col) {
+              const Eigen::Vector2d offset(row.offset0.x(), row.offset0.y() + col * grid.resolution_m);
+              double s = 0.0, t = 0.0;
+              if (!inverse.Invert<kRefine>(offset, row.st0 + col * inverse.step(), &s, &t)) continue;
+              const Score score = ScoreOfSteps(std::abs(score0 + s * score1));
+              Score& best = quality_row[col];
+              if (score >= best) continue;
+              const float v = SampleCanonical<kAllUsable>(rows, canonical.intensity.cols, t, column0 + s * column1);
+              if (!std::isfinite(v)) continue;
+              value_row[col] = v;
+              best = score;
+            }
           }
+        };
+        using R = QuadInverse::Refine;
+        const bool all = quad_use == kAllPixels;
+        switch (inverse.refine()) {
+          case R::kNone: all ? draw.template operator()<R::kNone, true>() : draw.template operator()<R::kNone, false>(); break;
+          case R::kChord: all ? draw.template operator()<R::kChord, true>() : draw.template operator()<R::kChord, false>(); break;
+          case R::kNewton: all ? draw.template operator()<R::kNewton, true>() : draw.template operator()<R::kNewton, false>(); break;
         }
       }
     }
@@ -349,7 +378,8 @@ std::string MosaicOptions::Check() const {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return "resolution_m: expected a number > 0";
   if (!(preferred_range_fraction >= 0.0 && preferred_range_fraction <= 1.0))
     return "preferred_range_fraction: expected a number in [0, 1]";
-  if (columns_per_quad < 1) return "columns_per_quad: expected an integer >= 1";
+  if (columns_per_quad < 1 || bathymetry_columns_per_quad < 1)
+    return "columns_per_quad, bathymetry_columns_per_quad: expected integers >= 1";
   if (!(margin_m >= 0.0)) return "margin_m: expected a number >= 0";
   if (!(max_sample_spacing_m > 0.0)) return "max_sample_spacing_m: expected a number > 0";
   if (!(consistency_cell_m > 0.0) || !std::isfinite(consistency_cell_m))

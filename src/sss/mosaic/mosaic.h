@@ -33,7 +33,12 @@ struct MosaicOptions {
   // (far enough from nadir to be sharp, near enough to be bright), 0..1.
   double preferred_range_fraction = 0.35;
   TurnPings turns = TurnPings::kInclude;
-  int columns_per_quad = 8;  // canonical columns per rasterised quad (quads are near-planar)
+  // Canonical columns per rasterised quad. On the flat seabed a ping's ground positions are
+  // linear in ground range, so a wide quad is as exact as a narrow one and only trades the cost
+  // per quad against the refinement steps its twist needs (32: 25 % less drawing CPU than 8 on
+  // `paper`); with bathymetry the quads follow the seabed, so they stay ~1 m wide.
+  int columns_per_quad = 32;             // flat seabed
+  int bathymetry_columns_per_quad = 8;   // SeabedModel::kBathymetry
   // Cells larger than this are the mean of sub-cells of at most this size, so a coarse mosaic
   // averages the data in each cell instead of sampling it at one point, m.
   double max_sample_spacing_m = 0.25;
