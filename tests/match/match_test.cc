@@ -7,6 +7,8 @@
 #include <map>
 #include <numbers>
 
+#include <opencv2/features2d.hpp>
+
 #include "sss/core/pose.h"
 #include "sss/match/evaluate.h"
 #include "sss/match/survey_matcher.h"
@@ -262,6 +264,30 @@ TEST(MatchTest, CornerTestRemovesTheDisplacementOfEdgeMatches) {
   EXPECT_GT(OppositeSideDisplacement(corners), -0.05);
   // Most matches stay.
   EXPECT_GT(corners.matches.pixel_matches.size(), 0.8 * edges.matches.pixel_matches.size());
+}
+
+// The survey's SIFT descriptors are 8-bit: OpenCV's float descriptors hold the same integers
+// (so the matcher's integer distances are exactly the float ones), for every keypoint of a swath.
+TEST(MatchTest, EightBitSiftDescriptorsEqualOpenCvFloatOnes) {
+  const SmallRun run = MatchSmall(1);
+  const FeatureOptions o;
+  const SwathFeatures f = DetectFeatures(run.matches.canonical[0], run.matches.georeferences[0], o);
+  ASSERT_EQ(f.descriptors.type(), CV_8U);
+  ASSERT_EQ(f.descriptors.cols, 128);
+  ASSERT_GT(f.descriptors.rows, 500);
+  // The same keypoints, in matching-image columns again, described as floats.
+  const MatchingImage m = MakeMatchingImage(run.matches.canonical[0], run.matches.georeferences[0], o);
+  std::vector<cv::KeyPoint> keypoints = f.keypoints;
+  for (cv::KeyPoint& kp : keypoints)
+    kp.pt.x = static_cast<float>((kp.pt.x + 0.5 - m.bins_per_side) / m.across_factor + m.columns_per_side - 0.5);
+  cv::Mat floats;
+  cv::SIFT::create(0, 1)->compute(m.image, keypoints, floats);
+  ASSERT_EQ(floats.type(), CV_32F);
+  ASSERT_EQ(floats.rows, f.descriptors.rows);
+  cv::Mat as_float;
+  f.descriptors.convertTo(as_float, CV_32F);
+  EXPECT_EQ(cv::norm(floats, as_float, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(floats, cv::NORM_INF), 100.0);  // not all zero
 }
 
 }  // namespace

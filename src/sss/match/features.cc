@@ -174,11 +174,15 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
     // Octave 0 for our own keypoints: describe at the matching image's resolution.
     // They are described on the pyramid's first layer only, so one octave layer (3 + 1 blurred
     // images instead of 3 + 3) gives the same descriptors with two Gaussian blurs fewer.
+    // OpenCV rounds SIFT's float descriptors to integers in [0, 255] too (calcSIFTDescriptor's
+    // saturate_cast<uchar>), so 8-bit ones hold the same values in a quarter of the memory
+    // (unit-tested) and compare exactly with integer arithmetic (DescriptorDistance).
+    constexpr double kContrast = 0.04, kEdge = 10.0, kSigma = 1.6;  // OpenCV's defaults; compute() reads only sigma
     if (o.detector == Detector::kGridFast) {
       for (cv::KeyPoint& kp : keypoints) kp.octave = 0;
-      cv::SIFT::create(0, 1)->compute(m.image, keypoints, out.descriptors);
+      cv::SIFT::create(0, 1, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
     } else {
-      cv::SIFT::create()->compute(m.image, keypoints, out.descriptors);
+      cv::SIFT::create(0, 3, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
     }
   } else {
     cv::ORB::create()->compute(m.image, keypoints, out.descriptors);

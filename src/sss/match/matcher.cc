@@ -53,6 +53,16 @@ double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d,
   if (s.binary)
     return cv::hal::normHamming(s.descriptors.ptr<uchar>(i), d.descriptors.ptr<uchar>(j), s.descriptors.cols);
   const int n = s.descriptors.cols;
+  if (s.descriptors.type() == CV_8U) {  // SIFT's integer values: the exact squared distance (< 2^31)
+    const uchar* a = s.descriptors.ptr<uchar>(i);
+    const uchar* b = d.descriptors.ptr<uchar>(j);
+    int32_t sum = 0;
+    for (int k = 0; k < n; ++k) {
+      const int32_t diff = static_cast<int32_t>(a[k]) - static_cast<int32_t>(b[k]);
+      sum += diff * diff;
+    }
+    return std::sqrt(static_cast<double>(sum));
+  }
   const Eigen::Map<const Eigen::VectorXf> a(s.descriptors.ptr<float>(i), n), b(d.descriptors.ptr<float>(j), n);
   return std::sqrt(static_cast<double>((a - b).squaredNorm()));
 }
@@ -239,15 +249,17 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
   }
 
   cv::RNG rng(o.seed);
-  auto residual = [&](int k, const SlidingFit& m) {
-    if (o.sliding == SlidingModel::kRowOffset) return std::abs(rows[k] - m.row_offset);
-    return (delta[k] - m.geo.At(along[k])).norm();
-  };
+  // Inlier: residual < threshold, tested on squares (no square root per match and hypothesis).
   const double threshold = o.sliding == SlidingModel::kRowOffset ? o.row_threshold : o.geo_threshold_m;
+  const double threshold2 = threshold * threshold;
+  auto inlier = [&](int k, const SlidingFit& m) {
+    if (o.sliding == SlidingModel::kRowOffset) return std::abs(rows[k] - m.row_offset) < threshold;
+    return (delta[k] - m.geo.At(along[k])).squaredNorm() < threshold2;
+  };
   auto consensus = [&](SlidingFit& m) {
     m.inliers.clear();
     for (int k = 0; k < n; ++k)
-      if (residual(k, m) < threshold) m.inliers.push_back(k);
+      if (inlier(k, m)) m.inliers.push_back(k);
   };
   // A hypothesis is only counted; the inliers are listed for the ones that beat the best. The
   // count stops once even all the remaining matches could not beat `to_beat` (the answer, "not
@@ -256,7 +268,7 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
     int c = 0;
     for (int k = 0; k < n; ++k) {
       if (c + (n - k) <= to_beat) return false;
-      c += residual(k, m) < threshold ? 1 : 0;
+      c += inlier(k, m) ? 1 : 0;
     }
     return c > to_beat;
   };
