@@ -127,6 +127,47 @@ TEST(MosaicTest, OnePassOverBothTrajectoriesEqualsTwoMosaics) {
   }
 }
 
+// The four-cells-at-a-time loop (AVX2, where the CPU has it) draws the scalar loop's bits, on
+// DR (turning pings: chord steps) and along the truth, and wide or narrow quads; and wide quads
+// (flat seabed: positions linear in range) draw what 8-column quads draw, to the chord steps'
+// 1e-4 of a quad.
+TEST(MosaicTest, SimdAndWideQuadsDrawTheScalarMosaic) {
+  const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
+  const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
+  const Front dr = MakeFront(r.survey, Logged(r.survey));
+  auto same_bits = [](const Mosaic& a, const Mosaic& b) {
+    return a.intensity.size() == b.intensity.size() &&
+           std::memcmp(a.intensity.data, b.intensity.data, a.intensity.total() * sizeof(float)) == 0 &&
+           cv::norm(a.coverage, b.coverage, cv::NORM_INF) == 0.0;
+  };
+  for (const int columns : {8, 32}) {
+    MosaicOptions o;
+    o.columns_per_quad = columns;
+    o.simd = false;
+    const std::vector<Mosaic> scalar = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+    o.simd = true;
+    const std::vector<Mosaic> simd = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+    for (int k = 0; k < 2; ++k) EXPECT_TRUE(same_bits(scalar[k], simd[k])) << columns << " columns, mosaic " << k;
+  }
+  MosaicOptions narrow, wide;
+  narrow.columns_per_quad = 8;
+  wide.columns_per_quad = 32;
+  const Mosaic a = BuildMosaic(dr.canonical, dr.geos, narrow), b = BuildMosaic(dr.canonical, dr.geos, wide);
+  ASSERT_EQ(a.intensity.size(), b.intensity.size());
+  int both = 0, close = 0, only_one = 0;
+  for (int row = 0; row < a.intensity.rows; ++row)
+    for (int col = 0; col < a.intensity.cols; ++col) {
+      const float x = a.intensity(row, col), y = b.intensity(row, col);
+      if (std::isnan(x) != std::isnan(y)) ++only_one;
+      if (std::isnan(x) || std::isnan(y)) continue;
+      ++both;
+      close += std::abs(x - y) <= 1e-3f * std::abs(x);
+    }
+  EXPECT_GT(both, 100000);
+  EXPECT_GE(close, both - both / 10000);  // all but tie flips of the 4 mm score steps
+  EXPECT_LE(only_one, both / 10000);      // cells on a quad edge
+}
+
 // From a SwathSource (swaths loaded one at a time, as from disk) the mosaics are the in-memory
 // ones, each swath is loaded once, in order, and let go before the next but one is loaded.
 TEST(MosaicTest, SwathSourceGivesTheSameMosaicsOneSwathAtATime) {

@@ -11,6 +11,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include "sss/core/lazy_zero.h"
 #include "sss/core/parallel.h"
 #include "sss/viz/preview.h"
@@ -113,6 +117,9 @@ class QuadInverse {
     int c0 = 0, c1 = -1;
   };
   const Eigen::Vector2d& step() const { return step_; }
+  int chord_steps() const { return chord_steps_; }
+  const Eigen::Vector2d& twist_in_quad() const { return twist_in_quad_; }
+  static constexpr double kInsideEps = 1e-6;  // = kEps
 
   // Row `row` of grid `g`, clipped to columns [col_min, col_max]; false when no column is left.
   bool RowSpan(const GroundGrid& g, int row, int col_min, int col_max, Row* out) const {
@@ -178,7 +185,7 @@ class QuadInverse {
   }
 
  private:
-  static constexpr double kEps = 1e-6;         // a cell centre on an edge belongs to both quads
+  static constexpr double kEps = kInsideEps;   // a cell centre on an edge belongs to both quads
   static constexpr double kNegligible = 2e-6;  // margin (in quad fractions) left to the affine guess
   static constexpr double kOneStep = 1e-2;     // margin below which one chord step is enough
   static constexpr double kChordMax = 0.2;     // margin below which chord steps are taken (above: Newton)
@@ -214,6 +221,77 @@ template <bool kAllUsable>
   const int pn = tp < 0.5 ? 0 : 1, cn = tc < 0.5 ? c0 : c1;
   return rows.mask[pn][cn] ? rows.value[pn][cn] : kNaN;
 }
+
+// The cells [c0, c1] of one grid row of a quad whose pixels are all usable, refined by
+// `chord_steps` chord steps (0: the affine guess), four at a time with AVX2: the scalar loop's
+// arithmetic operation by operation (no FMA, the same roundings), so both give the same bits.
+// Returns the first column not drawn (the scalar loop draws the last < 4).
+struct SpanArgs {
+  double s0, t0, ds, dt;    // affine guess at grid column 0, and per column
+  double mw_s, mw_t;        // the twist in quad fractions (M W)
+  int chord_steps;
+  double score0, score1;    // score steps, linear in s
+  double column0, column1;  // canonical column, linear in s
+  const float* value0;      // canonical rows of the ping pair
+  const float* value1;
+  int cols;                 // canonical columns
+};
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SSS_MOSAIC_AVX2 1
+[[gnu::target("avx2")]] int DrawSpanAvx2(const SpanArgs& a, int c0, int c1, Score* quality_row, float* value_row) {
+  const __m256d lo = _mm256_set1_pd(-QuadInverse::kInsideEps), hi = _mm256_set1_pd(1.0 + QuadInverse::kInsideEps);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d worst = _mm256_set1_pd(static_cast<double>(kWorst - 1));
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m128i last_column = _mm_set1_epi32(a.cols - 1), zero_i = _mm_setzero_si128(), one_i = _mm_set1_epi32(1);
+  const __m128 exponent = _mm_castsi128_ps(_mm_set1_epi32(0x7f800000));
+  int col = c0;
+  for (; col + 3 <= c1; col += 4) {
+    const __m256d column = _mm256_setr_pd(col, col + 1, col + 2, col + 3);
+    const __m256d s_guess = _mm256_add_pd(_mm256_set1_pd(a.s0), _mm256_mul_pd(column, _mm256_set1_pd(a.ds)));
+    const __m256d t_guess = _mm256_add_pd(_mm256_set1_pd(a.t0), _mm256_mul_pd(column, _mm256_set1_pd(a.dt)));
+    __m256d s = s_guess, t = t_guess;
+    for (int k = 0; k < a.chord_steps; ++k) {
+      const __m256d st = _mm256_mul_pd(s, t);
+      s = _mm256_sub_pd(s_guess, _mm256_mul_pd(st, _mm256_set1_pd(a.mw_s)));
+      t = _mm256_sub_pd(t_guess, _mm256_mul_pd(st, _mm256_set1_pd(a.mw_t)));
+    }
+    const __m256d inside = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(s, lo, _CMP_GE_OQ), _mm256_cmp_pd(s, hi, _CMP_LE_OQ)),
+                                         _mm256_and_pd(_mm256_cmp_pd(t, lo, _CMP_GE_OQ), _mm256_cmp_pd(t, hi, _CMP_LE_OQ)));
+    if (_mm256_movemask_pd(inside) == 0) continue;
+    // ScoreOfSteps(|score0 + s score1|): min(steps, kWorst - 1) + 0.5, truncated.
+    const __m256d steps = _mm256_andnot_pd(sign, _mm256_add_pd(_mm256_set1_pd(a.score0), _mm256_mul_pd(s, _mm256_set1_pd(a.score1))));
+    const __m128i score = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_min_pd(worst, steps), half));
+    const __m128i best = _mm_cvtepu16_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(quality_row + col)));
+    const __m128i better = _mm_cmplt_epi32(score, best);
+    // SampleCanonical<true>: bilinear between the two rows and the two columns around `column`.
+    const __m256d at = _mm256_add_pd(_mm256_set1_pd(a.column0), _mm256_mul_pd(s, _mm256_set1_pd(a.column1)));
+    const __m128i i0 = _mm_min_epi32(_mm_max_epi32(_mm256_cvttpd_epi32(_mm256_floor_pd(at)), zero_i), last_column);
+    const __m128i i1 = _mm_min_epi32(_mm_add_epi32(i0, one_i), last_column);
+    const __m256d tp = _mm256_min_pd(_mm256_max_pd(t, zero), one);
+    const __m256d tc = _mm256_min_pd(_mm256_max_pd(_mm256_sub_pd(at, _mm256_cvtepi32_pd(i0)), zero), one);
+    const __m256d v00 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value0, i0, 4)), v01 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value0, i1, 4));
+    const __m256d v10 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value1, i0, 4)), v11 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value1, i1, 4));
+    const __m256d top = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tc), v00), _mm256_mul_pd(tc, v01));
+    const __m256d bottom = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tc), v10), _mm256_mul_pd(tc, v11));
+    const __m128 v = _mm256_cvtpd_ps(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tp), top), _mm256_mul_pd(tp, bottom)));
+    const __m128 finite = _mm_cmpneq_ps(_mm_and_ps(v, exponent), exponent);
+    const int draw = _mm256_movemask_pd(inside) & _mm_movemask_ps(_mm_castsi128_ps(better)) & _mm_movemask_ps(finite);
+    if (draw == 0) continue;
+    alignas(16) float values[4];
+    alignas(16) int32_t scores[4];
+    _mm_store_ps(values, v);
+    _mm_store_si128(reinterpret_cast<__m128i*>(scores), score);
+    for (int k = 0; k < 4; ++k)
+      if (draw & (1 << k)) value_row[col + k] = values[k], quality_row[col + k] = static_cast<Score>(scores[k]);
+  }
+  return col;
+}
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 // What a quad's samples may read of the canonical image.
 enum QuadUse : uint8_t {
@@ -314,6 +392,9 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
   const double preferred = o.preferred_range_fraction * bins * axis.bin_size_m;
   const int wr = q.window.y, wc = q.window.x;
   const int blocks = static_cast<int>(q.edges.size()) - 1;
+#ifdef SSS_MOSAIC_AVX2
+  const bool use_avx2 = o.simd && HasAvx2();
+#endif
   for (Side side : {Side::kPort, Side::kStarboard}) {
     const std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[side == Side::kPort ? 0 : 1];
     const std::vector<QuadUse>& use = q.use[side == Side::kPort ? 0 : 1];
@@ -346,7 +427,20 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
             if (!inverse.RowSpan(grid, r, col_min, col_max, &row)) continue;
             Score* const quality_row = quality[r - wr] - wc;  // indexed by grid column
             float* const value_row = value[r - wr] - wc;
-            for (int col = row.c0; col <= row.c1; ++col) {
+            int col = row.c0;
+#ifdef SSS_MOSAIC_AVX2
+            if constexpr (kAllUsable && kRefine != QuadInverse::Refine::kNewton) {
+              if (use_avx2) {
+                const SpanArgs span{row.st0.x(), row.st0.y(), inverse.step().x(), inverse.step().y(),
+                                    inverse.twist_in_quad().x(), inverse.twist_in_quad().y(),
+                                    kRefine == QuadInverse::Refine::kChord ? inverse.chord_steps() : 0,
+                                    score0, score1, column0, column1, rows.value[0], rows.value[1],
+                                    canonical.intensity.cols};
+                col = DrawSpanAvx2(span, row.c0, row.c1, quality_row, value_row);
+              }
+            }
+#endif
+            for (; col <= row.c1; ++col) {
               const Eigen::Vector2d offset(row.offset0.x(), row.offset0.y() + col * grid.resolution_m);
               double s = 0.0, t = 0.0;
               if (!inverse.Invert<kRefine>(offset, row.st0 + col * inverse.step(), &s, &t)) continue;

@@ -47,6 +47,9 @@ struct MosaicOptions {
   // this size (speckle averaged), for MeasureConsistency; rounded to whole mosaic cells, m.
   double consistency_cell_m = 1.0;
   int threads = 0;           // 0 = all cores
+  // Draw four cells at a time with AVX2 where the CPU has it (the same bits as without; false:
+  // the scalar loop only, for comparing the two).
+  bool simd = true;
 
 
   std::string Check() const;
