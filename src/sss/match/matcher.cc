@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <numbers>
-#include <unordered_map>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -16,37 +15,55 @@
 namespace sss::match {
 namespace {
 
-// Buckets of keypoint indices on a square grid of geo positions.
+// Keypoint indices on a square grid of geo positions, sorted by cell (row, then column, then
+// index) so that a search walks each row of cells as one contiguous run, found by binary search,
+// instead of one hash lookup per cell. Visits the candidates in the order of the cells (row-major)
+// and by index within a cell. Keypoints whose position is not finite are never found.
 class GeoIndex {
  public:
   GeoIndex(const std::vector<Eigen::Vector2d>& positions, double cell_m) : positions_(positions), cell_(cell_m) {
-    for (size_t i = 0; i < positions.size(); ++i) buckets_[Key(positions[i])].push_back(static_cast<int>(i));
+    for (size_t k = 0; k < positions.size(); ++k)
+      if (positions[k].allFinite()) entries_.push_back({Cell(positions[k]), static_cast<int>(k)});
+    std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+      return a.cell != b.cell ? a.cell < b.cell : a.index < b.index;
+    });
+    for (size_t e = 0; e < entries_.size(); ++e)
+      if (rows_.empty() || rows_.back().row != entries_[e].cell.first) rows_.push_back({entries_[e].cell.first, e});
   }
   template <class F>
   void ForEachWithin(const Eigen::Vector2d& p, double radius, F&& f) const {
-    const int reach = static_cast<int>(std::ceil(radius / cell_));
+    if (!p.allFinite() || !(radius >= 0.0)) return;
+    const int64_t reach = static_cast<int64_t>(std::min(std::ceil(radius / cell_), 1e9));
     const auto [i0, j0] = Cell(p);
-    for (int di = -reach; di <= reach; ++di)
-      for (int dj = -reach; dj <= reach; ++dj) {
-        auto it = buckets_.find(Pack(i0 + di, j0 + dj));
-        if (it == buckets_.end()) continue;
-        for (int k : it->second)
-          if ((positions_[k] - p).squaredNorm() <= radius * radius) f(k);
-      }
+    auto row = std::lower_bound(rows_.begin(), rows_.end(), i0 - reach,
+                                [](const RowStart& r, int64_t i) { return r.row < i; });
+    for (; row != rows_.end() && row->row <= i0 + reach; ++row) {
+      const size_t end = row + 1 == rows_.end() ? entries_.size() : (row + 1)->first;
+      auto it = std::lower_bound(entries_.begin() + static_cast<std::ptrdiff_t>(row->first),
+                                 entries_.begin() + static_cast<std::ptrdiff_t>(end), j0 - reach,
+                                 [](const Entry& e, int64_t j) { return e.cell.second < j; });
+      for (; it != entries_.begin() + static_cast<std::ptrdiff_t>(end) && it->cell.second <= j0 + reach; ++it)
+        if ((positions_[it->index] - p).squaredNorm() <= radius * radius) f(it->index);
+    }
   }
 
  private:
-  std::pair<int, int> Cell(const Eigen::Vector2d& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_))};
-  }
-  static int64_t Pack(int i, int j) { return (static_cast<int64_t>(i) << 32) ^ static_cast<uint32_t>(j); }
-  int64_t Key(const Eigen::Vector2d& p) const {
-    const auto [i, j] = Cell(p);
-    return Pack(i, j);
+  using CellKey = std::pair<int64_t, int64_t>;  // (north, east) cell
+  struct Entry {
+    CellKey cell;
+    int index;
+  };
+  struct RowStart {
+    int64_t row;
+    size_t first;  // entries_ index
+  };
+  CellKey Cell(const Eigen::Vector2d& p) const {
+    return {static_cast<int64_t>(std::floor(p.x() / cell_)), static_cast<int64_t>(std::floor(p.y() / cell_))};
   }
   const std::vector<Eigen::Vector2d>& positions_;
   double cell_;
-  std::unordered_map<int64_t, std::vector<int>> buckets_;
+  std::vector<Entry> entries_;
+  std::vector<RowStart> rows_;
 };
 
 double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d, int j) {
@@ -105,8 +122,13 @@ std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const Swa
   auto coarse = [&](const cv::KeyPoint& kp) { return o.coarse_max_rank < 0 || kp.class_id <= o.coarse_max_rank; };
   std::vector<Eigen::Vector2d> positions;
   std::vector<int> targets;
+  std::vector<double> target_at;  // distance along the survey at each target's ping, m
   for (size_t j = 0; j < d.keypoints.size(); ++j)
-    if (coarse(d.keypoints[j])) positions.push_back(d.position_m[j]), targets.push_back(static_cast<int>(j));
+    if (coarse(d.keypoints[j])) {
+      positions.push_back(d.position_m[j]);
+      targets.push_back(static_cast<int>(j));
+      target_at.push_back((*dst.distance_m)[PingOf(d.keypoints[j], *dst.distance_m)]);
+    }
   const double dst_lo = dst.distance_m->front(), dst_hi = dst.distance_m->back();
   auto radius_for = [&](double travelled) {
     const double r = o.search == SearchRadius::kFixed ? o.radius_m : o.radius_m + o.drift_fraction * travelled;
@@ -125,7 +147,7 @@ std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const Swa
       const int j = targets[k];
       // The exact travelled distance between these two pings.
       if (o.search == SearchRadius::kDeadReckoningUncertainty) {
-        const double r = radius_for(std::abs(at - (*dst.distance_m)[PingOf(d.keypoints[j], *dst.distance_m)]));
+        const double r = radius_for(std::abs(at - target_at[k]));
         if ((d.position_m[j] - s.position_m[i]).squaredNorm() > r * r) return;
       }
       choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j));
