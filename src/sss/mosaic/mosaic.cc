@@ -270,8 +270,27 @@ struct SpanArgs {
     const __m128i i1 = _mm_min_epi32(_mm_add_epi32(i0, one_i), last_column);
     const __m256d tp = _mm256_min_pd(_mm256_max_pd(t, zero), one);
     const __m256d tc = _mm256_min_pd(_mm256_max_pd(_mm256_sub_pd(at, _mm256_cvtepi32_pd(i0)), zero), one);
-    const __m256d v00 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value0, i0, 4)), v01 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value0, i1, 4));
-    const __m256d v10 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value1, i0, 4)), v11 = _mm256_cvtps_pd(_mm_i32gather_ps(a.value1, i1, 4));
+    __m128 f00, f01, f10, f11;
+    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(i0, last_column))) == 0) {
+      // Columns c0 and c0 + 1 side by side: one 8-byte load per lane and row (cheaper than gathers).
+      alignas(16) int32_t at0[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(at0), i0);
+      auto pairs = [&](const float* row, __m128* left, __m128* right) {
+        const __m128 lanes01 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(row + at0[0])),
+                                            reinterpret_cast<const __m64*>(row + at0[1]));
+        const __m128 lanes23 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(row + at0[2])),
+                                            reinterpret_cast<const __m64*>(row + at0[3]));
+        *left = _mm_shuffle_ps(lanes01, lanes23, _MM_SHUFFLE(2, 0, 2, 0));
+        *right = _mm_shuffle_ps(lanes01, lanes23, _MM_SHUFFLE(3, 1, 3, 1));
+      };
+      pairs(a.value0, &f00, &f01);
+      pairs(a.value1, &f10, &f11);
+    } else {  // a lane on the last column (c1 = c0): no pair to load
+      f00 = _mm_i32gather_ps(a.value0, i0, 4), f01 = _mm_i32gather_ps(a.value0, i1, 4);
+      f10 = _mm_i32gather_ps(a.value1, i0, 4), f11 = _mm_i32gather_ps(a.value1, i1, 4);
+    }
+    const __m256d v00 = _mm256_cvtps_pd(f00), v01 = _mm256_cvtps_pd(f01);
+    const __m256d v10 = _mm256_cvtps_pd(f10), v11 = _mm256_cvtps_pd(f11);
     const __m256d top = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tc), v00), _mm256_mul_pd(tc, v01));
     const __m256d bottom = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tc), v10), _mm256_mul_pd(tc, v11));
     const __m128 v = _mm256_cvtpd_ps(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tp), top), _mm256_mul_pd(tp, bottom)));
