@@ -171,19 +171,18 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
     }
   }
   if (o.descriptor == Descriptor::kSift) {
-    // Octave 0 for our own keypoints: describe at the matching image's resolution.
-    // They are described on the pyramid's first layer only, so one octave layer (3 + 1 blurred
-    // images instead of 3 + 3) gives the same descriptors with two Gaussian blurs fewer.
+    // Octave 0 for our own keypoints: describe at the matching image's resolution. They are
+    // described on the pyramid's first layer only (the same for any number of octave layers),
+    // but OpenCV blurs all nOctaveLayers + 3 of the octave: three layers take the least work
+    // (blurs of sigma 1.2-3.1 px, 87 taps in all; one layer has three of 2.8, 5.5 and 11.1 px,
+    // 157 taps: measured 0.1 s more CPU on `paper`).
     // OpenCV rounds SIFT's float descriptors to integers in [0, 255] too (calcSIFTDescriptor's
     // saturate_cast<uchar>), so 8-bit ones hold the same values in a quarter of the memory
     // (unit-tested) and compare exactly with integer arithmetic (DescriptorDistance).
     constexpr double kContrast = 0.04, kEdge = 10.0, kSigma = 1.6;  // OpenCV's defaults; compute() reads only sigma
-    if (o.detector == Detector::kGridFast) {
+    if (o.detector == Detector::kGridFast)
       for (cv::KeyPoint& kp : keypoints) kp.octave = 0;
-      cv::SIFT::create(0, 1, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
-    } else {
-      cv::SIFT::create(0, 3, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
-    }
+    cv::SIFT::create(0, 3, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
   } else {
     cv::ORB::create()->compute(m.image, keypoints, out.descriptors);
     out.binary = true;

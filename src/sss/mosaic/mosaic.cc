@@ -692,7 +692,10 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
 SwathSource InMemory(const std::vector<image::CanonicalSwath>& canonical, TurnPings turns) {
   SwathSource source;
   source.swaths = static_cast<int>(canonical.size());
-  source.usable = [&canonical, turns](int s) { return UsableBinsOf(canonical[s], turns); };
+  // Each swath's usable bins found once (every mosaic's grid asks for them).
+  auto usable = std::make_shared<std::vector<UsableBins>>();
+  for (const image::CanonicalSwath& c : canonical) usable->push_back(UsableBinsOf(c, turns));
+  source.usable = [usable](int s) { return (*usable)[s]; };
   // Not owned: the caller's images.
   source.load = [&canonical](int s) {
     return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]);

@@ -99,7 +99,8 @@ struct SwathSource {
   std::function<std::shared_ptr<const image::CanonicalSwath>(int swath)> load;
 };
 
-// The swaths already in memory as a SwathSource (not owned: `canonical` must outlive it).
+// The swaths already in memory as a SwathSource (not owned: `canonical` must outlive it; their
+// UsableBins are found once, here).
 SwathSource InMemory(const std::vector<image::CanonicalSwath>& canonical, TurnPings turns);
 
 // Renders every swath's usable canonical pixels (mask_with_turns or mask, by options.turns)
