@@ -119,7 +119,7 @@ class QuadInverse {
   const Eigen::Vector2d& step() const { return step_; }
   int chord_steps() const { return chord_steps_; }
   const Eigen::Vector2d& twist_in_quad() const { return twist_in_quad_; }
-  static constexpr double kInsideEps = 1e-6;  // = kEps
+  static constexpr double kInsideEps = 1e-6;  // Invert's inside tolerance (kEps), for the AVX2 loop
 
   // Row `row` of grid `g`, clipped to columns [col_min, col_max]; false when no column is left.
   bool RowSpan(const GroundGrid& g, int row, int col_min, int col_max, Row* out) const {

@@ -35,8 +35,9 @@ struct MosaicOptions {
   TurnPings turns = TurnPings::kInclude;
   // Canonical columns per rasterised quad. On the flat seabed a ping's ground positions are
   // linear in ground range, so a wide quad is as exact as a narrow one and only trades the cost
-  // per quad against the refinement steps its twist needs (32: 25 % less drawing CPU than 8 on
-  // `paper`); with bathymetry the quads follow the seabed, so they stay ~1 m wide.
+  // per quad against the refinement steps its twist needs (32 against 8: about a fifth less
+  // drawing CPU on `paper`, docs/results.md); with bathymetry the quads follow the seabed, so
+  // they stay ~1 m wide.
   int columns_per_quad = 32;             // flat seabed
   int bathymetry_columns_per_quad = 8;   // SeabedModel::kBathymetry
   // Cells larger than this are the mean of sub-cells of at most this size, so a coarse mosaic
