@@ -79,7 +79,7 @@ MatchingImage MakeMatchingImage(const image::CanonicalSwath& canonical, const im
 struct SwathFeatures {
   // pt = (column, ping) in the canonical image; class_id = rank in its detection cell (0 = strongest)
   std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;                  // one row per keypoint: SIFT CV_8U (128), ORB CV_8U (32, binary)
+  cv::Mat descriptors;                  // one row per keypoint: SIFT CV_8U (128; CV_32F also compares), ORB CV_8U (32, binary)
   std::vector<Eigen::Vector2d> position_m;  // geo-referenced (north, east) along the trajectory
   bool binary = false;                  // descriptors compare by Hamming distance
 };

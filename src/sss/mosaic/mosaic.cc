@@ -13,6 +13,7 @@
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
+#define SSS_MOSAIC_AVX2 1  // DrawSpanAvx2, chosen at run time
 #endif
 
 #include "sss/core/lazy_zero.h"
@@ -222,10 +223,7 @@ template <bool kAllUsable>
   return rows.mask[pn][cn] ? rows.value[pn][cn] : kNaN;
 }
 
-// The cells [c0, c1] of one grid row of a quad whose pixels are all usable, refined by
-// `chord_steps` chord steps (0: the affine guess), four at a time with AVX2: the scalar loop's
-// arithmetic operation by operation (no FMA, the same roundings), so both give the same bits.
-// Returns the first column not drawn (the scalar loop draws the last < 4).
+// One grid row of a quad, as DrawSpanAvx2 needs it.
 struct SpanArgs {
   double s0, t0, ds, dt;    // affine guess at grid column 0, and per column
   double mw_s, mw_t;        // the twist in quad fractions (M W)
@@ -236,8 +234,11 @@ struct SpanArgs {
   const float* value1;
   int cols;                 // canonical columns
 };
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SSS_MOSAIC_AVX2 1
+#ifdef SSS_MOSAIC_AVX2
+// The cells [c0, c1] of one grid row of a quad whose pixels are all usable, refined by
+// `chord_steps` chord steps (0: the affine guess), four at a time with AVX2: the scalar loop's
+// arithmetic operation by operation (no FMA, the same roundings), so both give the same bits.
+// Returns the first column not drawn (the scalar loop draws the last < 4).
 [[gnu::target("avx2")]] int DrawSpanAvx2(const SpanArgs& a, int c0, int c1, Score* quality_row, float* value_row) {
   const __m256d lo = _mm256_set1_pd(-QuadInverse::kInsideEps), hi = _mm256_set1_pd(1.0 + QuadInverse::kInsideEps);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
