@@ -266,6 +266,49 @@ TEST(MatchTest, CornerTestRemovesTheDisplacementOfEdgeMatches) {
   EXPECT_GT(corners.matches.pixel_matches.size(), 0.8 * edges.matches.pixel_matches.size());
 }
 
+// GridFast's one FAST pass over the image finds, cell by cell, exactly what FAST run on each cell
+// with a 4-px border finds (the paper's grid detector as first written), on a swath's matching
+// image with its masked edges, and at another cell size and threshold.
+TEST(MatchTest, GridFastEqualsFastCellByCell) {
+  const SmallRun run = MatchSmall(1);
+  for (const auto& [cell_px, threshold] : {std::pair{16, 6}, std::pair{23, 12}}) {
+    FeatureOptions o;
+    o.grid_cell_px = cell_px;
+    o.fast_threshold = threshold;
+    const MatchingImage m = MakeMatchingImage(run.matches.canonical[0], run.matches.georeferences[0], o);
+    std::vector<cv::KeyPoint> expected;
+    cv::Ptr<cv::FastFeatureDetector> fast = cv::FastFeatureDetector::create(o.fast_threshold, true);
+    for (int y = 0; y < m.image.rows; y += cell_px)
+      for (int x = 0; x < m.image.cols; x += cell_px) {
+        const cv::Rect cell(x, y, std::min(cell_px, m.image.cols - x), std::min(cell_px, m.image.rows - y));
+        const cv::Rect padded = (cell + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, m.image.cols, m.image.rows);
+        std::vector<cv::KeyPoint> found, inside;
+        fast->detect(m.image(padded), found, m.mask(padded));
+        for (cv::KeyPoint kp : found) {
+          kp.pt += cv::Point2f(static_cast<float>(padded.x), static_cast<float>(padded.y));
+          if (cell.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y)))) inside.push_back(kp);
+        }
+        std::sort(inside.begin(), inside.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+          if (a.response != b.response) return a.response > b.response;
+          return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
+        });
+        for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) {
+          inside[i].class_id = i;
+          expected.push_back(inside[i]);
+        }
+      }
+    const std::vector<cv::KeyPoint> got = GridFast(m.image, m.mask, o);
+    ASSERT_GT(expected.size(), 200u);
+    ASSERT_EQ(got.size(), expected.size()) << "cell " << cell_px;
+    for (size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].pt, expected[k].pt) << k;
+      EXPECT_EQ(got[k].response, expected[k].response) << k;
+      EXPECT_EQ(got[k].class_id, expected[k].class_id) << k;
+      EXPECT_EQ(got[k].size, static_cast<float>(o.keypoint_size_px));
+    }
+  }
+}
+
 // The survey's SIFT descriptors are 8-bit: OpenCV's float descriptors hold the same integers
 // (so the matcher's integer distances are exactly the float ones), for every keypoint of a swath.
 TEST(MatchTest, EightBitSiftDescriptorsEqualOpenCvFloatOnes) {

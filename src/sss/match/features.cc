@@ -20,40 +20,37 @@ double MedianPingSpacing(const Trajectory& trajectory) {
   return Median(steps);
 }
 
+}  // namespace
+
 std::vector<cv::KeyPoint> GridFast(const cv::Mat& image, const cv::Mat& mask, const FeatureOptions& o) {
+  // One FAST pass over the whole image, then the strongest few of each cell. (A corner's test and
+  // score read its 3-px circle and non-maximum suppression its 8 neighbours' scores, so this finds
+  // what FAST on each cell with a 4-px border finds, minus the border's 2.25x pixels and a
+  // detector call per 16 x 16 cell: unit-tested against the per-cell form.)
+  std::vector<cv::KeyPoint> found;
+  cv::FastFeatureDetector::create(o.fast_threshold, true)->detect(image, found, mask);
+  const int cell = o.grid_cell_px;
+  const int cells_across = (image.cols + cell - 1) / cell;
+  std::vector<std::vector<cv::KeyPoint>> in_cell(static_cast<size_t>(cells_across) * ((image.rows + cell - 1) / cell));
+  for (const cv::KeyPoint& kp : found)
+    in_cell[static_cast<size_t>(static_cast<int>(kp.pt.y) / cell) * cells_across + static_cast<int>(kp.pt.x) / cell]
+        .push_back(kp);
   std::vector<cv::KeyPoint> keypoints;
-  cv::Ptr<cv::FastFeatureDetector> fast = cv::FastFeatureDetector::create(o.fast_threshold, true);
-  for (int y = 0; y < image.rows; y += o.grid_cell_px)
-    for (int x = 0; x < image.cols; x += o.grid_cell_px) {
-      const cv::Rect cell(x, y, std::min(o.grid_cell_px, image.cols - x), std::min(o.grid_cell_px, image.rows - y));
-      if (cv::countNonZero(mask(cell)) == 0) continue;
-      // Detect on the cell with a border so corners at its edge are found too.
-      const int pad = 4;
-      const cv::Rect padded =
-          (cell + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, image.cols, image.rows);
-      std::vector<cv::KeyPoint> found;
-      fast->detect(image(padded), found, mask(padded));
-      std::vector<cv::KeyPoint> inside;
-      for (cv::KeyPoint kp : found) {
-        kp.pt += cv::Point2f(static_cast<float>(padded.x), static_cast<float>(padded.y));
-        if (cell.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y)))) inside.push_back(kp);
-      }
-      // Strongest first; ties by position, so the order never depends on the sort's internals.
-      std::sort(inside.begin(), inside.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-        if (a.response != b.response) return a.response > b.response;
-        return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
-      });
-      // class_id = rank in the cell (0 = strongest), for the matcher's coarse stage.
-      for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) {
-        inside[i].class_id = i;
-        keypoints.push_back(inside[i]);
-      }
+  for (std::vector<cv::KeyPoint>& inside : in_cell) {  // row-major cells, as before
+    // Strongest first; ties by position, so the order never depends on the sort's internals.
+    std::sort(inside.begin(), inside.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+      if (a.response != b.response) return a.response > b.response;
+      return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
+    });
+    // class_id = rank in the cell (0 = strongest), for the matcher's coarse stage.
+    for (int i = 0; i < std::min<int>(o.per_cell, static_cast<int>(inside.size())); ++i) {
+      inside[i].class_id = i;
+      keypoints.push_back(inside[i]);
     }
+  }
   for (cv::KeyPoint& kp : keypoints) kp.size = static_cast<float>(o.keypoint_size_px);
   return keypoints;
 }
-
-}  // namespace
 
 std::string FeatureOptions::Check() const {
   if (across_factor < 0) return "across_factor: expected an integer >= 0";

@@ -84,6 +84,11 @@ struct SwathFeatures {
   bool binary = false;                  // descriptors compare by Hamming distance
 };
 
+// FAST corners of `image` where `mask` is non-zero (options' fast_threshold, non-maximum
+// suppression), the per_cell strongest of each grid_cell_px cell (ties by row, then column), cells
+// row-major; class_id = rank in the cell, size = keypoint_size_px.
+std::vector<cv::KeyPoint> GridFast(const cv::Mat& image, const cv::Mat& mask, const FeatureOptions& options);
+
 // The smaller over the larger eigenvalue of the structure tensor of `image` at pixel (x, y)
 // (Sobel 3x3 gradients, summed over a block x block window, clipped to the image): 0 on a
 // straight edge or a flat patch, 1 where gradients point every way alike.

@@ -675,11 +675,16 @@ UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns)
   for (int p = 0; p < mask.rows; ++p)
     for (Side side : {Side::kPort, Side::kStarboard}) {
       int* const bins = &out.per_ping[p][side == Side::kPort ? 0 : 2];
-      for (int b = 0; b < axis.bins_per_side; ++b)
-        if (mask(p, axis.ColumnOfBin(b, side))) {
-          if (bins[0] < 0) bins[0] = b;
-          bins[1] = b;
-        }
+      // The first usable bin from near range out, the last from far range in (the bins between
+      // need not be read: most of a swath's mask is usable).
+      auto usable = [&](int b) { return mask(p, axis.ColumnOfBin(b, side)) != 0; };
+      int first = 0;
+      while (first < axis.bins_per_side && !usable(first)) ++first;
+      if (first == axis.bins_per_side) continue;
+      int last = axis.bins_per_side - 1;
+      while (!usable(last)) --last;
+      bins[0] = first;
+      bins[1] = last;
     }
   return out;
 }
