@@ -127,6 +127,38 @@ TEST(MosaicTest, OnePassOverBothTrajectoriesEqualsTwoMosaics) {
   }
 }
 
+// The mosaics do not depend on how many threads draw and merge them: swaths drawn `threads` at a
+// time, merged band by band of rows (3 threads over 2 mosaics: batches start on either mosaic),
+// with and without sub-cells, for both blends; the consistency layers too.
+TEST(MosaicTest, ThreadCountDoesNotChangeTheMosaics) {
+  const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
+  const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
+  const Front dr = MakeFront(r.survey, Logged(r.survey));
+  for (const Blend blend : {Blend::kBestRange, Blend::kAverage})
+    for (const double resolution_m : {0.25, 0.5}) {
+      MosaicOptions o;
+      o.blend = blend;
+      o.resolution_m = resolution_m;
+      o.threads = 1;
+      const std::vector<Mosaic> one = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+      o.threads = 3;
+      const std::vector<Mosaic> three = BuildMosaics(dr.canonical, {dr.geos, truth.geos}, o);
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(cv::norm(one[k].coverage, three[k].coverage, cv::NORM_INF), 0.0);
+        EXPECT_EQ(cv::countNonZero(one[k].coverage >= 2), cv::countNonZero(three[k].coverage >= 2));
+        EXPECT_GT(cv::countNonZero(one[k].coverage >= 2), 1000);
+        cv::Mat_<float> a = one[k].intensity.clone(), b = three[k].intensity.clone();
+        EXPECT_EQ(cv::countNonZero(a == a), cv::countNonZero(b == b));
+        a.setTo(0, a != a);
+        b.setTo(0, b != b);
+        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+        const ConsistencyReport ca = MeasureConsistency(one[k], {}), cb = MeasureConsistency(three[k], {});
+        EXPECT_EQ(ca.mean_ncc, cb.mean_ncc);
+        EXPECT_EQ(ca.scored_pairs, cb.scored_pairs);
+      }
+    }
+}
+
 // The four-cells-at-a-time loop (AVX2, where the CPU has it) draws the scalar loop's bits, on
 // DR (turning pings: chord steps) and along the truth, and wide or narrow quads; and wide quads
 // (flat seabed: positions linear in range) draw what 8-column quads draw, to the chord steps'

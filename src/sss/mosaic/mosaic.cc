@@ -544,19 +544,23 @@ struct SwathRaster {
   cv::Mat_<Score> quality;
 };
 
-// Merges a swath into its mosaic: the blend, the coverage count and the consistency layer.
-// Swaths must come in swath order (the best-range blend keeps the first of equal scores).
-void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder& b, SwathLayer& layer) {
+// Merges the fine rows [row_begin, row_end) of a swath into its mosaic: the blend, and the
+// coverage count when mosaic cells are the fine cells (else `cells`, the swath on mosaic cells,
+// counts it). Swaths must come in swath order for each cell (the best-range blend keeps the first
+// of equal scores); disjoint row ranges may be merged at the same time.
+void MergeSwathRows(const SwathRaster& raster, const cv::Mat_<float>& cells, const MosaicOptions& o, MosaicBuilder& b,
+                    int row_begin, int row_end) {
   const cv::Rect& w = raster.window;
   Mosaic& m = b.mosaic;
   const bool count_here = b.k == 1;  // mosaic cells are the fine cells: count coverage in this pass
-  for (int r = 0; r < w.height; ++r) {
+  for (int y = std::max(row_begin, w.y); y < std::min(row_end, w.y + w.height); ++y) {
+    const int r = y - w.y;
     const float* value = raster.value[r];
     const Score* quality = raster.quality[r];
-    uchar* coverage = count_here ? m.coverage[w.y + r] + w.x : nullptr;
+    uchar* coverage = count_here ? m.coverage[y] + w.x : nullptr;
     if (o.blend == Blend::kBestRange) {
-      Score* best = b.rank[w.y + r] + w.x;
-      float* out = b.value[w.y + r] + w.x;
+      Score* best = b.rank[y] + w.x;
+      float* out = b.value[y] + w.x;
       for (int c = 0; c < w.width; ++c) {
         const float v = value[c];
         if (!std::isfinite(v)) continue;
@@ -565,8 +569,8 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
         if (count_here && coverage[c] < 255) ++coverage[c];
       }
     } else {
-      double* sum = b.sum[w.y + r] + w.x;
-      uint16_t* count = b.count[w.y + r] + w.x;
+      double* sum = b.sum[y] + w.x;
+      uint16_t* count = b.count[y] + w.x;
       for (int c = 0; c < w.width; ++c) {
         const float v = value[c];
         if (!std::isfinite(v)) continue;
@@ -576,13 +580,20 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
       }
     }
   }
-  // The swath on mosaic cells (its window is aligned to k), then on consistency cells.
-  const cv::Mat_<float> cells = BlockMean(raster.value, b.k);
+  if (count_here) return;
+  // The swath on mosaic cells (its window is aligned to k): mosaic rows of these fine rows.
   const cv::Rect mw(w.x / b.k, w.y / b.k, cells.cols, cells.rows);
-  if (!count_here)
-    for (int r = 0; r < mw.height; ++r)
-      for (int c = 0; c < mw.width; ++c)
-        if (std::isfinite(cells(r, c)) && m.coverage(mw.y + r, mw.x + c) < 255) ++m.coverage(mw.y + r, mw.x + c);
+  for (int r = std::max(row_begin / b.k, mw.y); r < std::min(row_end / b.k, mw.y + mw.height); ++r)
+    for (int c = 0; c < mw.width; ++c)
+      if (std::isfinite(cells(r - mw.y, c)) && m.coverage(r, mw.x + c) < 255) ++m.coverage(r, mw.x + c);
+}
+
+// A swath's consistency layer: the mean log intensity of its mosaic cells (`cells`, the swath on
+// mosaic cells) per consistency cell. Touches only the layer: swaths in any order.
+void MakeSwathLayer(const SwathRaster& raster, const cv::Mat_<float>& cells, const MosaicBuilder& b, SwathLayer& layer) {
+  const cv::Rect& w = raster.window;
+  const Mosaic& m = b.mosaic;
+  const cv::Rect mw(w.x / b.k, w.y / b.k, cells.cols, cells.rows);
   const int f = m.layer_factor;
   const int r_begin = mw.y / f, r_end = std::min(m.layer_rows, (mw.y + mw.height + f - 1) / f);
   const int c_begin = mw.x / f, c_end = std::min(m.layer_cols, (mw.x + mw.width + f - 1) / f);
@@ -600,6 +611,9 @@ void MergeSwath(const SwathRaster& raster, const MosaicOptions& o, MosaicBuilder
       layer.seen(r - r_begin, c - c_begin) = static_cast<uint16_t>(mean.count());
     }
 }
+
+// Mosaic rows merged by one task (a band: 32 m at 0.25 m cells).
+constexpr int kMergeBandRows = 128;
 
 // Sub-cells per mosaic cell side: the rasterised cells are at most max_sample_spacing_m.
 int SubCells(const MosaicOptions& o) {
@@ -752,10 +766,26 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
       raster.quality = cv::Mat_<Score>(quads.window.height, quads.window.width, slot_quality[slot].data());
       RasteriseSwath(canonical, quads, b.fine, o, raster.value, raster.quality);
     }, o.threads);
-    // Merges of different mosaics touch different memory: one thread per mosaic.
-    ParallelFor(0, mosaics, [&](int m) {
-      for (int job = first; job < last; ++job)
-        if (job % mosaics == m) MergeSwath(rasters[job - first], o, builders[m], builders[m].mosaic.layers[job / mosaics]);
+    // Each swath on mosaic cells and its consistency layer: one job each.
+    std::vector<cv::Mat_<float>> cells(last - first);
+    ParallelFor(first, last, [&](int job) {
+      const int m = job % mosaics;
+      cells[job - first] = BlockMean(rasters[job - first].value, builders[m].k);
+      MakeSwathLayer(rasters[job - first], cells[job - first], builders[m], builders[m].mosaic.layers[job / mosaics]);
+    }, o.threads);
+    // The merges, band by band of mosaic rows: different mosaics and different bands touch
+    // different memory; within a band, each mosaic's swaths go in swath order.
+    int bands = 0;
+    for (const MosaicBuilder& b : builders) bands = std::max(bands, (b.mosaic.grid.rows + kMergeBandRows - 1) / kMergeBandRows);
+    ParallelFor(0, mosaics * bands, [&](int task) {
+      const int m = task % mosaics, band = task / mosaics;
+      MosaicBuilder& b = builders[m];
+      const int row_begin = band * kMergeBandRows * b.k, row_end = (band + 1) * kMergeBandRows * b.k;
+      for (int job = first + (m - first % mosaics + mosaics) % mosaics; job < last; job += mosaics) {
+        const SwathRaster& raster = rasters[job - first];
+        if (raster.window.y >= row_end || raster.window.y + raster.window.height <= row_begin) continue;
+        MergeSwathRows(raster, cells[job - first], o, b, row_begin, row_end);
+      }
     }, o.threads);
     for (; drawn < last / mosaics; ++drawn) {  // swath `drawn` is in every mosaic
       loaded.erase(drawn);

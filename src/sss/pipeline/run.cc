@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <future>
 #include <map>
 #include <numeric>
 #include <utility>
@@ -408,6 +409,44 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                {"keypoints", r.match.matched.features_s},
                {"matching", r.match.matched.matching_s}});
 
+  // The DR mosaic needs nothing of the back end: with two or more threads it is drawn and written
+  // on one more thread while the relative poses, the pose graph and the run files keep the others
+  // (those stages leave a core idle for about a third of their time). Its swaths stay in memory
+  // until the SLAM mosaic has drawn them; `dr_drawn` says when this one has.
+  const int workers = options.threads > 0 ? options.threads : HardwareThreads();
+  struct Background {
+    MosaicStage stage;
+    double files_s = 0.0;
+  };
+  std::promise<void> dr_drawn_promise;
+  std::shared_future<void> dr_drawn = dr_drawn_promise.get_future().share();
+  std::future<Background> dr_mosaic;
+  if (options.mosaics && !scratch && workers > 1 && !r.match.matched.canonical.empty()) {
+    dr_mosaic = std::async(std::launch::async, [&, promise = std::move(dr_drawn_promise)]() mutable {
+      Background out;
+      try {
+        mosaic::MosaicOptions one = options.mosaic;
+        one.threads = 1;
+        std::function<void(int)> cancel_point = [&](int) {
+          if (callbacks.cancel_requested && callbacks.cancel_requested()) throw Cancelled();
+        };
+        out.stage = std::move(BuildMosaics(survey, {&r.dr}, mosaic::InMemory(r.match.matched.canonical, one.turns),
+                                           options.matching.canonical, one, cancel_point)[0]);
+      } catch (...) {
+        promise.set_value();
+        throw;
+      }
+      promise.set_value();
+      if (folder) {
+        const auto files_start = std::chrono::steady_clock::now();
+        mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *out.stage.mosaic, survey, 1);
+        out.files_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
+        if (!request.keep_mosaics) out.stage.mosaic.reset();
+      }
+      return out;
+    });
+  }
+
   stages.Progress("relative poses", 0.4);
   r.closures = EstimateClosures(r.match.matches, r.dr, survey.sonar, options.relative);
   const slam::ClosureReport& cr = r.closures.report;
@@ -474,6 +513,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     auto since = [](std::chrono::steady_clock::time_point t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
+    double draw_alongside_s = 0.0, files_alongside_s = 0.0;  // the DR mosaic's, on its own thread
     bool one_at_a_time = false;
     if (scratch && folder && !request.keep_mosaics) {
       const mosaic::SwathSource swaths = scratch->Source();
@@ -497,6 +537,20 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
         ReturnFreedMemory();
       }
       for (MosaicStage& stage : m) stage.draw_s = draw_s;
+    } else if (dr_mosaic.valid()) {  // the DR mosaic drawn alongside: the SLAM one now, then both files
+      dr_drawn.wait();
+      m[1] = std::move(BuildMosaics(survey, {along[1]}, r.match.matched.canonical, options.matching.canonical,
+                                    options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical)[0]);
+      const auto files_start = std::chrono::steady_clock::now();
+      if (folder) {
+        mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey, options.threads);
+        if (!request.keep_mosaics) m[1].mosaic.reset();
+      }
+      Background dr = dr_mosaic.get();
+      files_s = since(files_start);
+      m[0] = std::move(dr.stage);
+      draw_alongside_s = m[0].draw_s;
+      files_alongside_s = dr.files_s;
     } else {
       m = scratch ? BuildMosaics(survey, along, scratch->Source(), options.matching.canonical, options.mosaic)
                   : BuildMosaics(survey, along, r.match.matched.canonical, options.matching.canonical, options.mosaic,
@@ -520,9 +574,15 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.mosaic_slam = std::move(m[1]);
     stages.Done("mosaics",
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
-                {{"draw", r.mosaic_dr->draw_s},
-                 {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
-                 {"files", files_s}});
+                draw_alongside_s > 0.0
+                    ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
+                                                                  {"its files", files_alongside_s},
+                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s},
+                                                                  {"files", files_s}}
+                    : std::vector<std::pair<std::string, double>>{
+                          {"draw", r.mosaic_dr->draw_s},
+                          {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
+                          {"files", files_s}});
   }
   r.stages = stages.Take();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
