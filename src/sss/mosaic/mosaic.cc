@@ -403,9 +403,12 @@ SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathG
   return q;
 }
 
-// Draws the swath into `value` and `quality`, which cover q.window of `grid`.
+// Draws the swath's cells of grid rows [row_begin, row_end) into `value` and `quality`, which
+// cover q.window of `grid` (each cell sees the swath's quads in the same order whatever the rows:
+// disjoint row ranges may be drawn at the same time, and draw what one call draws).
 void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q, const GroundGrid& grid,
-                    const MosaicOptions& o, cv::Mat_<float>& value, cv::Mat_<Score>& quality) {
+                    const MosaicOptions& o, int row_begin, int row_end, cv::Mat_<float>& value,
+                    cv::Mat_<Score>& quality) {
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
   const int bins = axis.bins_per_side;
@@ -429,10 +432,13 @@ void RasteriseSwath(const image::CanonicalSwath& canonical, const SwathQuads& q,
         const QuadUse quad_use = use[static_cast<size_t>(p) * blocks + e];
         if (quad_use == kNoPixel) continue;
         const Eigen::Vector2d a = current[e], bq = current[e + 1], c = next[e + 1], d = next[e];
-        const QuadInverse inverse(a, bq, c, d, grid.resolution_m);
-        if (!inverse.valid()) continue;
         int row_min, row_max, col_min, col_max;
         QuadCells(grid, a, bq, c, d, &row_min, &row_max, &col_min, &col_max);
+        row_min = std::max(row_min, row_begin);
+        row_max = std::min(row_max, row_end - 1);
+        if (row_min > row_max) continue;
+        const QuadInverse inverse(a, bq, c, d, grid.resolution_m);
+        if (!inverse.valid()) continue;
         // Along the quad, linear in s: the ground range's distance to the preferred one, in
         // score steps, and the canonical column.
         const double score0 = ((b0 + 0.5) * axis.bin_size_m - preferred) * kPerScoreStep;
@@ -737,6 +743,7 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
   const int jobs = swaths.swaths * mosaics;
   const int batch = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
   std::vector<SwathRaster> rasters(batch);
+  std::vector<SwathQuads> quads(batch);
   // Each batch slot's window buffers are kept from batch to batch (fresh ones cost a page fault
   // per 4 KiB, measured: a tenth of the mosaics' time).
   std::vector<std::vector<float>> slot_value(batch);
@@ -753,18 +760,26 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
     ParallelFor(first, last, [&](int job) {
       const int s = job / mosaics, m = job % mosaics;
       const MosaicBuilder& b = builders[m];
-      const image::CanonicalSwath& canonical = *loaded.at(s);
-      const SwathQuads quads = MakeQuads(canonical, geos[m][s], b.fine, o, b.k);
       const int slot = job - first;
+      quads[slot] = MakeQuads(*loaded.at(s), geos[m][s], b.fine, o, b.k);
       SwathRaster& raster = rasters[slot];
-      raster.window = quads.window;
-      const size_t cells = static_cast<size_t>(quads.window.area());
+      raster.window = quads[slot].window;
+      const size_t cells = static_cast<size_t>(raster.window.area());
       if (slot_value[slot].size() < cells) slot_value[slot].resize(cells), slot_quality[slot].resize(cells);
       std::fill_n(slot_value[slot].begin(), cells, kNaN);
       std::fill_n(slot_quality[slot].begin(), cells, kWorst);
-      raster.value = cv::Mat_<float>(quads.window.height, quads.window.width, slot_value[slot].data());
-      raster.quality = cv::Mat_<Score>(quads.window.height, quads.window.width, slot_quality[slot].data());
-      RasteriseSwath(canonical, quads, b.fine, o, raster.value, raster.quality);
+      raster.value = cv::Mat_<float>(raster.window.height, raster.window.width, slot_value[slot].data());
+      raster.quality = cv::Mat_<Score>(raster.window.height, raster.window.width, slot_quality[slot].data());
+    }, o.threads);
+    // Each swath drawn in bands of its rows, enough of them for every thread even when the batch
+    // has fewer swaths than threads (the last one of an odd count, one mosaic).
+    const int parts = 2 * ((batch + (last - first) - 1) / (last - first));
+    ParallelFor(0, (last - first) * parts, [&](int task) {
+      const int slot = task / parts, part = task % parts;
+      const int s = (first + slot) / mosaics, m = (first + slot) % mosaics;
+      const cv::Rect& w = rasters[slot].window;
+      RasteriseSwath(*loaded.at(s), quads[slot], builders[m].fine, o, w.y + w.height * part / parts,
+                     w.y + w.height * (part + 1) / parts, rasters[slot].value, rasters[slot].quality);
     }, o.threads);
     // Each swath on mosaic cells and its consistency layer: one job each.
     std::vector<cv::Mat_<float>> cells(last - first);

@@ -2,7 +2,9 @@
 // Writing a mosaic as a user gets it: GeoTIFF of the intensity and the coverage (local
 // transverse Mercator when the survey has a geodetic origin) and their PNG renderings.
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "sss/core/survey.h"
 #include "sss/mosaic/mosaic.h"
@@ -13,6 +15,19 @@ struct WrittenMosaic {
   std::string crs_description;  // "local transverse Mercator" or "no CRS"
   bool has_crs = false;
 };
+
+// One of a mosaic's files: its path and what writes it there (atomically). Tasks of a mosaic hold
+// references to it: it must outlive them.
+struct MosaicFileTask {
+  std::string path;
+  std::function<void()> write;
+};
+
+// The four files of WriteMosaicFiles as independent tasks, the longest first (the float GeoTIFF's
+// DEFLATE takes about as long as the other three together); `threads`: the PNG overview's.
+// Throws sss::InputError when the mosaic has no drawn pixel.
+std::vector<MosaicFileTask> MosaicFileTasks(const std::string& base, const Mosaic& mosaic, const Survey& survey,
+                                            int threads = 1);
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
 // `threads`: the four files written at a time, and the PNG overview's; 0 = all cores.

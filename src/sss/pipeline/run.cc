@@ -409,43 +409,41 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                {"keypoints", r.match.matched.features_s},
                {"matching", r.match.matched.matching_s}});
 
-  // The DR mosaic needs nothing of the back end: with two or more threads it is drawn and written
-  // on one more thread while the relative poses, the pose graph and the run files keep the others
-  // (those stages leave a core idle for about a third of their time). Its swaths stay in memory
-  // until the SLAM mosaic has drawn them; `dr_drawn` says when this one has.
+  // The DR mosaic needs nothing of the back end: with two or more threads it is drawn and its
+  // files written on one more thread while the relative poses, the pose graph and the SLAM
+  // mosaic keep the others (those stages leave a core idle for about a third of their time). Its
+  // swaths stay in memory until the SLAM mosaic has drawn them; `dr_drawn` says when this one
+  // has (and `dr_stage` is complete: the files only read it).
   const int workers = options.threads > 0 ? options.threads : HardwareThreads();
-  struct Background {
-    MosaicStage stage;
-    double files_s = 0.0;
-  };
+  auto dr_stage = std::make_shared<MosaicStage>();
   std::promise<void> dr_drawn_promise;
   std::shared_future<void> dr_drawn = dr_drawn_promise.get_future().share();
-  std::future<Background> dr_mosaic;
+  std::future<double> dr_files;  // the DR mosaic's files' wall time, s
   if (options.mosaics && !scratch && workers > 1 && !r.match.matched.canonical.empty()) {
-    dr_mosaic = std::async(std::launch::async, [&, promise = std::move(dr_drawn_promise)]() mutable {
-      Background out;
+    dr_files = std::async(std::launch::async, [&, dr_stage, promise = std::move(dr_drawn_promise)]() mutable {
       try {
         mosaic::MosaicOptions one = options.mosaic;
         one.threads = 1;
         std::function<void(int)> cancel_point = [&](int) {
           if (callbacks.cancel_requested && callbacks.cancel_requested()) throw Cancelled();
         };
-        out.stage = std::move(BuildMosaics(survey, {&r.dr}, mosaic::InMemory(r.match.matched.canonical, one.turns),
+        *dr_stage = std::move(BuildMosaics(survey, {&r.dr}, mosaic::InMemory(r.match.matched.canonical, one.turns),
                                            options.matching.canonical, one, cancel_point)[0]);
       } catch (...) {
         promise.set_value();
         throw;
       }
       promise.set_value();
-      if (folder) {
-        const auto files_start = std::chrono::steady_clock::now();
-        mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *out.stage.mosaic, survey, 1);
-        out.files_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
-        if (!request.keep_mosaics) out.stage.mosaic.reset();
-      }
-      return out;
+      if (!folder) return 0.0;
+      const auto files_start = std::chrono::steady_clock::now();
+      mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *dr_stage->mosaic, survey, 1);
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
     });
   }
+  // With the DR mosaic drawn alongside, the run's files and the SLAM mosaic's are written last,
+  // together, the longest first (the two GeoTIFF/GeoPackage writers are single-threaded: this way
+  // one does not finish alone).
+  const bool files_in_one_pool = folder && dr_files.valid();
 
   stages.Progress("relative poses", 0.4);
   r.closures = EstimateClosures(r.match.matches, r.dr, survey.sonar, options.relative);
@@ -499,8 +497,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.ate_slam = slam::AbsoluteTrajectoryError(r.graph.corrected, survey.truth->trajectory);
   }
 
-  stages.Progress("writing", 0.75);
-  if (folder) {
+  if (folder && !files_in_one_pool) {
+    stages.Progress("writing", 0.75);
     r.files_written = WriteRunFiles(r, folder->staging());
     stages.Done("write", fmt::format("{} files", r.files_written.size()));
   }
@@ -513,7 +511,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     auto since = [](std::chrono::steady_clock::time_point t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
-    double draw_alongside_s = 0.0, files_alongside_s = 0.0;  // the DR mosaic's, on its own thread
+    double draw_alongside_s = 0.0;  // the DR mosaic's, on its own thread
     bool one_at_a_time = false;
     if (scratch && folder && !request.keep_mosaics) {
       const mosaic::SwathSource swaths = scratch->Source();
@@ -537,20 +535,21 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
         ReturnFreedMemory();
       }
       for (MosaicStage& stage : m) stage.draw_s = draw_s;
-    } else if (dr_mosaic.valid()) {  // the DR mosaic drawn alongside: the SLAM one now, then both files
+    } else if (dr_files.valid()) {  // the DR mosaic drawn alongside: the SLAM one now (files below)
       dr_drawn.wait();
       m[1] = std::move(BuildMosaics(survey, {along[1]}, r.match.matched.canonical, options.matching.canonical,
                                     options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical)[0]);
-      const auto files_start = std::chrono::steady_clock::now();
-      if (folder) {
-        mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey, options.threads);
-        if (!request.keep_mosaics) m[1].mosaic.reset();
+      if (!folder) {
+        dr_files.get();  // rethrows the DR mosaic's error
+        m[0] = std::move(*dr_stage);
+      } else {  // the DR mosaic's numbers now (its files still read it)
+        m[0].draw_s = dr_stage->draw_s;
+        m[0].consistency_s = dr_stage->consistency_s;
+        m[0].mean_ncc = dr_stage->mean_ncc;
+        m[0].pairs = dr_stage->pairs;
+        m[0].per_pair = dr_stage->per_pair;
       }
-      Background dr = dr_mosaic.get();
-      files_s = since(files_start);
-      m[0] = std::move(dr.stage);
       draw_alongside_s = m[0].draw_s;
-      files_alongside_s = dr.files_s;
     } else {
       m = scratch ? BuildMosaics(survey, along, scratch->Source(), options.matching.canonical, options.mosaic)
                   : BuildMosaics(survey, along, r.match.matched.canonical, options.matching.canonical, options.mosaic,
@@ -566,7 +565,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       files_s = since(files_start);
     }
     scratch.reset();  // the files are removed
-    if (folder)
+    if (folder && !files_in_one_pool)
       for (const char* base : bases)
         for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
           r.files_written.push_back(std::string(base) + suffix);
@@ -576,13 +575,37 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
                 draw_alongside_s > 0.0
                     ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
-                                                                  {"its files", files_alongside_s},
-                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s},
-                                                                  {"files", files_s}}
+                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s}}
                     : std::vector<std::pair<std::string, double>>{
                           {"draw", r.mosaic_dr->draw_s},
                           {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
                           {"files", files_s}});
+  }
+  if (files_in_one_pool) {
+    stages.Progress("writing", 0.9);
+    // The SLAM mosaic's GeoTIFF first, then the run's files largest first (the GeoPackage), then
+    // the SLAM mosaic's other three: whichever thread is free takes the next.
+    const std::vector<RunFileTask> run_files = RunFileTasks(r);
+    const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
+        (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, options.threads);
+    std::vector<std::function<void()>> pool = {slam_files[0].write};
+    for (auto it = run_files.rbegin(); it != run_files.rend(); ++it)
+      pool.push_back([&, it] { it->write(folder->staging() / it->name); });
+    for (size_t k = 1; k < slam_files.size(); ++k) pool.push_back(slam_files[k].write);
+    ParallelFor(0, static_cast<int>(pool.size()), [&](int k) { pool[k](); }, options.threads);
+    const double dr_files_s = dr_files.get();  // rethrows the DR mosaic's error
+    if (!request.keep_mosaics) r.mosaic_slam->mosaic.reset();
+    r.mosaic_dr = std::move(*dr_stage);
+    if (!request.keep_mosaics) r.mosaic_dr->mosaic.reset();
+    for (const RunFileTask& file : run_files) r.files_written.push_back(file.name);
+    for (const char* base : {"mosaic_dr", "mosaic_slam"})
+      for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
+        r.files_written.push_back(std::string(base) + suffix);
+    stages.Done("write",
+                fmt::format("{} files (the run's and the SLAM mosaic's, together; the DR mosaic's alongside the "
+                            "back end)",
+                            r.files_written.size()),
+                {{"DR mosaic's files", dr_files_s}});
   }
   r.stages = stages.Take();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

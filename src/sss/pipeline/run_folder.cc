@@ -144,41 +144,49 @@ void RunFolder::Commit() {
   if (!old.empty()) fs::remove_all(old, error);
 }
 
-std::vector<std::string> WriteRunFiles(const RunResult& r, const fs::path& dir) {
-  // The files are independent: written in parallel (each atomically), listed in this order.
-  std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> files = {
-      {"trajectory_dr.csv", [&](const fs::path& path) { io::WriteTrajectoryCsv(path, r.dr); }},
-      {"trajectory_slam.csv", [&](const fs::path& path) { io::WriteTrajectoryCsv(path, r.graph.corrected); }},
-      {"matches.csv", [&](const fs::path& path) { io::WriteMatchesCsv(path, r.match.matches); }},
-      {"loop_closures.csv", [&](const fs::path& path) { slam::WriteLoopClosuresCsv(path, r.closures.problems); }}};
+std::vector<RunFileTask> RunFileTasks(const RunResult& r) {
+  std::vector<RunFileTask> files = {
+      {"trajectory_dr.csv", [&r](const fs::path& path) { io::WriteTrajectoryCsv(path, r.dr); }},
+      {"trajectory_slam.csv", [&r](const fs::path& path) { io::WriteTrajectoryCsv(path, r.graph.corrected); }},
+      {"matches.csv", [&r](const fs::path& path) { io::WriteMatchesCsv(path, r.match.matches); }},
+      {"loop_closures.csv", [&r](const fs::path& path) { slam::WriteLoopClosuresCsv(path, r.closures.problems); }}};
   if (r.every_ping)
-    files.emplace_back("trajectory_slam_all.csv", [&](const fs::path& path) {
-      io::WriteEveryPingTrajectoryCsv(path, r.every_ping->nav, r.every_ping->graph_ping);
-    });
+    files.push_back({"trajectory_slam_all.csv", [&r](const fs::path& path) {
+                       io::WriteEveryPingTrajectoryCsv(path, r.every_ping->nav, r.every_ping->graph_ping);
+                     }});
   if (!r.fixes.files.empty())
-    files.emplace_back("fix_residuals.csv",
-                       [&](const fs::path& path) { WriteFixResidualsCsv(path, r.fixes.fixes, r.graph.report); });
+    files.push_back({"fix_residuals.csv",
+                     [&r](const fs::path& path) { WriteFixResidualsCsv(path, r.fixes.fixes, r.graph.report); }});
   // GIS layers in WGS 84: needs the survey's geodetic origin. Closures are drawn on SLAM.
-  std::optional<geo::LocalFrame> frame;
-  std::vector<gis::NamedTrajectory> both;  // outlives the writers below
   if (r.survey->origin) {
-    frame.emplace(*r.survey->origin);
-    both = {{"dr", r.dr}, {"slam", r.graph.corrected}};
-    files.emplace_back("trajectories.geojson", [&](const fs::path& path) {
-      gis::WriteGeoJsonFile(path, gis::TrajectoriesGeoJson(both, *frame));
-    });
-    files.emplace_back("loop_closures.geojson", [&](const fs::path& path) {
-      gis::WriteGeoJsonFile(path, gis::LoopClosuresGeoJson(r.closures.problems, r.graph.corrected, *frame));
-    });
-    files.emplace_back("run.gpkg", [&](const fs::path& path) {
-      gis::WriteRunGeoPackage(path, both, r.closures.problems, r.graph.corrected, *frame, {LastChangeUtc(*r.survey)});
-    });
+    struct Gis {
+      geo::LocalFrame frame;
+      std::vector<gis::NamedTrajectory> both;
+    };
+    auto g = std::make_shared<const Gis>(
+        Gis{geo::LocalFrame(*r.survey->origin), {{"dr", r.dr}, {"slam", r.graph.corrected}}});
+    files.push_back({"trajectories.geojson", [g](const fs::path& path) {
+                       gis::WriteGeoJsonFile(path, gis::TrajectoriesGeoJson(g->both, g->frame));
+                     }});
+    files.push_back({"loop_closures.geojson", [&r, g](const fs::path& path) {
+                       gis::WriteGeoJsonFile(path, gis::LoopClosuresGeoJson(r.closures.problems, r.graph.corrected, g->frame));
+                     }});
+    files.push_back({"run.gpkg", [&r, g](const fs::path& path) {
+                       gis::WriteRunGeoPackage(path, g->both, r.closures.problems, r.graph.corrected, g->frame,
+                                               {LastChangeUtc(*r.survey)});
+                     }});
   }
-  // The large GIS files (listed last) are started first: the threads then finish together.
+  return files;
+}
+
+std::vector<std::string> WriteRunFiles(const RunResult& r, const fs::path& dir) {
+  // The files are independent: written in parallel (each atomically). The large GIS files
+  // (listed last) are started first: the threads then finish together.
+  const std::vector<RunFileTask> files = RunFileTasks(r);
   const int n = static_cast<int>(files.size());
-  ParallelFor(0, n, [&](int k) { files[n - 1 - k].second(dir / files[n - 1 - k].first); }, r.options.threads);
+  ParallelFor(0, n, [&](int k) { files[n - 1 - k].write(dir / files[n - 1 - k].name); }, r.options.threads);
   std::vector<std::string> written;
-  for (const auto& file : files) written.push_back(file.first);
+  for (const RunFileTask& file : files) written.push_back(file.name);
   return written;
 }
 

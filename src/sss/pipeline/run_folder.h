@@ -5,6 +5,7 @@
 // other existing path is refused, so a run never deletes a folder that is not its own.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,18 @@ class RunFolder {
 // run.json's content (docs/formats.md).
 nlohmann::json RunJson(const RunResult& result);
 
+// One file of the run folder: its name, and what writes it (atomically) at a path. Tasks hold
+// references to the RunResult: it must outlive them.
+struct RunFileTask {
+  std::string name;
+  std::function<void(const std::filesystem::path&)> write;
+};
+
 // The run's files except the mosaics and run.json (trajectories, matches, loop closures, fix
-// residuals) into `dir`; returns their names.
+// residuals, GIS layers), in the order WriteRunFiles lists them (the large GIS files last).
+std::vector<RunFileTask> RunFileTasks(const RunResult& result);
+
+// RunFileTasks' files written into `dir`, --threads at a time; returns their names.
 std::vector<std::string> WriteRunFiles(const RunResult& result, const std::filesystem::path& dir);
 
 }  // namespace sss::pipeline
