@@ -84,7 +84,9 @@ def test_run_result_arrays_match_the_files(runs, small):
 def test_progress_reports_every_stage_in_order(runs):
     *_, stages = runs
     names = [s for s, _ in stages]
-    assert names[0] == "reading" and "pose graph" in names and names[-1] == "mosaics"
+    # With an output folder and two or more threads the files are written last, together.
+    last = "writing" if (os.cpu_count() or 1) > 1 else "mosaics"
+    assert names[0] == "reading" and "pose graph" in names and "mosaics" in names and names[-1] == last
     fractions = [f for _, f in stages]
     assert fractions == sorted(fractions)
 
