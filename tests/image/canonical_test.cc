@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -157,6 +158,36 @@ TEST(CanonicalTest, MasksTurnsGlitchesNadirAndOuterRange) {
   EXPECT_EQ(c.mask(mid, centre + 30), 255);
   EXPECT_EQ(c.mask(mid, c.mask.cols - 1), 0);
   EXPECT_EQ(c.mask(150, centre + 50), 0);
+}
+
+// The four-bins-at-a-time resampling (AVX2, where the CPU has it) gives the scalar loop's bits:
+// intensities (NaN where the slant range leaves the ping, inf where the Lambertian factor
+// overflows a huge sample), both masks, port and starboard, with and without the Lambertian
+// correction, a bin count that is not a multiple of four, turn and glitch pings.
+TEST(CanonicalTest, SimdResamplingEqualsTheScalarLoop) {
+  const sim::SimulationResult r = sim::Simulate(test::SmallOn(Relief::kFlat, Texture::kTextured));
+  Swath swath = r.survey.swaths[1];
+  swath.waterfall.row(150) *= 40.0f;                 // a glitch line
+  swath.waterfall(200, 37) = 3e38f;                  // overflows when corrected
+  swath.waterfall(201, swath.waterfall.cols - 5) = std::numeric_limits<float>::quiet_NaN();
+  for (const IntensityCorrection correction : {IntensityCorrection::kLambertianAndGain, IntensityCorrection::kNone})
+    for (const int bins : {0, 301}) {
+      CanonicalOptions o;
+      o.correction = correction;
+      o.ground_bins_per_side = bins;
+      const SwathGeoreference geo = MakeCanonicalGeoreference(swath.nav, r.survey.sonar, o);
+      o.simd = false;
+      const CanonicalSwath scalar = MakeCanonical(swath, r.survey.sonar, geo, o);
+      o.simd = true;
+      const CanonicalSwath simd = MakeCanonical(swath, r.survey.sonar, geo, o);
+      ASSERT_EQ(scalar.intensity.size(), simd.intensity.size());
+      EXPECT_EQ(std::memcmp(scalar.intensity.data, simd.intensity.data, scalar.intensity.total() * sizeof(float)), 0);
+      EXPECT_EQ(cv::norm(scalar.mask, simd.mask, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(scalar.mask_with_turns, simd.mask_with_turns, cv::NORM_INF), 0.0);
+      EXPECT_EQ(scalar.gain, simd.gain);
+      EXPECT_GT(cv::countNonZero(simd.mask), simd.mask.total() / 4);
+      EXPECT_LT(cv::countNonZero(simd.mask), cv::countNonZero(simd.mask_with_turns));  // turns
+    }
 }
 
 // The picture's stretch: with black_spreads = white_spreads, the median usable log intensity is

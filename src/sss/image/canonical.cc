@@ -7,8 +7,13 @@
 
 #include <Eigen/Dense>
 
+#include "sss/core/cpu.h"
 #include "sss/core/parallel.h"
 #include "sss/core/statistics.h"
+
+#ifdef SSS_HAVE_AVX2_KERNELS
+#include <immintrin.h>
+#endif
 
 namespace sss::image {
 namespace {
@@ -22,6 +27,87 @@ float SampleRow(const float* row, int columns, double column) {
   const double t = column - c0;
   return static_cast<float>((1.0 - t) * row[c0] + t * row[c0 + 1]);
 }
+
+// One side of one ping on the flat seabed, for ResampleFlatSideAvx2: the scalar loop's inputs.
+struct FlatSideArgs {
+  const float* raw;       // the raw ping
+  int raw_cols;
+  double bin_size_m;      // ground bin
+  double along2;          // the flat seabed's along-down distance, squared, m^2
+  double per_height2;     // 1 / height^2, 1/m^2
+  bool has_height;        // height > 0
+  double max_lambert;     // 1 / min cos^2(incidence)
+  double slant_centre, per_slant_bin;
+  bool port;              // columns (and raw samples) run towards lower indices
+  bool lambertian;
+  double first_usable_range_m;
+  int usable_bin_begin, usable_bin_end;  // outside: masked (nadir, outer)
+  bool glitch, turn;
+};
+
+#ifdef SSS_HAVE_AVX2_KERNELS
+// Bins [0, bins - bins % 4) of one side, four at a time: the scalar loop's arithmetic operation by
+// operation (no FMA, the same roundings), so both give the same bits. Returns the bins done.
+[[gnu::target("avx2")]] int ResampleFlatSideAvx2(const FlatSideArgs& a, int bins, int first_col, float* intensity,
+                                                 uchar* with_turns, uchar* mask) {
+  const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+  const __m256d bin_size = _mm256_set1_pd(a.bin_size_m), along2 = _mm256_set1_pd(a.along2);
+  const __m256d per_height2 = _mm256_set1_pd(a.per_height2), max_lambert = _mm256_set1_pd(a.max_lambert);
+  const __m256d centre = _mm256_set1_pd(a.slant_centre), per_bin = _mm256_set1_pd(a.per_slant_bin);
+  const __m256d last_column = _mm256_set1_pd(a.raw_cols - 1);
+  const __m256d first_usable = _mm256_set1_pd(a.first_usable_range_m);
+  const __m128i max_c0 = _mm_set1_epi32(a.raw_cols - 2), zero_i = _mm_setzero_si128();
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff)), infinity = _mm_set1_ps(INFINITY);
+  const __m128 nan = _mm_set1_ps(NAN);
+  int bin = 0;
+  for (; bin + 4 <= bins; bin += 4) {
+    const __m256d b = _mm256_add_pd(_mm256_set_pd(bin + 3, bin + 2, bin + 1, bin), half);
+    const __m256d ground = _mm256_mul_pd(b, bin_size);
+    const __m256d slant2 = _mm256_add_pd(_mm256_mul_pd(ground, ground), along2);
+    const __m256d slant = _mm256_sqrt_pd(slant2);
+    // lambert = height > 0 && slant2 > 0 ? min(slant2 / height^2, max) : max
+    __m256d lambert = max_lambert;
+    if (a.has_height) {
+      const __m256d scaled = _mm256_mul_pd(slant2, per_height2);
+      const __m256d smaller = _mm256_blendv_pd(scaled, max_lambert, _mm256_cmp_pd(max_lambert, scaled, _CMP_LT_OQ));
+      lambert = _mm256_blendv_pd(max_lambert, smaller, _mm256_cmp_pd(slant2, zero, _CMP_GT_OQ));
+    }
+    const __m256d offset = _mm256_mul_pd(slant, per_bin);
+    const __m256d column = a.port ? _mm256_sub_pd(centre, offset) : _mm256_add_pd(centre, offset);
+    // SampleRow: NaN outside [0, raw_cols - 1]; else linear between c0 and c0 + 1.
+    const __m256d inside = _mm256_and_pd(_mm256_cmp_pd(column, zero, _CMP_GE_OQ),
+                                         _mm256_cmp_pd(column, last_column, _CMP_LE_OQ));
+    __m128i c0 = _mm_min_epi32(_mm256_cvttpd_epi32(_mm256_and_pd(column, inside)), max_c0);
+    c0 = _mm_max_epi32(c0, zero_i);  // (outside lanes read column 0, then become NaN)
+    const __m256d t = _mm256_sub_pd(column, _mm256_cvtepi32_pd(c0));
+    const __m256d r0 = _mm256_cvtps_pd(_mm_i32gather_ps(a.raw, c0, 4));
+    const __m256d r1 = _mm256_cvtps_pd(_mm_i32gather_ps(a.raw + 1, c0, 4));
+    __m128 value = _mm256_cvtpd_ps(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, t), r0), _mm256_mul_pd(t, r1)));
+    const __m128i inside_lanes = _mm_and_si128(_mm_set1_epi32(_mm256_movemask_pd(inside)), _mm_set_epi32(8, 4, 2, 1));
+    value = _mm_blendv_ps(nan, value, _mm_castsi128_ps(_mm_cmpgt_epi32(inside_lanes, zero_i)));
+    if (a.lambertian) {
+      const __m128 finite = _mm_cmplt_ps(_mm_and_ps(value, abs_mask), infinity);
+      const __m128 corrected = _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtps_pd(value), lambert));
+      value = _mm_blendv_ps(value, corrected, finite);
+    }
+    const int finite_bits = _mm_movemask_ps(_mm_cmplt_ps(_mm_and_ps(value, abs_mask), infinity));
+    const int reach_bits = _mm256_movemask_pd(_mm256_cmp_pd(slant, first_usable, _CMP_GE_OQ));
+    if (a.port) {
+      _mm_storeu_ps(intensity + first_col - bin - 3, _mm_shuffle_ps(value, value, _MM_SHUFFLE(0, 1, 2, 3)));
+    } else {
+      _mm_storeu_ps(intensity + first_col + bin, value);
+    }
+    for (int k = 0; k < 4; ++k) {
+      const int col = a.port ? first_col - bin - k : first_col + bin + k;
+      const bool usable = (finite_bits >> k & 1) && !a.glitch && bin + k >= a.usable_bin_begin &&
+                          bin + k < a.usable_bin_end && (reach_bits >> k & 1);
+      with_turns[col] = usable ? 255 : 0;
+      mask[col] = usable && !a.turn ? 255 : 0;
+    }
+  }
+  return bin;
+}
+#endif
 
 // Median of each column over usable rows, smoothed by a moving average, normalised to median 1.
 std::vector<double> GainCurve(const cv::Mat_<float>& corrected, const cv::Mat_<uchar>& mask,
@@ -131,6 +217,7 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   const int outer_start = axis.bins_per_side - o.masks.outer_mask_bins;
   const RangeAxis slant_axis = sonar.SlantAxis();
   const bool flat = geo.model() == SeabedModel::kFlat;
+  const bool use_avx2 = o.simd && HasAvx2();
   ParallelFor(0, rows, [&](int p) {
     const float* raw = swath.waterfall[p];
     const bool turn = out.turn_pings[p], glitch = out.glitch_pings[p];
@@ -150,7 +237,16 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
       const double along2 = seabed.along_down_m * seabed.along_down_m;
       const double per_height2 = seabed.height_m > 0.0 ? 1.0 / (seabed.height_m * seabed.height_m) : 0.0;
       const double max_lambert = 1.0 / min_cos2;
-      for (int bin = 0; bin < axis.bins_per_side; ++bin) {
+      int bin = 0;
+#ifdef SSS_HAVE_AVX2_KERNELS
+      if (flat && use_avx2 && raw_cols >= 2) {
+        const FlatSideArgs args{raw, raw_cols, axis.bin_size_m, along2, per_height2, seabed.height_m > 0.0,
+                                max_lambert, slant_centre, per_slant_bin, side == Side::kPort, lambertian,
+                                first_usable_range, nadir_bins, outer_start, glitch, turn};
+        bin = ResampleFlatSideAvx2(args, axis.bins_per_side, first_col, intensity_row, with_turns_row, mask_row);
+      }
+#endif
+      for (; bin < axis.bins_per_side; ++bin) {
         const int col = first_col + direction * bin;
         const double ground_range_m = (bin + 0.5) * axis.bin_size_m;
         double slant_range_m = 0.0, lambert = 1.0;  // lambert = 1 / max(cos^2(incidence), min_cos2)

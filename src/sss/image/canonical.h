@@ -38,6 +38,9 @@ struct CanonicalOptions {
   double white_spreads = 3.0;       // ... median + this x robust spread -> 255
   MaskOptions masks;
   int threads = 0;                  // 0 = all cores
+  // Flat seabed: resample four bins at a time with AVX2 where the CPU has it (the same bits as
+  // the scalar loop; false = the scalar loop everywhere, for tests and comparisons).
+  bool simd = true;
 
   std::string Check() const;
 };

@@ -11,7 +11,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#include "sss/core/cpu.h"
+#ifdef SSS_HAVE_AVX2_KERNELS
 #include <immintrin.h>
 #define SSS_MOSAIC_AVX2 1  // DrawSpanAvx2, chosen at run time
 #endif
@@ -306,10 +307,6 @@ struct SpanArgs {
       if (draw & (1 << k)) value_row[col + k] = values[k], quality_row[col + k] = static_cast<Score>(scores[k]);
   }
   return col;
-}
-bool HasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
 }
 #endif
 
