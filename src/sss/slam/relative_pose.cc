@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include <ceres/ceres.h>
 
@@ -99,7 +100,13 @@ RelativePoseResult EstimateRelativePose(const std::vector<PixelMatch>& matches, 
   }
   if (landmark.empty()) return result;
   result.landmarks.resize(landmark.size());
-  ceres::Problem problem;
+  // One Ceres context per thread for all its problems: the covariance's EIGEN_SPARSE path sizes
+  // the context's thread pool to num_threads (1), which starts a thread; a context of its own per
+  // problem started and joined one for each of the ~450 problems of `paper`.
+  thread_local const std::unique_ptr<ceres::Context> context(ceres::Context::Create());
+  ceres::Problem::Options problem_options;
+  problem_options.context = context.get();
+  ceres::Problem problem(problem_options);
   for (size_t k = 0; k < used.size(); ++k) {
     const PixelMatch& m = *used[k];
     double* x = landmark[k].data();
