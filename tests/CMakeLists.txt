@@ -93,6 +93,10 @@ sss_add_test(nadir_depth_test
   SOURCES slam/nadir_depth_test.cc
   DEPS sss::slam)
 
+sss_add_test(pose_covariance_test
+  SOURCES slam/pose_covariance_test.cc
+  DEPS sss::slam)
+
 sss_add_test(fixes_graph_test
   SOURCES slam/fixes_test.cc slam/synthetic_lawnmower.cc
   DEPS sss::slam sss::sim)
