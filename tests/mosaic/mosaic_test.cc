@@ -172,7 +172,7 @@ TEST(MosaicTest, SimdAndWideQuadsDrawTheScalarMosaic) {
            std::memcmp(a.intensity.data, b.intensity.data, a.intensity.total() * sizeof(float)) == 0 &&
            cv::norm(a.coverage, b.coverage, cv::NORM_INF) == 0.0;
   };
-  for (const int columns : {8, 32}) {
+  for (const int columns : {8, 64}) {
     MosaicOptions o;
     o.columns_per_quad = columns;
     o.simd = false;
@@ -183,7 +183,7 @@ TEST(MosaicTest, SimdAndWideQuadsDrawTheScalarMosaic) {
   }
   MosaicOptions narrow, wide;
   narrow.columns_per_quad = 8;
-  wide.columns_per_quad = 32;
+  wide.columns_per_quad = 64;
   const Mosaic a = BuildMosaic(dr.canonical, dr.geos, narrow), b = BuildMosaic(dr.canonical, dr.geos, wide);
   ASSERT_EQ(a.intensity.size(), b.intensity.size());
   int both = 0, close = 0, only_one = 0;

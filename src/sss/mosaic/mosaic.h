@@ -36,9 +36,9 @@ struct MosaicOptions {
   // Canonical columns per rasterised quad. On the flat seabed a ping's ground positions are
   // linear in ground range, so a wide quad is as exact as a narrow one and only trades the cost
   // per quad against the refinement steps its twist needs (32 against 8: about a fifth less
-  // drawing CPU on `paper`, docs/results.md); with bathymetry the quads follow the seabed, so
-  // they stay ~1 m wide.
-  int columns_per_quad = 32;             // flat seabed
+  // drawing CPU on `paper`; 64 against 32 about a tenth less again, 128 more: docs/results.md);
+  // with bathymetry the quads follow the seabed, so they stay ~1 m wide.
+  int columns_per_quad = 64;             // flat seabed
   int bathymetry_columns_per_quad = 8;   // SeabedModel::kBathymetry
   // Cells larger than this are the mean of sub-cells of at most this size, so a coarse mosaic
   // averages the data in each cell instead of sampling it at one point, m.
