@@ -583,15 +583,18 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   }
   if (files_in_one_pool) {
     stages.Progress("writing", 0.9);
-    // The SLAM mosaic's GeoTIFF first, then the run's files largest first (the GeoPackage), then
-    // the SLAM mosaic's other three: whichever thread is free takes the next.
+    // The longest first, whichever thread is free taking the next: the SLAM mosaic's GeoTIFF
+    // (paper: ~0.45 s of DEFLATE), the GeoPackage (~0.35 s, listed last of the run's files), the
+    // mosaic's PNG overview (~0.25 s), the other run files largest first, the coverage files.
     const std::vector<RunFileTask> run_files = RunFileTasks(r);
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
         (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, options.threads);
     std::vector<std::function<void()>> pool = {slam_files[0].write};
-    for (auto it = run_files.rbegin(); it != run_files.rend(); ++it)
+    for (auto it = run_files.rbegin(); it != run_files.rend(); ++it) {
       pool.push_back([&, it] { it->write(folder->staging() / it->name); });
-    for (size_t k = 1; k < slam_files.size(); ++k) pool.push_back(slam_files[k].write);
+      if (it == run_files.rbegin()) pool.push_back(slam_files[1].write);
+    }
+    for (size_t k = 2; k < slam_files.size(); ++k) pool.push_back(slam_files[k].write);
     ParallelFor(0, static_cast<int>(pool.size()), [&](int k) { pool[k](); }, options.threads);
     const double dr_files_s = dr_files.get();  // rethrows the DR mosaic's error
     if (!request.keep_mosaics) r.mosaic_slam->mosaic.reset();
