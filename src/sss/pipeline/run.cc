@@ -419,7 +419,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   std::promise<void> dr_drawn_promise;
   std::shared_future<void> dr_drawn = dr_drawn_promise.get_future().share();
   std::future<double> dr_files;  // the DR mosaic's files' wall time, s
-  if (options.mosaics && !scratch && workers > 1 && !r.match.matched.canonical.empty()) {
+  // With the canonical images on disk (a large survey) the DR mosaic reads them from there, and
+  // its grid is released before the SLAM mosaic is drawn: one mosaic's grid at a time, as the
+  // one-at-a-time mosaics below.
+  const bool dr_from_memory = !scratch && !r.match.matched.canonical.empty();
+  const bool dr_from_disk = scratch && folder && !request.keep_mosaics;
+  if (options.mosaics && workers > 1 && (dr_from_memory || dr_from_disk)) {
     dr_files = std::async(std::launch::async, [&, dr_stage, promise = std::move(dr_drawn_promise)]() mutable {
       try {
         mosaic::MosaicOptions one = options.mosaic;
@@ -427,8 +432,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
         std::function<void(int)> cancel_point = [&](int) {
           if (callbacks.cancel_requested && callbacks.cancel_requested()) throw Cancelled();
         };
-        *dr_stage = std::move(BuildMosaics(survey, {&r.dr}, mosaic::InMemory(r.match.matched.canonical, one.turns),
-                                           options.matching.canonical, one, cancel_point)[0]);
+        const mosaic::SwathSource source =
+            scratch ? scratch->Source() : mosaic::InMemory(r.match.matched.canonical, one.turns);
+        *dr_stage = std::move(BuildMosaics(survey, {&r.dr}, source, options.matching.canonical, one, cancel_point)[0]);
       } catch (...) {
         promise.set_value();
         throw;
@@ -437,13 +443,18 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       if (!folder) return 0.0;
       const auto files_start = std::chrono::steady_clock::now();
       mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *dr_stage->mosaic, survey, 1);
+      if (scratch) {
+        dr_stage->mosaic.reset();
+        ReturnFreedMemory();
+      }
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
     });
   }
-  // With the DR mosaic drawn alongside, the run's files and the SLAM mosaic's are written last,
-  // together, the longest first (the two GeoTIFF/GeoPackage writers are single-threaded: this way
-  // one does not finish alone).
-  const bool files_in_one_pool = folder && dr_files.valid();
+  // With the DR mosaic drawn alongside from memory, the run's files and the SLAM mosaic's are
+  // written last, together, the longest first (the two GeoTIFF/GeoPackage writers are
+  // single-threaded: this way one does not finish alone). From disk the run files come first, as
+  // without: they keep a core busy while the DR mosaic finishes.
+  const bool files_in_one_pool = folder && dr_files.valid() && !scratch;
 
   stages.Progress("relative poses", 0.4);
   r.closures = EstimateClosures(r.match.matches, r.dr, survey.sonar, options.relative);
@@ -513,7 +524,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     };
     double draw_alongside_s = 0.0;  // the DR mosaic's, on its own thread
     bool one_at_a_time = false;
-    if (scratch && folder && !request.keep_mosaics) {
+    if (scratch && folder && !request.keep_mosaics && !dr_files.valid()) {
       const mosaic::SwathSource swaths = scratch->Source();
       double bytes = 0.0;
       for (const std::vector<Trajectory>* trajectory : along)
@@ -521,7 +532,18 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                      options.mosaic);
       one_at_a_time = bytes > options.mosaic_memory_mib * 1024.0 * 1024.0;
     }
-    if (one_at_a_time) {
+    if (scratch && dr_files.valid()) {  // the DR mosaic drawn from disk alongside; its files may still be written
+      dr_drawn.wait();
+      m[1] = std::move(BuildMosaics(survey, {along[1]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+      const auto files_start = std::chrono::steady_clock::now();
+      mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey, options.threads);
+      m[1].mosaic.reset();
+      const double dr_files_s = dr_files.get();  // rethrows its error
+      files_s = since(files_start) + dr_files_s;
+      m[0] = std::move(*dr_stage);
+      draw_alongside_s = m[0].draw_s;
+      ReturnFreedMemory();
+    } else if (one_at_a_time) {
       // One mosaic at a time, each reading the swaths back from disk: half the memory of one pass
       // (on `campaign` the mosaics' grids are most of the run's memory).
       double draw_s = 0.0;
@@ -573,9 +595,13 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.mosaic_slam = std::move(m[1]);
     stages.Done("mosaics",
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
-                draw_alongside_s > 0.0
+                draw_alongside_s > 0.0 && files_in_one_pool
                     ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
                                                                   {"SLAM mosaic drawn", r.mosaic_slam->draw_s}}
+                : draw_alongside_s > 0.0
+                    ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
+                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s},
+                                                                  {"files (both mosaics')", files_s}}
                     : std::vector<std::pair<std::string, double>>{
                           {"draw", r.mosaic_dr->draw_s},
                           {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
