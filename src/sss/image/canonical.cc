@@ -217,7 +217,7 @@ CanonicalSwath MakeCanonical(const Swath& swath, const SonarDescription& sonar,
   const int outer_start = axis.bins_per_side - o.masks.outer_mask_bins;
   const RangeAxis slant_axis = sonar.SlantAxis();
   const bool flat = geo.model() == SeabedModel::kFlat;
-  const bool use_avx2 = o.simd && HasAvx2();
+  [[maybe_unused]] const bool use_avx2 = o.simd && HasAvx2();  // (no AVX2 kernel off x86-64)
   ParallelFor(0, rows, [&](int p) {
     const float* raw = swath.waterfall[p];
     const bool turn = out.turn_pings[p], glitch = out.glitch_pings[p];
