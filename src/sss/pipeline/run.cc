@@ -538,8 +538,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       const auto files_start = std::chrono::steady_clock::now();
       mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey, options.threads);
       m[1].mosaic.reset();
-      const double dr_files_s = dr_files.get();  // rethrows its error
-      files_s = since(files_start) + dr_files_s;
+      dr_files.get();  // rethrows its error
+      files_s = since(files_start);  // the SLAM mosaic's, and the wait for the DR one's
       m[0] = std::move(*dr_stage);
       draw_alongside_s = m[0].draw_s;
       ReturnFreedMemory();
@@ -593,19 +593,18 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
           r.files_written.push_back(std::string(base) + suffix);
     r.mosaic_dr = std::move(m[0]);
     r.mosaic_slam = std::move(m[1]);
+    std::vector<std::pair<std::string, double>> parts;
+    if (draw_alongside_s > 0.0) {
+      parts = {{"DR mosaic drawn alongside the back end", draw_alongside_s}, {"SLAM mosaic drawn", r.mosaic_slam->draw_s}};
+      if (!files_in_one_pool) parts.emplace_back("files", files_s);
+    } else {
+      parts = {{"draw", r.mosaic_dr->draw_s},
+               {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
+               {"files", files_s}};
+    }
     stages.Done("mosaics",
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
-                draw_alongside_s > 0.0 && files_in_one_pool
-                    ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
-                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s}}
-                : draw_alongside_s > 0.0
-                    ? std::vector<std::pair<std::string, double>>{{"DR mosaic drawn alongside the back end", draw_alongside_s},
-                                                                  {"SLAM mosaic drawn", r.mosaic_slam->draw_s},
-                                                                  {"files (both mosaics')", files_s}}
-                    : std::vector<std::pair<std::string, double>>{
-                          {"draw", r.mosaic_dr->draw_s},
-                          {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
-                          {"files", files_s}});
+                std::move(parts));
   }
   if (files_in_one_pool) {
     stages.Progress("writing", 0.9);
@@ -614,7 +613,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     // mosaic's PNG overview (~0.25 s), the other run files largest first, the coverage files.
     const std::vector<RunFileTask> run_files = RunFileTasks(r);
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
-        (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, options.threads);
+        (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, /*threads=*/1);
     std::vector<std::function<void()>> pool = {slam_files[0].write};
     for (auto it = run_files.rbegin(); it != run_files.rend(); ++it) {
       pool.push_back([&, it] { it->write(folder->staging() / it->name); });
