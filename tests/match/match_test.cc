@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <numbers>
 
 #include <opencv2/features2d.hpp>
@@ -193,6 +194,61 @@ TEST(MatchTest, Deterministic) {
   for (size_t k = 0; k < x.matches.pixel_matches.size(); ++k) {
     EXPECT_EQ(x.matches.pixel_matches[k].ping_a, y.matches.pixel_matches[k].ping_a);
     EXPECT_EQ(x.matches.pixel_matches[k].bin_b, y.matches.pixel_matches[k].bin_b);
+  }
+}
+
+// Swaths made a few at a time (the pipelined tasks of MatchSurveyInGroups) give the all-at-once
+// matches and keypoints, call each callback once per swath, and never hold more than `group`
+// swaths between their waterfall and their keypoints.
+TEST(MatchTest, GroupsGiveTheAllAtOnceMatches) {
+  sim::SimulatorOptions so = sim::PresetOptions("small");
+  so.seed = 2;
+  const Survey survey = sim::Simulate(so).survey;
+  const std::vector<Trajectory> nav = LoggedNavigation(survey);
+  const int n = static_cast<int>(survey.swaths.size());
+  ASSERT_GE(n, 3);
+  const SurveyMatches whole = MatchSurveyInGroups(survey, nav, {}, 0);
+  ASSERT_GT(whole.pixel_matches.size(), 50u);
+  for (const auto& [group, threads] : std::vector<std::pair<int, int>>{{1, 2}, {2, 2}, {2, 3}}) {
+    SCOPED_TRACE(testing::Message() << "group " << group << ", threads " << threads);
+    SurveyMatchOptions o;
+    o.threads = threads;
+    std::mutex mutex;
+    int in_flight = 0, most_in_flight = 0;
+    std::vector<int> needed(n, 0), done(n, 0), detected(n, 0);
+    auto group_needed = [&](int first, int last) {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (int s = first; s < last; ++s) ++needed[s], ++in_flight;
+      most_in_flight = std::max(most_in_flight, in_flight);
+    };
+    auto swath_done = [&](int s) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done[s];
+    };
+    auto on_detected = [&](int s, image::CanonicalSwath& c) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++detected[s], --in_flight;
+      EXPECT_EQ(cv::norm(c.intensity, whole.canonical[s].intensity, cv::NORM_INF), 0.0) << "swath " << s;
+    };
+    const SurveyMatches m = MatchSurveyInGroups(survey, nav, o, group, group_needed, swath_done, on_detected);
+    EXPECT_LE(most_in_flight, group);
+    EXPECT_EQ(needed, std::vector<int>(n, 1));
+    EXPECT_EQ(done, std::vector<int>(n, 1));
+    EXPECT_EQ(detected, std::vector<int>(n, 1));
+    ASSERT_EQ(m.overlapping_pairs.size(), whole.overlapping_pairs.size());
+    for (int s = 0; s < n; ++s) {
+      ASSERT_EQ(m.features[s].keypoints.size(), whole.features[s].keypoints.size()) << "swath " << s;
+      EXPECT_EQ(cv::norm(m.features[s].descriptors, whole.features[s].descriptors, cv::NORM_INF), 0.0);
+    }
+    ASSERT_EQ(m.pixel_matches.size(), whole.pixel_matches.size());
+    for (size_t k = 0; k < m.pixel_matches.size(); ++k) {
+      EXPECT_EQ(m.pixel_matches[k].swath_a, whole.pixel_matches[k].swath_a);
+      EXPECT_EQ(m.pixel_matches[k].ping_a, whole.pixel_matches[k].ping_a);
+      EXPECT_EQ(m.pixel_matches[k].bin_a, whole.pixel_matches[k].bin_a);
+      EXPECT_EQ(m.pixel_matches[k].swath_b, whole.pixel_matches[k].swath_b);
+      EXPECT_EQ(m.pixel_matches[k].ping_b, whole.pixel_matches[k].ping_b);
+      EXPECT_EQ(m.pixel_matches[k].bin_b, whole.pixel_matches[k].bin_b);
+    }
   }
 }
 

@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "sss/core/parallel.h"
 
@@ -55,10 +60,17 @@ SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& t
 
 namespace {
 
-// The pairs of `out` (georeferences and features made) matched.
-void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
+// What matching the pairs needs beyond the features: which pairs overlap, and per swath its
+// distance along the survey and mean heading.
+struct PairPlan {
+  std::vector<std::vector<double>> distance;
+  std::vector<SwathForMatching> swaths;
+};
+
+// Finds the overlapping pairs of `out` (georeferences made; features may still be missing) and
+// sizes out.pairs for them.
+PairPlan PlanPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
   const int n = static_cast<int>(out.georeferences.size());
-  const auto t = std::chrono::steady_clock::now();
   // Pairs are matched where their *usable* footprints overlap: by default out to the outer
   // range mask, beyond which no keypoint is detected.
   image::FootprintOptions footprint = o.footprint;
@@ -69,14 +81,21 @@ void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories,
   std::vector<std::vector<Eigen::Vector2d>> footprints;
   for (const image::SwathGeoreference& g : out.georeferences) footprints.push_back(image::SwathFootprint(g, footprint));
   out.overlapping_pairs = image::MeasureOverlaps(footprints, footprint).Overlapping(footprint.min_overlap_fraction);
-  const std::vector<std::vector<double>> distance = DistanceAlongSurvey(trajectories);
-  std::vector<SwathForMatching> swaths(n);
-  for (int s = 0; s < n; ++s) swaths[s] = {s, &out.features[s], &distance[s], MeanHeading(trajectories[s])};
-  out.pairs.resize(out.overlapping_pairs.size());
-  ParallelFor(0, static_cast<int>(out.overlapping_pairs.size()), [&](int k) {
-    const image::SwathOverlap& p = out.overlapping_pairs[k];
-    out.pairs[k] = MatchSwathPair(swaths[p.swath_a], swaths[p.swath_b], o.matching);
-  }, o.threads);
+  out.pairs.assign(out.overlapping_pairs.size(), {});
+  PairPlan plan;
+  plan.distance = DistanceAlongSurvey(trajectories);
+  plan.swaths.resize(n);
+  for (int s = 0; s < n; ++s) plan.swaths[s] = {s, &out.features[s], &plan.distance[s], MeanHeading(trajectories[s])};
+  return plan;
+}
+
+void MatchPlannedPair(SurveyMatches& out, const PairPlan& plan, int k, const SurveyMatchOptions& o) {
+  const image::SwathOverlap& p = out.overlapping_pairs[k];
+  out.pairs[k] = MatchSwathPair(plan.swaths[p.swath_a], plan.swaths[p.swath_b], o.matching);
+}
+
+// All pairs' matches in raw waterfall coordinates, pair by pair.
+void CollectPixelMatches(SurveyMatches& out) {
   for (const PairMatches& pair : out.pairs)
     for (const KeypointMatch& m : pair.matches) {
       const image::SwathGeoreference& ga = out.georeferences[pair.swath_a];
@@ -85,6 +104,15 @@ void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories,
                                    pair.swath_b, m.ping_b, gb.RawColumnOfGroundPixel(m.ping_b, m.column_b),
                                    m.descriptor_distance});
     }
+}
+
+// The pairs of `out` (georeferences and features made) matched.
+void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
+  const auto t = std::chrono::steady_clock::now();
+  const PairPlan plan = PlanPairs(out, trajectories, o);
+  ParallelFor(0, static_cast<int>(out.overlapping_pairs.size()), [&](int k) { MatchPlannedPair(out, plan, k, o); },
+              o.threads);
+  CollectPixelMatches(out);
   out.matching_s = SecondsSince(t);
 }
 
@@ -117,6 +145,115 @@ SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georefe
   return out;
 }
 
+namespace {
+
+// MatchSurveyInGroups with at most `group` swaths (0 < group < n) between their waterfall and
+// their keypoints at a time, as tasks on o.threads workers: a swath's whole chain (waterfall,
+// canonical image on one core, keypoints, `detected`) is one task, taken in swath order as soon
+// as fewer than `group` are in flight; a pair is matched as soon as both its swaths' keypoints
+// are, before any further swath is started. So no core waits for the slower swath of a group,
+// and the pairs fill the gaps. Each task writes only its own slots, so the result is the
+// all-at-once one whatever the order; the first error (lowest swath, then lowest pair) is
+// rethrown after the workers stop.
+void MatchPipelined(const Survey& survey, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
+                    int group, const std::function<void(int first, int last)>& group_needed,
+                    const std::function<void(int swath)>& swath_done,
+                    const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected,
+                    SurveyMatches& out) {
+  const int n = static_cast<int>(survey.swaths.size());
+  image::CanonicalOptions one_core = o.canonical;
+  one_core.threads = 1;
+  const PairPlan plan = PlanPairs(out, trajectories, o);
+  const int pairs = static_cast<int>(out.overlapping_pairs.size());
+  std::vector<std::vector<int>> pairs_of(n);  // pair indices per swath
+  for (int k = 0; k < pairs; ++k) {
+    pairs_of[out.overlapping_pairs[k].swath_a].push_back(k);
+    pairs_of[out.overlapping_pairs[k].swath_b].push_back(k);
+  }
+  std::mutex mutex;
+  std::condition_variable changed;
+  int next_swath = 0, in_flight = 0;
+  std::vector<bool> swath_detected(n, false);
+  std::set<int> ready_pairs;
+  std::vector<std::exception_ptr> swath_error(n), pair_error(pairs);
+  bool failed = false;
+  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // summed over the workers
+
+  auto work = [&]() {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      if (failed) return;
+      if (!ready_pairs.empty()) {
+        const int k = *ready_pairs.begin();
+        ready_pairs.erase(ready_pairs.begin());
+        lock.unlock();
+        const auto t = std::chrono::steady_clock::now();
+        std::exception_ptr error;
+        try {
+          MatchPlannedPair(out, plan, k, o);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        const double seconds = SecondsSince(t);
+        lock.lock();
+        matching_s += seconds;
+        if (error) pair_error[k] = error, failed = true;
+        changed.notify_all();
+        continue;
+      }
+      if (next_swath < n && in_flight < group) {
+        const int s = next_swath++;
+        ++in_flight;
+        lock.unlock();
+        std::exception_ptr error;
+        double made_s = 0.0, detected_s = 0.0;
+        try {
+          const auto t = std::chrono::steady_clock::now();
+          if (group_needed) group_needed(s, s + 1);
+          out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], one_core);
+          if (swath_done) swath_done(s);
+          made_s = SecondsSince(t);
+          const auto u = std::chrono::steady_clock::now();
+          out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
+          if (detected) detected(s, out.canonical[s]);
+          detected_s = SecondsSince(u);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        lock.lock();
+        --in_flight;
+        canonical_s += made_s, features_s += detected_s;
+        if (error) {
+          swath_error[s] = error, failed = true;
+        } else {
+          swath_detected[s] = true;
+          for (const int k : pairs_of[s]) {
+            const image::SwathOverlap& p = out.overlapping_pairs[k];
+            if (swath_detected[p.swath_a] && swath_detected[p.swath_b]) ready_pairs.insert(k);
+          }
+        }
+        changed.notify_all();
+        continue;
+      }
+      if (next_swath == n && in_flight == 0) return;  // every pair was made ready by its later swath
+      changed.wait(lock);
+    }
+  };
+  const int workers = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : swath_error)
+    if (e) std::rethrow_exception(e);
+  for (const std::exception_ptr& e : pair_error)
+    if (e) std::rethrow_exception(e);
+  CollectPixelMatches(out);
+  out.canonical_s = canonical_s, out.features_s = features_s, out.matching_s = matching_s;
+}
+
+}  // namespace
+
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
                                   const SurveyMatchOptions& o, int group,
                                   const std::function<void(int first, int last)>& group_needed,
@@ -134,18 +271,18 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
   for (int s = 0; s < n; ++s)
     out.georeferences.push_back(
         image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
-  const int size = group > 0 ? group : std::max(n, 1);
-  for (int first = 0; first < n; first += size) {
-    const int last = std::min(n, first + size);
-    if (group_needed) group_needed(first, last);
-    const auto t = std::chrono::steady_clock::now();
-    for (int s = first; s < last; ++s) {
-      out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], canonical_options);
-      if (swath_done) swath_done(s);
-    }
-    out.canonical_s += SecondsSince(t);
-    DetectGroup(out, first, last, o, detected);
+  if (group > 0 && group < n) {
+    MatchPipelined(survey, trajectories, o, group, group_needed, swath_done, detected, out);
+    return out;
   }
+  if (group_needed) group_needed(0, n);
+  const auto t = std::chrono::steady_clock::now();
+  for (int s = 0; s < n; ++s) {
+    out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], canonical_options);
+    if (swath_done) swath_done(s);
+  }
+  out.canonical_s = SecondsSince(t);
+  DetectGroup(out, 0, n, o, detected);
   MatchPairs(out, trajectories, o);
   return out;
 }

@@ -33,7 +33,7 @@ struct SurveyMatches {
   std::vector<image::SwathOverlap> overlapping_pairs;
   std::vector<PairMatches> pairs;        // one per overlapping pair
   std::vector<PixelMatch> pixel_matches;  // all pairs, in raw waterfall coordinates
-  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // wall time per stage, s
+  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // time per part, s (see MatchSurveyInGroups)
 };
 
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
@@ -61,13 +61,19 @@ SurveyMatches MatchCanonicalSwaths(
     const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& options,
     const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {});
 
-// The same as MakeCanonicalSwaths then MatchCanonicalSwaths, `group` swaths at a time (0 = all
-// swaths in one group): each group's canonical images are made (one swath after another, each on
-// every core), then its keypoints (one swath per core), and `detected` is called for each of its
-// swaths before the next group is made, so a caller that moves the canonical images away there
-// (e.g. to disk) holds one group's images at most. `group_needed(first, last)`, when given, is
-// called before swaths [first, last) are made (e.g. to read their waterfalls); `swath_done` as in
-// MakeCanonicalSwaths. The matches do not depend on `group`.
+// The same as MakeCanonicalSwaths then MatchCanonicalSwaths, holding at most `group` swaths
+// between their waterfall and their keypoints at a time (0, or `group` >= the swaths: all at once,
+// each canonical image on every core, then the keypoints one swath per core, then the pairs).
+// With 0 < `group` < swaths each swath is one task on one core (its waterfall, canonical image,
+// keypoints and `detected`), started in swath order while fewer than `group` are in flight, and
+// each pair is matched as soon as both its swaths' keypoints are: a caller that moves the
+// canonical images away in `detected` (e.g. to disk) holds `group` of them at most, and no core
+// waits for a group's slowest swath. `group_needed(first, last)`, when given, is called before
+// swaths [first, last) are made (e.g. to read their waterfalls; one swath at a time in the
+// second form, on a worker thread); `swath_done` as in MakeCanonicalSwaths; `detected` on a
+// worker thread. The result does not depend on `group` or the threads. In the second form the
+// parts' times overlap: canonical_s, features_s and matching_s are summed over the workers
+// (thread seconds), not wall times.
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
                                   const SurveyMatchOptions& options, int group,
                                   const std::function<void(int first, int last)>& group_needed = {},
