@@ -124,6 +124,51 @@ TEST(GeoTiffTest, WritesTiledDeflateWithTheDocumentedGeotransform) {
   EXPECT_FALSE(nodata.has_value());
 }
 
+// The tiles are compressed on several threads a band of tile rows at a time: the file is the
+// same byte for byte as with one, and a raster of several bands of partial tiles reads back as
+// written (NaN nodata, CRS and all).
+TEST(GeoTiffTest, ThreadsDoNotChangeTheFile) {
+  const testing::ScratchDir scratch;
+  cv::Mat_<float> image(1100, 777);  // 5 x 4 tiles, the last row and column partial
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c)
+      image(r, c) = (r + c) % 11 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                      : std::sin(0.01f * static_cast<float>(r * c)) * 100.0f + static_cast<float>(c);
+  RasterGeoreference georef;
+  georef.north_max_m = 500.0;
+  georef.east_min_m = -250.0;
+  georef.cell_size_m = 0.25;
+  georef.crs_wkt = ScotsmanCrs();
+  const fs::path one = scratch.path() / "one.tif", three = scratch.path() / "three.tif";
+  WriteGeoTiff(one, image, georef, std::numeric_limits<double>::quiet_NaN(), 1);
+  WriteGeoTiff(three, image, georef, std::numeric_limits<double>::quiet_NaN(), 3);
+  EXPECT_EQ(testing::ReadText(one), testing::ReadText(three));  // (bytes)
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(scratch.path())) ++files;
+  EXPECT_EQ(files, 2u);  // no temporary or .aux.xml left
+
+  RasterGeoreference read_georef;
+  std::optional<double> nodata;
+  const cv::Mat read = ReadGeoTiff(three, &read_georef, &nodata);
+  ASSERT_EQ(read.type(), CV_32FC1);
+  ASSERT_EQ(read.size(), image.size());
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) {
+      const float expected = image(r, c), got = read.at<float>(r, c);
+      if (std::isnan(expected)) {
+        ASSERT_TRUE(std::isnan(got)) << r << ", " << c;
+      } else {
+        ASSERT_EQ(got, expected) << r << ", " << c;
+      }
+    }
+  ASSERT_TRUE(nodata.has_value());
+  EXPECT_TRUE(std::isnan(*nodata));
+  EXPECT_EQ(read_georef.north_max_m, 500.0);
+  EXPECT_EQ(read_georef.east_min_m, -250.0);
+  EXPECT_EQ(read_georef.cell_size_m, 0.25);
+  EXPECT_TRUE(SameCrs(read_georef.crs_wkt, georef.crs_wkt));
+}
+
 TEST(GeoTiffTest, EightAndSixteenBitRastersRoundTrip) {
   const testing::ScratchDir scratch;
   cv::Mat_<std::uint8_t> bytes(37, 41);

@@ -8,12 +8,20 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 
+#include <libdeflate.h>
+#include <tiffio.h>
+
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sss/core/error.h"
+#include "sss/core/parallel.h"
 #include "sss/io/atomic_file.h"
 #include "sss/io/gdal_util.h"
 
@@ -60,32 +68,121 @@ void CheckWritable(const cv::Mat& image, const RasterGeoreference& georef) {
   }
 }
 
-// Creates the GeoTIFF at `temp_path`; GDAL errors become an InputError naming `path`.
+constexpr int kTilePx = 256;  // tile side, px (GDAL's default block)
+
+// One libdeflate compressor per thread, freed with it.
+libdeflate_compressor* ThreadCompressor() {
+  struct Owner {
+    libdeflate_compressor* compressor = nullptr;
+    ~Owner() { libdeflate_free_compressor(compressor); }
+  };
+  // Level 1: measured on a 2022 x 5018 float mosaic (paper) 0.48 s instead of 0.73 s at GDAL's
+  // default 6; sonar speckle barely compresses at any level.
+  thread_local Owner owner{libdeflate_alloc_compressor(1)};
+  if (owner.compressor == nullptr) throw std::bad_alloc();
+  return owner.compressor;
+}
+
+// The pixels as a tiled TIFF of DEFLATE tiles (zlib streams, TIFF compression 8, no predictor;
+// BigTIFF when the pixels take 4 GiB or more): what GDAL's GTiff driver writes with TILED=YES
+// COMPRESS=DEFLATE ZLEVEL=1, but the tiles compressed on `threads` workers, a band of tile rows
+// at a time, and written in order (GDAL's own NUM_THREADS crashes in Debian 12's 3.6.2, see
+// geotiff.h). Pixels beyond the image in the last row and column of tiles are 0.
+void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv::Mat& image, int threads) {
+  std::string libtiff_error;
+  auto on_error = [](TIFF*, void* user, const char* module, const char* format, va_list args) -> int {
+    char text[512];
+    std::vsnprintf(text, sizeof(text), format, args);
+    std::string& error = *static_cast<std::string*>(user);
+    if (error.empty()) error = fmt::format("{}{}{}", module ? module : "", module ? ": " : "", text);
+    return 1;
+  };
+  auto on_warning = [](TIFF*, void*, const char*, const char*, va_list) -> int { return 1; };
+  auto fail = [&](const std::string& what) {
+    throw InputError(path.string(), "",
+                     "cannot write GeoTIFF: " + what + (libtiff_error.empty() ? "" : " (libtiff: " + libtiff_error + ")"));
+  };
+  TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
+  TIFFOpenOptionsSetErrorHandlerExtR(options, on_error, &libtiff_error);
+  TIFFOpenOptionsSetWarningHandlerExtR(options, on_warning, nullptr);
+  const size_t element = image.elemSize();
+  const bool big = static_cast<double>(image.total()) * static_cast<double>(element) >= 4294967296.0 - 268435456.0;
+  TIFF* tiff = TIFFOpenExt(temp_path.c_str(), big ? "w8" : "w", options);
+  TIFFOpenOptionsFree(options);
+  if (tiff == nullptr) fail("cannot create the file (does the directory exist?)");
+  struct Closer {
+    TIFF* tiff;
+    ~Closer() {
+      if (tiff) TIFFClose(tiff);
+    }
+  } closer{tiff};
+  const uint16_t sample_format = image.depth() == CV_32F ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT;
+  if (!TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, static_cast<uint32_t>(image.cols)) ||
+      !TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, static_cast<uint32_t>(image.rows)) ||
+      !TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, static_cast<uint16_t>(8 * element)) ||
+      !TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, static_cast<uint16_t>(1)) ||
+      !TIFFSetField(tiff, TIFFTAG_SAMPLEFORMAT, sample_format) ||
+      !TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, static_cast<uint16_t>(PHOTOMETRIC_MINISBLACK)) ||
+      !TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, static_cast<uint16_t>(PLANARCONFIG_CONTIG)) ||
+      !TIFFSetField(tiff, TIFFTAG_TILEWIDTH, static_cast<uint32_t>(kTilePx)) ||
+      !TIFFSetField(tiff, TIFFTAG_TILELENGTH, static_cast<uint32_t>(kTilePx)) ||
+      !TIFFSetField(tiff, TIFFTAG_COMPRESSION, static_cast<uint16_t>(COMPRESSION_ADOBE_DEFLATE)))
+    fail("cannot set the TIFF tags");
+  const int across = (image.cols + kTilePx - 1) / kTilePx, down = (image.rows + kTilePx - 1) / kTilePx;
+  const size_t tile_bytes = static_cast<size_t>(kTilePx) * kTilePx * element;
+  const int workers = std::max(1, threads > 0 ? threads : HardwareThreads());
+  const int band = std::max(1, workers);  // tile rows compressed at a time
+  std::vector<std::vector<uint8_t>> compressed(static_cast<size_t>(across) * band);
+  for (int first = 0; first < down; first += band) {
+    const int rows_of_tiles = std::min(band, down - first);
+    ParallelFor(0, across * rows_of_tiles, [&](int k) {
+      const int tile_row = first + k / across, tile_col = k % across;
+      thread_local std::vector<uint8_t> tile;
+      tile.assign(tile_bytes, 0);
+      const int r0 = tile_row * kTilePx, c0 = tile_col * kTilePx;
+      const int rows = std::min(kTilePx, image.rows - r0), cols = std::min(kTilePx, image.cols - c0);
+      for (int r = 0; r < rows; ++r)
+        std::memcpy(tile.data() + static_cast<size_t>(r) * kTilePx * element, image.ptr(r0 + r) + c0 * element,
+                    cols * element);
+      libdeflate_compressor* compressor = ThreadCompressor();
+      std::vector<uint8_t>& out = compressed[k];
+      out.resize(libdeflate_zlib_compress_bound(compressor, tile_bytes));
+      out.resize(libdeflate_zlib_compress(compressor, tile.data(), tile_bytes, out.data(), out.size()));
+    }, workers);
+    for (int k = 0; k < across * rows_of_tiles; ++k) {
+      const uint32_t index = static_cast<uint32_t>((first + k / across) * across + k % across);
+      if (compressed[k].empty() ||
+          TIFFWriteRawTile(tiff, index, compressed[k].data(), static_cast<tmsize_t>(compressed[k].size())) < 0)
+        fail(fmt::format("cannot write tile {}", index));
+    }
+  }
+  closer.tiff = nullptr;
+  const bool written = TIFFFlush(tiff) != 0;  // the directory
+  TIFFClose(tiff);
+  if (!written || !libtiff_error.empty()) fail("cannot write the TIFF directory");
+}
+
+// Writes the GeoTIFF at `temp_path`: the tiles (WriteDeflateTiles), then the georeference and
+// nodata by GDAL; errors become an InputError naming `path`.
 void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
-                   const RasterGeoreference& georef, std::optional<double> nodata) {
+                   const RasterGeoreference& georef, std::optional<double> nodata, int threads) {
+  OGRSpatialReference srs;
+  {
+    ScopedGdalErrors errors;
+    if (!georef.crs_wkt.empty()) {
+      if (srs.importFromWkt(georef.crs_wkt.c_str()) != OGRERR_NONE)
+        throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe("invalid CRS WKT"));
+      srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    }
+  }
+  WriteDeflateTiles(temp_path, path, image, threads);
+
   ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe(what));
   };
-  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  if (driver == nullptr) fail("GDAL has no GTiff driver");
-
-  OGRSpatialReference srs;
-  if (!georef.crs_wkt.empty()) {
-    if (srs.importFromWkt(georef.crs_wkt.c_str()) != OGRERR_NONE) fail("invalid CRS WKT");
-    srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  }
-
-  CPLStringList create_options;
-  create_options.SetNameValue("TILED", "YES");
-  create_options.SetNameValue("COMPRESS", "DEFLATE");
-  // Measured on a 2022 x 5018 float mosaic (paper): level 1 writes in 0.48 s instead of 0.73 s;
-  // sonar speckle barely compresses at any level.
-  create_options.SetNameValue("ZLEVEL", "1");
-  GdalDatasetPtr dataset(driver->Create(temp_path.c_str(), image.cols, image.rows, 1,
-                                        GdalTypeOf(image.depth()), create_options.List()));
-  if (dataset == nullptr) fail("GDAL cannot create the file (does the directory exist?)");
-
+  GdalDatasetPtr dataset(GDALDataset::Open(temp_path.c_str(), GDAL_OF_RASTER | GDAL_OF_UPDATE));
+  if (dataset == nullptr) fail("GDAL cannot open the tiles written");
   double geotransform[6] = {georef.east_min_m,  georef.cell_size_m, 0.0, georef.north_max_m, 0.0,
                             -georef.cell_size_m};
   if (dataset->SetGeoTransform(geotransform) != CE_None) fail("cannot set the geotransform");
@@ -94,24 +191,18 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
   if (nodata.has_value() && band->SetNoDataValue(*nodata) != CE_None) {
     fail("cannot set the nodata value");
   }
-  if (band->RasterIO(GF_Write, 0, 0, image.cols, image.rows, const_cast<uchar*>(image.data),
-                     image.cols, image.rows, GdalTypeOf(image.depth()),
-                     static_cast<GSpacing>(image.elemSize()), static_cast<GSpacing>(image.step),
-                     nullptr) != CE_None) {
-    fail("cannot write the pixels");
-  }
-  dataset.reset();  // GDALClose flushes; its errors are collected too
+  dataset.reset();  // GDALClose writes the GeoTIFF tags; its errors are collected too
   if (errors.Failed()) fail("GDAL reported errors while writing");
 }
 
 }  // namespace
 
 void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoreference& georef,
-                  std::optional<double> nodata) {
+                  std::optional<double> nodata, int threads) {
   CheckWritable(image, georef);
   RegisterGdalOnce();
   WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
-    WriteWithGdal(temp_path, path, image, georef, nodata);
+    WriteWithGdal(temp_path, path, image, georef, nodata, threads);
     return true;
   });
 }

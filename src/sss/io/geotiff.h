@@ -22,15 +22,17 @@ struct RasterGeoreference {
   std::string crs_wkt;       // CRS as WKT (sss::geo::LocalFrame::CrsWkt()); empty = no CRS
 };
 
-// Writes `image` (1 channel, CV_8U, CV_16U or CV_32F, non-empty) as a tiled, deflate-compressed
-// GeoTIFF at `path`, atomically (temporary sibling + rename). `nodata` (may be NaN for float
-// rasters) marks pixels without data. Throws std::invalid_argument for an unsupported image or a
-// non-finite / non-positive georeference, sss::InputError naming `path` when GDAL cannot write
-// it (missing directory, invalid CRS, ...). (Compression runs on the calling thread: GDAL's
-// NUM_THREADS crashes now and then in Debian 12's GDAL 3.6.2 — a segfault in the CLI test, a
-// crasher fixed in GDAL 3.6.4/3.7, OSGeo/gdal#7963.)
+// Writes `image` (1 channel, CV_8U, CV_16U or CV_32F, non-empty) as a tiled (256 x 256),
+// DEFLATE-compressed GeoTIFF at `path`, atomically (temporary sibling + rename); the tiles are
+// compressed on `threads` workers (0 = all cores; the file is the same for any number). `nodata`
+// (may be NaN for float rasters) marks pixels without data. Throws std::invalid_argument for an
+// unsupported image or a non-finite / non-positive georeference, sss::InputError naming `path`
+// when it cannot be written (missing directory, invalid CRS, ...). (The tiles are compressed by
+// libdeflate and written by libtiff, GDAL then adds the georeference: GDAL's own NUM_THREADS
+// crashes now and then in Debian 12's GDAL 3.6.2 — a segfault in the CLI test, a crasher fixed
+// in GDAL 3.6.4/3.7, OSGeo/gdal#7963.)
 void WriteGeoTiff(const std::filesystem::path& path, const cv::Mat& image,
-                  const RasterGeoreference& georef, std::optional<double> nodata = std::nullopt);
+                  const RasterGeoreference& georef, std::optional<double> nodata = std::nullopt, int threads = 1);
 
 // Reads the first band of the GeoTIFF (or any GDAL raster) at `path` as a 1-channel CV_8U, CV_16U
 // or CV_32F image. When given, `georef` receives the georeference (crs_wkt as WKT2, empty when

@@ -32,7 +32,7 @@ std::vector<MosaicFileTask> MosaicFileTasks(const std::string& base, const Mosai
   auto georef = std::make_shared<const io::RasterGeoreference>(GeoreferenceOf(m, survey));
   const Mosaic* mosaic = &m;
   return {
-      {base + ".tif", [=] { io::WriteGeoTiff(base + ".tif", mosaic->intensity, *georef, std::nan("")); }},
+      {base + ".tif", [=] { io::WriteGeoTiff(base + ".tif", mosaic->intensity, *georef, std::nan(""), threads); }},
       {base + ".png", [=] { io::WriteImageFile(base + ".png", RenderMosaic(*mosaic, kOverviewMaxSizePx, threads)); }},
       {base + "_coverage.png", [=] { io::WriteImageFile(base + "_coverage.png", RenderCoverage(*mosaic)); }},
       {base + "_coverage.tif", [=] { io::WriteGeoTiff(base + "_coverage.tif", mosaic->coverage, *georef, std::nullopt); }}};

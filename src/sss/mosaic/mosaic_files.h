@@ -24,13 +24,15 @@ struct MosaicFileTask {
 };
 
 // The four files of WriteMosaicFiles as independent tasks, the longest first (the float GeoTIFF's
-// DEFLATE takes about as long as the other three together); `threads`: the PNG overview's.
+// DEFLATE takes about as long as the other three together); `threads`: the PNG overview's and
+// the float GeoTIFF's tile compression.
 // Throws sss::InputError when the mosaic has no drawn pixel.
 std::vector<MosaicFileTask> MosaicFileTasks(const std::string& base, const Mosaic& mosaic, const Survey& survey,
                                             int threads = 1);
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
-// `threads`: the four files written at a time, and the PNG overview's; 0 = all cores.
+// `threads`: the four files written at a time, and the PNG overview's and the float GeoTIFF's
+// compression threads; 0 = all cores.
 WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey, int threads = 0);
 
 }  // namespace sss::mosaic
