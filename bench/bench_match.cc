@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     }
     std::printf("  all   %8s %8d %9d %8.2f%%   (fewest correct on a pair: %d)\n", "", total, correct,
                 total ? 100.0 * correct / total : 0.0, quality.empty() ? 0 : min_correct);
-    std::printf("  time, best of 3: features %.2f s + matching %.2f s = %.2f s (canonical images before: %.2f s)\n",
+    std::printf("  time, best of 3: features %.2f s + matching %.2f s = %.2f s of the threads' time (canonical images before: %.2f s)\n",
                 best.features_s, best.matching_s, best.features_s + best.matching_s, best.canonical_s);
     std::printf("  (EPE: median end-point error against the true correspondent, in pings (u) and raw bins (v))\n\n");
   }

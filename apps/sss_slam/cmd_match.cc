@@ -122,7 +122,7 @@ int RunMatch(MatchArgs args) {
       std::printf("  %d-%d: %zu matches\n", p.swath_a, p.swath_b, p.matches.size());
   }
   PrintNotes(notes);
-  std::printf("  time: %.1f s (canonical %.1f s, features %.1f s, matching %.1f s)\n",
+  std::printf("  time: %.1f s (canonical %.1f s; features %.1f s, matching %.1f s of the threads' time)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), result.canonical_s,
               result.features_s, result.matching_s);
   return 0;

@@ -106,61 +106,21 @@ void CollectPixelMatches(SurveyMatches& out) {
     }
 }
 
-// The pairs of `out` (georeferences and features made) matched.
-void MatchPairs(SurveyMatches& out, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o) {
-  const auto t = std::chrono::steady_clock::now();
-  const PairPlan plan = PlanPairs(out, trajectories, o);
-  ParallelFor(0, static_cast<int>(out.overlapping_pairs.size()), [&](int k) { MatchPlannedPair(out, plan, k, o); },
-              o.threads);
-  CollectPixelMatches(out);
-  out.matching_s = SecondsSince(t);
-}
-
-// Keypoints of swaths [first, last) of `out`, one swath per core.
-void DetectGroup(SurveyMatches& out, int first, int last, const SurveyMatchOptions& o,
-                 const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
-  const auto t = std::chrono::steady_clock::now();
-  ParallelFor(first, last, [&](int s) {
-    out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
-    if (detected) detected(s, out.canonical[s]);
-  }, o.threads);
-  out.features_s += SecondsSince(t);
-}
-
-}  // namespace
-
-SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
-                                   std::vector<image::CanonicalSwath> canonical,
-                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
-                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
-  if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
-    throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
-  SurveyMatches out;
-  const int n = static_cast<int>(canonical.size());
-  out.georeferences = std::move(georeferences);
-  out.canonical = std::move(canonical);
-  out.features.resize(n);
-  DetectGroup(out, 0, n, o, detected);
-  MatchPairs(out, trajectories, o);
-  return out;
-}
-
-namespace {
-
-// MatchSurveyInGroups with at most `group` swaths (0 < group < n) between their waterfall and
-// their keypoints at a time, as tasks on o.threads workers: a swath's whole chain (waterfall,
-// canonical image on one core, keypoints, `detected`) is one task, taken in swath order as soon
-// as fewer than `group` are in flight; a pair is matched as soon as both its swaths' keypoints
-// are, before any further swath is started. So no core waits for the slower swath of a group,
-// and the pairs fill the gaps. Each task writes only its own slots, so the result is the
-// all-at-once one whatever the order; the first error (lowest swath, then lowest pair) is
-// rethrown after the workers stop.
-void MatchPipelined(const Survey& survey, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
+// The keypoints and the pairs' matches of `out` (georeferences made; canonical images too unless
+// `make_canonical`), as tasks on o.threads workers, at most `group` swaths in flight: a swath's
+// chain (with `make_canonical` its waterfall by `group_needed`, its canonical image on one core
+// and `swath_done`; then its keypoints and `detected`) is one task, taken in swath order while
+// fewer than `group` are in flight; a pair is matched as soon as both its swaths' keypoints are,
+// before any further swath is started. So no core waits for the slower swath of a group, and the
+// pairs fill the gaps. Each task writes only its own slots, so the result is the same whatever
+// the order and the threads; the first error (lowest swath, then lowest pair) is rethrown after
+// the workers stop.
+void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
                     int group, const std::function<void(int first, int last)>& group_needed,
                     const std::function<void(int swath)>& swath_done,
                     const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected,
-                    SurveyMatches& out) {
-  const int n = static_cast<int>(survey.swaths.size());
+                    bool make_canonical, SurveyMatches& out) {
+  const int n = static_cast<int>(out.georeferences.size());
   image::CanonicalOptions one_core = o.canonical;
   one_core.threads = 1;
   const PairPlan plan = PlanPairs(out, trajectories, o);
@@ -209,9 +169,11 @@ void MatchPipelined(const Survey& survey, const std::vector<Trajectory>& traject
         double made_s = 0.0, detected_s = 0.0;
         try {
           const auto t = std::chrono::steady_clock::now();
-          if (group_needed) group_needed(s, s + 1);
-          out.canonical[s] = image::MakeCanonical(survey.swaths[s], survey.sonar, out.georeferences[s], one_core);
-          if (swath_done) swath_done(s);
+          if (make_canonical) {
+            if (group_needed) group_needed(s, s + 1);
+            out.canonical[s] = image::MakeCanonical(survey->swaths[s], survey->sonar, out.georeferences[s], one_core);
+            if (swath_done) swath_done(s);
+          }
           made_s = SecondsSince(t);
           const auto u = std::chrono::steady_clock::now();
           out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
@@ -222,7 +184,8 @@ void MatchPipelined(const Survey& survey, const std::vector<Trajectory>& traject
         }
         lock.lock();
         --in_flight;
-        canonical_s += made_s, features_s += detected_s;
+        if (make_canonical) canonical_s += made_s;
+        features_s += detected_s;
         if (error) {
           swath_error[s] = error, failed = true;
         } else {
@@ -249,10 +212,26 @@ void MatchPipelined(const Survey& survey, const std::vector<Trajectory>& traject
   for (const std::exception_ptr& e : pair_error)
     if (e) std::rethrow_exception(e);
   CollectPixelMatches(out);
-  out.canonical_s = canonical_s, out.features_s = features_s, out.matching_s = matching_s;
+  if (make_canonical) out.canonical_s = canonical_s;
+  out.features_s = features_s, out.matching_s = matching_s;
 }
 
 }  // namespace
+
+SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georeferences,
+                                   std::vector<image::CanonicalSwath> canonical,
+                                   const std::vector<Trajectory>& trajectories, const SurveyMatchOptions& o,
+                                   const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected) {
+  if (georeferences.size() != canonical.size() || canonical.size() != trajectories.size())
+    throw std::invalid_argument("MatchCanonicalSwaths: one georeference, canonical image and trajectory per swath");
+  SurveyMatches out;
+  const int n = static_cast<int>(canonical.size());
+  out.georeferences = std::move(georeferences);
+  out.canonical = std::move(canonical);
+  out.features.resize(n);
+  MatchPipelined(nullptr, trajectories, o, std::max(n, 1), {}, {}, detected, /*make_canonical=*/false, out);
+  return out;
+}
 
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
                                   const SurveyMatchOptions& o, int group,
@@ -272,7 +251,7 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
     out.georeferences.push_back(
         image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
   if (group > 0 && group < n) {
-    MatchPipelined(survey, trajectories, o, group, group_needed, swath_done, detected, out);
+    MatchPipelined(&survey, trajectories, o, group, group_needed, swath_done, detected, /*make_canonical=*/true, out);
     return out;
   }
   if (group_needed) group_needed(0, n);
@@ -282,8 +261,7 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
     if (swath_done) swath_done(s);
   }
   out.canonical_s = SecondsSince(t);
-  DetectGroup(out, 0, n, o, detected);
-  MatchPairs(out, trajectories, o);
+  MatchPipelined(&survey, trajectories, o, std::max(n, 1), {}, {}, detected, /*make_canonical=*/false, out);
   return out;
 }
 

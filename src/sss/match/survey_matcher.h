@@ -33,7 +33,9 @@ struct SurveyMatches {
   std::vector<image::SwathOverlap> overlapping_pairs;
   std::vector<PairMatches> pairs;        // one per overlapping pair
   std::vector<PixelMatch> pixel_matches;  // all pairs, in raw waterfall coordinates
-  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // time per part, s (see MatchSurveyInGroups)
+  // Time per part, s: canonical_s wall (made all at once) or summed over the workers (one swath
+  // per task, see MatchSurveyInGroups); features_s and matching_s summed over the workers (tasks).
+  double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;
 };
 
 SurveyMatches MatchSurvey(const Survey& survey, const std::vector<Trajectory>& trajectories,
@@ -62,18 +64,17 @@ SurveyMatches MatchCanonicalSwaths(
     const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected = {});
 
 // The same as MakeCanonicalSwaths then MatchCanonicalSwaths, holding at most `group` swaths
-// between their waterfall and their keypoints at a time (0, or `group` >= the swaths: all at once,
-// each canonical image on every core, then the keypoints one swath per core, then the pairs).
-// With 0 < `group` < swaths each swath is one task on one core (its waterfall, canonical image,
-// keypoints and `detected`), started in swath order while fewer than `group` are in flight, and
-// each pair is matched as soon as both its swaths' keypoints are: a caller that moves the
-// canonical images away in `detected` (e.g. to disk) holds `group` of them at most, and no core
-// waits for a group's slowest swath. `group_needed(first, last)`, when given, is called before
-// swaths [first, last) are made (e.g. to read their waterfalls; one swath at a time in the
-// second form, on a worker thread); `swath_done` as in MakeCanonicalSwaths; `detected` on a
-// worker thread. The result does not depend on `group` or the threads. In the second form the
-// parts' times overlap: canonical_s, features_s and matching_s are summed over the workers
-// (thread seconds), not wall times.
+// between their waterfall and their keypoints at a time. With 0 (or `group` >= the swaths) the
+// canonical images are made first, each on every core; with 0 < `group` < swaths each swath's
+// waterfall, canonical image, keypoints and `detected` are one task on one core, started in
+// swath order while fewer than `group` are in flight, so a caller that moves the canonical
+// images away in `detected` (e.g. to disk) holds `group` of them at most. Either way the
+// keypoints are one task per swath and each pair is matched as soon as both its swaths'
+// keypoints are: no core waits for the slowest swath. `group_needed(first, last)`, when given, is
+// called before swaths [first, last) are made (e.g. to read their waterfalls; all at once in the
+// first form, one swath at a time on a worker thread in the second); `swath_done` as in
+// MakeCanonicalSwaths; `detected` on a worker thread. The result does not depend on `group` or
+// the threads.
 SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajectory>& trajectories,
                                   const SurveyMatchOptions& options, int group,
                                   const std::function<void(int first, int last)>& group_needed = {},
