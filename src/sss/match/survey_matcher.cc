@@ -107,9 +107,9 @@ void CollectPixelMatches(SurveyMatches& out) {
 }
 
 // The keypoints and the pairs' matches of `out` (georeferences made; canonical images too unless
-// `make_canonical`), as tasks on o.threads workers, at most `group` swaths in flight: a swath's
-// chain (with `make_canonical` its waterfall by `group_needed`, its canonical image on one core
-// and `swath_done`; then its keypoints and `detected`) is one task, taken in swath order while
+// `survey` is given to make them from), as tasks on o.threads workers, at most `group` swaths in
+// flight: a swath's chain (with `survey` its waterfall by `group_needed`, its canonical image on
+// one core and `swath_done`; then its keypoints and `detected`) is one task, taken in swath order while
 // fewer than `group` are in flight; a pair is matched as soon as both its swaths' keypoints are,
 // before any further swath is started. So no core waits for the slower swath of a group, and the
 // pairs fill the gaps. Each task writes only its own slots, so the result is the same whatever
@@ -119,8 +119,9 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
                     int group, const std::function<void(int first, int last)>& group_needed,
                     const std::function<void(int swath)>& swath_done,
                     const std::function<void(int swath, image::CanonicalSwath& canonical)>& detected,
-                    bool make_canonical, SurveyMatches& out) {
+                    SurveyMatches& out) {
   const int n = static_cast<int>(out.georeferences.size());
+  const bool make_canonical = survey != nullptr;
   image::CanonicalOptions one_core = o.canonical;
   one_core.threads = 1;
   const PairPlan plan = PlanPairs(out, trajectories, o);
@@ -229,7 +230,7 @@ SurveyMatches MatchCanonicalSwaths(std::vector<image::SwathGeoreference> georefe
   out.georeferences = std::move(georeferences);
   out.canonical = std::move(canonical);
   out.features.resize(n);
-  MatchPipelined(nullptr, trajectories, o, std::max(n, 1), {}, {}, detected, /*make_canonical=*/false, out);
+  MatchPipelined(/*survey=*/nullptr, trajectories, o, std::max(n, 1), {}, {}, detected, out);
   return out;
 }
 
@@ -251,7 +252,7 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
     out.georeferences.push_back(
         image::MakeCanonicalGeoreference(trajectories[s], survey.sonar, canonical_options, bathymetry));
   if (group > 0 && group < n) {
-    MatchPipelined(&survey, trajectories, o, group, group_needed, swath_done, detected, /*make_canonical=*/true, out);
+    MatchPipelined(&survey, trajectories, o, group, group_needed, swath_done, detected, out);
     return out;
   }
   if (group_needed) group_needed(0, n);
@@ -261,7 +262,7 @@ SurveyMatches MatchSurveyInGroups(const Survey& survey, const std::vector<Trajec
     if (swath_done) swath_done(s);
   }
   out.canonical_s = SecondsSince(t);
-  MatchPipelined(&survey, trajectories, o, std::max(n, 1), {}, {}, detected, /*make_canonical=*/false, out);
+  MatchPipelined(/*survey=*/nullptr, trajectories, o, std::max(n, 1), {}, {}, detected, out);  // (made above)
   return out;
 }
 
