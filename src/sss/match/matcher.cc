@@ -10,7 +10,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/hal.hpp>
 
+#include "sss/core/cpu.h"
 #include "sss/core/pose.h"
+
+#ifdef SSS_HAVE_AVX2_KERNELS
+#include <immintrin.h>
+#endif
 
 namespace sss::match {
 namespace {
@@ -66,6 +71,37 @@ class GeoIndex {
   std::vector<RowStart> rows_;
 };
 
+// The squared L2 distance of two 8-bit vectors, exactly (< 2^31 for n < 2^15).
+int32_t SquaredDistanceU8(const uchar* a, const uchar* b, int n) {
+  int32_t sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const int32_t diff = static_cast<int32_t>(a[k]) - static_cast<int32_t>(b[k]);
+    sum += diff * diff;
+  }
+  return sum;
+}
+
+#ifdef SSS_HAVE_AVX2_KERNELS
+// The same, 32 bytes at a time (|a - b| by saturated differences, squared and paired by madd:
+// integer arithmetic, so exactly the same sum); the last n % 32 by the scalar loop.
+[[gnu::target("avx2")]] int32_t SquaredDistanceU8Avx2(const uchar* a, const uchar* b, int n) {
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i acc = zero;
+  int k = 0;
+  for (; k + 32 <= n; k += 32) {
+    const __m256i va = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + k));
+    const __m256i vb = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + k));
+    const __m256i diff = _mm256_or_si256(_mm256_subs_epu8(va, vb), _mm256_subs_epu8(vb, va));
+    const __m256i lo = _mm256_unpacklo_epi8(diff, zero), hi = _mm256_unpackhi_epi8(diff, zero);
+    acc = _mm256_add_epi32(acc, _mm256_add_epi32(_mm256_madd_epi16(lo, lo), _mm256_madd_epi16(hi, hi)));
+  }
+  const __m128i half = _mm_add_epi32(_mm256_castsi256_si128(acc), _mm256_extracti128_si256(acc, 1));
+  const __m128i quarter = _mm_add_epi32(half, _mm_shuffle_epi32(half, _MM_SHUFFLE(1, 0, 3, 2)));
+  const __m128i one = _mm_add_epi32(quarter, _mm_shuffle_epi32(quarter, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtsi128_si32(one) + SquaredDistanceU8(a + k, b + k, n - k);
+}
+#endif
+
 double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d, int j) {
   if (s.binary)
     return cv::hal::normHamming(s.descriptors.ptr<uchar>(i), d.descriptors.ptr<uchar>(j), s.descriptors.cols);
@@ -73,12 +109,10 @@ double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d,
   if (s.descriptors.type() == CV_8U) {  // SIFT's integer values: the exact squared distance (< 2^31)
     const uchar* a = s.descriptors.ptr<uchar>(i);
     const uchar* b = d.descriptors.ptr<uchar>(j);
-    int32_t sum = 0;
-    for (int k = 0; k < n; ++k) {
-      const int32_t diff = static_cast<int32_t>(a[k]) - static_cast<int32_t>(b[k]);
-      sum += diff * diff;
-    }
-    return std::sqrt(static_cast<double>(sum));
+#ifdef SSS_HAVE_AVX2_KERNELS
+    if (HasAvx2()) return std::sqrt(static_cast<double>(SquaredDistanceU8Avx2(a, b, n)));
+#endif
+    return std::sqrt(static_cast<double>(SquaredDistanceU8(a, b, n)));
   }
   const Eigen::Map<const Eigen::VectorXf> a(s.descriptors.ptr<float>(i), n), b(d.descriptors.ptr<float>(j), n);
   return std::sqrt(static_cast<double>((a - b).squaredNorm()));
@@ -247,6 +281,58 @@ DirectionResult MatchDirection(const SwathForMatching& src, const SwathForMatchi
   return out;
 }
 
+// The tentative matches of a geo-model check, by component: along-survey distance from the mean
+// and the DR offset (north, east).
+struct GeoSamples {
+  std::vector<double> along_from_mean, north, east;
+
+  // Squared residual of sample k under `m` (m.At(along) subtracted from the offset, component
+  // by component, then x^2 + y^2: what Eigen's (delta - m.At(along)).squaredNorm() computes).
+  double Residual2(int k, const GeoModel& m) const {
+    const double n = north[k] - (m.offset_m.x() + along_from_mean[k] * m.slope.x());
+    const double e = east[k] - (m.offset_m.y() + along_from_mean[k] * m.slope.y());
+    return n * n + e * e;
+  }
+  // Whether more than `to_beat` samples have Residual2 < threshold2; stops as soon as the rest
+  // could not make it.
+  bool MoreBelowThan(const GeoModel& m, double threshold2, int to_beat) const {
+#ifdef SSS_HAVE_AVX2_KERNELS
+    if (HasAvx2()) return MoreBelowThanAvx2(m, threshold2, to_beat);
+#endif
+    const int n = static_cast<int>(north.size());
+    int c = 0;
+    for (int k = 0; k < n; ++k) {
+      if (c + (n - k) <= to_beat) return false;
+      c += Residual2(k, m) < threshold2 ? 1 : 0;
+    }
+    return c > to_beat;
+  }
+#ifdef SSS_HAVE_AVX2_KERNELS
+  // Four samples at a time, the same operations (no FMA: the same roundings), the stop tested
+  // every four (the answer is the same).
+  [[gnu::target("avx2")]] bool MoreBelowThanAvx2(const GeoModel& m, double threshold2, int to_beat) const {
+    const int n = static_cast<int>(north.size());
+    const __m256d ox = _mm256_set1_pd(m.offset_m.x()), oy = _mm256_set1_pd(m.offset_m.y());
+    const __m256d sx = _mm256_set1_pd(m.slope.x()), sy = _mm256_set1_pd(m.slope.y());
+    const __m256d limit = _mm256_set1_pd(threshold2);
+    int c = 0, k = 0;
+    for (; k + 4 <= n; k += 4) {
+      if (c + (n - k) <= to_beat) return false;
+      const __m256d a = _mm256_loadu_pd(along_from_mean.data() + k);
+      const __m256d dn = _mm256_sub_pd(_mm256_loadu_pd(north.data() + k), _mm256_add_pd(ox, _mm256_mul_pd(a, sx)));
+      const __m256d de = _mm256_sub_pd(_mm256_loadu_pd(east.data() + k), _mm256_add_pd(oy, _mm256_mul_pd(a, sy)));
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dn, dn), _mm256_mul_pd(de, de));
+      c += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r2, limit, _CMP_LT_OQ))));
+    }
+    for (; k < n; ++k) {
+      if (c + (n - k) <= to_beat) return false;
+      c += Residual2(k, m) < threshold2 ? 1 : 0;
+    }
+    return c > to_beat;
+  }
+#endif
+};
+
 }  // namespace
 
 SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const SwathForMatching& src,
@@ -274,9 +360,16 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
   // Inlier: residual < threshold, tested on squares (no square root per match and hypothesis).
   const double threshold = o.sliding == SlidingModel::kRowOffset ? o.row_threshold : o.geo_threshold_m;
   const double threshold2 = threshold * threshold;
+  // The geo model's residual as GeoResidualsBelow computes it, one operation at a time.
+  GeoSamples samples;
+  if (o.sliding == SlidingModel::kGeoOffset) {
+    samples.along_from_mean.resize(n), samples.north.resize(n), samples.east.resize(n);
+    for (int k = 0; k < n; ++k)
+      samples.along_from_mean[k] = along[k] - mean_along, samples.north[k] = delta[k].x(), samples.east[k] = delta[k].y();
+  }
   auto inlier = [&](int k, const SlidingFit& m) {
     if (o.sliding == SlidingModel::kRowOffset) return std::abs(rows[k] - m.row_offset) < threshold;
-    return (delta[k] - m.geo.At(along[k])).squaredNorm() < threshold2;
+    return samples.Residual2(k, m.geo) < threshold2;
   };
   auto consensus = [&](SlidingFit& m) {
     m.inliers.clear();
@@ -287,6 +380,7 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
   // count stops once even all the remaining matches could not beat `to_beat` (the answer, "not
   // more than to_beat", is the same).
   auto beats = [&](const SlidingFit& m, int to_beat) {
+    if (o.sliding == SlidingModel::kGeoOffset) return samples.MoreBelowThan(m.geo, threshold2, to_beat);
     int c = 0;
     for (int k = 0; k < n; ++k) {
       if (c + (n - k) <= to_beat) return false;
