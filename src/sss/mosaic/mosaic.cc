@@ -17,6 +17,7 @@
 #define SSS_MOSAIC_AVX2 1  // DrawSpanAvx2, chosen at run time
 #endif
 
+#include "sss/core/huge_pages.h"
 #include "sss/core/lazy_zero.h"
 #include "sss/core/parallel.h"
 #include "sss/viz/preview.h"
@@ -742,9 +743,15 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
   std::vector<SwathRaster> rasters(batch);
   std::vector<SwathQuads> quads(batch);
   // Each batch slot's window buffers are kept from batch to batch (fresh ones cost a page fault
-  // per 4 KiB, measured: a tenth of the mosaics' time).
-  std::vector<std::vector<float>> slot_value(batch);
-  std::vector<std::vector<Score>> slot_quality(batch);
+  // per 4 KiB, measured: a tenth of the mosaics' time), grown without copying, on huge pages
+  // (`paper`: 50 000 of the run's 125 000 page faults were these buffers' on 4 KiB pages).
+  std::vector<cv::Mat> slot_value(batch), slot_quality(batch);  // 1 x capacity
+  auto reserve = [](cv::Mat& buffer, size_t cells, int type) {
+    if (buffer.total() >= cells) return;
+    buffer.release();
+    buffer.allocator = HugePageAllocator();
+    buffer.create(1, static_cast<int>(cells), type);
+  };
   int drawn = 0;  // swaths merged into every mosaic so far
   std::map<int, std::shared_ptr<const image::CanonicalSwath>> loaded;  // the swaths of this batch (and the next)
   for (int first = 0; first < jobs; first += batch) {
@@ -762,11 +769,12 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
       SwathRaster& raster = rasters[slot];
       raster.window = quads[slot].window;
       const size_t cells = static_cast<size_t>(raster.window.area());
-      if (slot_value[slot].size() < cells) slot_value[slot].resize(cells), slot_quality[slot].resize(cells);
-      std::fill_n(slot_value[slot].begin(), cells, kNaN);
-      std::fill_n(slot_quality[slot].begin(), cells, kWorst);
-      raster.value = cv::Mat_<float>(raster.window.height, raster.window.width, slot_value[slot].data());
-      raster.quality = cv::Mat_<Score>(raster.window.height, raster.window.width, slot_quality[slot].data());
+      reserve(slot_value[slot], cells, cv::DataType<float>::type);
+      reserve(slot_quality[slot], cells, cv::DataType<Score>::type);
+      std::fill_n(slot_value[slot].ptr<float>(), cells, kNaN);
+      std::fill_n(slot_quality[slot].ptr<Score>(), cells, kWorst);
+      raster.value = cv::Mat_<float>(raster.window.height, raster.window.width, slot_value[slot].ptr<float>());
+      raster.quality = cv::Mat_<Score>(raster.window.height, raster.window.width, slot_quality[slot].ptr<Score>());
     }, o.threads);
     // Each swath drawn in bands of its rows, enough of them for every thread even when the batch
     // has fewer swaths than threads (the last one of an odd count, one mosaic).
