@@ -1,6 +1,7 @@
 // HugePageAllocator: large images on their own huge-page-advised maps, small ones as OpenCV's.
 #include "sss/core/huge_pages.h"
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 
@@ -69,6 +70,31 @@ TEST(HugePagesTest, TheDefaultAllocatorPutsLargeImagesOnHugePages) {
     }
   }
   cv::Mat::setDefaultAllocator(before);
+}
+
+TEST(HugePagesTest, MapsAreWholeAlignedHugePages) {
+  // 4.9 MiB, the size of a `paper` matching image in float: mapped on a 2 MiB boundary (so that
+  // the kernel can back all of it with huge pages), every byte usable, and freed again.
+  for (int round = 0; round < 3; ++round) {
+    cv::Mat_<float> image;
+    image.allocator = HugePageAllocator();
+    image.create(1865, 652 + round);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(image.data) % (uintptr_t{2} << 20), 0u);
+    EXPECT_EQ(image.u->size, image.total() * sizeof(float));
+    image.setTo(2.0f);
+    EXPECT_EQ(image(1864, 651 + round), 2.0f);
+    EXPECT_EQ(cv::sum(image)[0], 2.0 * image.total());
+  }
+  if (TransparentHugePagesOn()) {
+    const long huge_before = AnonHugeKib();
+    cv::Mat_<uchar> image;
+    image.allocator = HugePageAllocator();
+    image.create(3 * 1024 + 1, 2048);  // 6 MiB + 2 KiB: four huge pages, all usable as such
+    image.setTo(uchar{1});
+    if (huge_before >= 0) {
+      EXPECT_GE(AnonHugeKib() - huge_before, 2 * 1024);
+    }
+  }
 }
 
 }  // namespace

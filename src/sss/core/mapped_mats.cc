@@ -2,6 +2,7 @@
 
 #include <sys/mman.h>
 
+#include <cstdint>
 #include <new>
 
 namespace sss {
@@ -15,13 +16,32 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
   if (step)  // contiguous, as OpenCV's own allocator lays out a matrix it owns
     for (int i = dims - 1; i >= 0; --i)
       step[i] = i == dims - 1 ? CV_ELEM_SIZE(type) : step[i + 1] * static_cast<size_t>(sizes[i + 1]);
-  void* mapped = mmap(nullptr, total, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (mapped == MAP_FAILED) throw std::bad_alloc();
-  if (total <= huge_max_bytes_) madvise(mapped, total, MADV_HUGEPAGE);  // advice: 4 KiB pages without THP
+  void* mapped = nullptr;
+  if (total <= huge_max_bytes_) {
+    // Whole huge pages, aligned: a mapping that starts or ends inside a 2 MiB stretch has that
+    // stretch on 4 KiB pages (a 4.9 MiB image at any address: about half of it). Map one huge
+    // page more, then unmap the unaligned head and the rest of the tail.
+    const size_t length = MappingLength(total);
+    void* raw = mmap(nullptr, length + kHugePageBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const uintptr_t start = (reinterpret_cast<uintptr_t>(raw) + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+    const size_t head = start - reinterpret_cast<uintptr_t>(raw);
+    if (head > 0) munmap(raw, head);
+    if (kHugePageBytes - head > 0) munmap(reinterpret_cast<void*>(start + length), kHugePageBytes - head);
+    mapped = reinterpret_cast<void*>(start);
+    madvise(mapped, length, MADV_HUGEPAGE);  // advice: 4 KiB pages without THP
+  } else {
+    mapped = mmap(nullptr, total, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+  }
   auto* u = new cv::UMatData(this);
   u->size = total;
   u->data = u->origdata = static_cast<uchar*>(mapped);
   return u;
+}
+
+size_t MappedMats::MappingLength(size_t bytes) const {
+  return bytes <= huge_max_bytes_ ? (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1) : bytes;
 }
 
 bool MappedMats::allocate(cv::UMatData* u, cv::AccessFlag /*flags*/, cv::UMatUsageFlags /*usage*/) const {
@@ -30,7 +50,7 @@ bool MappedMats::allocate(cv::UMatData* u, cv::AccessFlag /*flags*/, cv::UMatUsa
 
 void MappedMats::deallocate(cv::UMatData* u) const {
   if (!u) return;
-  if (u->origdata) munmap(u->origdata, u->size);
+  if (u->origdata) munmap(u->origdata, MappingLength(u->size));
   delete u;
 }
 

@@ -7,7 +7,8 @@
 namespace sss {
 
 // cv::MatAllocator over anonymous memory maps (mmap/munmap; the kernel hands out zeroed pages on
-// first touch), each advised for transparent huge pages when at most `huge_max_bytes`. Matrices
+// first touch), each advised for transparent huge pages when at most `huge_max_bytes` (then
+// mapped as whole 2 MiB pages on a 2 MiB boundary, so that all of it can be huge pages). Matrices
 // below `min_bytes`, empty ones and headers over the caller's memory go to OpenCV's allocator.
 class MappedMats final : public cv::MatAllocator {
  public:
@@ -18,7 +19,11 @@ class MappedMats final : public cv::MatAllocator {
   bool allocate(cv::UMatData* u, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override;
   void deallocate(cv::UMatData* u) const override;
 
+  static constexpr size_t kHugePageBytes = size_t{2} << 20;
+
  private:
+  size_t MappingLength(size_t bytes) const;  // of a matrix of `bytes`
+
   size_t min_bytes_, huge_max_bytes_;
 };
 
