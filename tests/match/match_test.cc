@@ -197,6 +197,34 @@ TEST(MatchTest, Deterministic) {
   }
 }
 
+// The AVX2 SIFT distance and inlier count (MatchOptions::simd, where the CPU has AVX2) give the
+// scalar loops' matches exactly: every pair's counts, keypoints and descriptor distances.
+TEST(MatchTest, SimdGivesTheScalarMatches) {
+  SurveyMatchOptions scalar_options;
+  scalar_options.matching.simd = false;
+  const SmallRun simd = MatchSmall(1), scalar = MatchSmall(1, scalar_options);
+  ASSERT_EQ(simd.matches.pairs.size(), scalar.matches.pairs.size());
+  size_t compared = 0;
+  for (size_t k = 0; k < simd.matches.pairs.size(); ++k) {
+    const PairMatches& x = simd.matches.pairs[k];
+    const PairMatches& y = scalar.matches.pairs[k];
+    EXPECT_EQ(x.tentative_ab, y.tentative_ab);
+    EXPECT_EQ(x.tentative_ba, y.tentative_ba);
+    EXPECT_EQ(x.inliers_ab, y.inliers_ab);
+    EXPECT_EQ(x.inliers_ba, y.inliers_ba);
+    EXPECT_EQ(x.guided_ab, y.guided_ab);
+    EXPECT_EQ(x.guided_ba, y.guided_ba);
+    ASSERT_EQ(x.matches.size(), y.matches.size()) << "pair " << k;
+    for (size_t m = 0; m < x.matches.size(); ++m) {
+      EXPECT_EQ(x.matches[m].keypoint_a, y.matches[m].keypoint_a);
+      EXPECT_EQ(x.matches[m].keypoint_b, y.matches[m].keypoint_b);
+      EXPECT_EQ(x.matches[m].descriptor_distance, y.matches[m].descriptor_distance);
+    }
+    compared += x.matches.size();
+  }
+  EXPECT_GE(compared, 100u);
+}
+
 // Swaths made a few at a time (the pipelined tasks of MatchSurveyInGroups) give the all-at-once
 // matches and keypoints, call each callback once per swath, and never hold more than `group`
 // swaths between their waterfall and their keypoints.

@@ -102,7 +102,8 @@ int32_t SquaredDistanceU8(const uchar* a, const uchar* b, int n) {
 }
 #endif
 
-double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d, int j) {
+// `simd`: MatchOptions::simd.
+double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d, int j, bool simd) {
   if (s.binary)
     return cv::hal::normHamming(s.descriptors.ptr<uchar>(i), d.descriptors.ptr<uchar>(j), s.descriptors.cols);
   const int n = s.descriptors.cols;
@@ -110,7 +111,7 @@ double DescriptorDistance(const SwathFeatures& s, int i, const SwathFeatures& d,
     const uchar* a = s.descriptors.ptr<uchar>(i);
     const uchar* b = d.descriptors.ptr<uchar>(j);
 #ifdef SSS_HAVE_AVX2_KERNELS
-    if (HasAvx2()) return std::sqrt(static_cast<double>(SquaredDistanceU8Avx2(a, b, n)));
+    if (simd && HasAvx2()) return std::sqrt(static_cast<double>(SquaredDistanceU8Avx2(a, b, n)));
 #endif
     return std::sqrt(static_cast<double>(SquaredDistanceU8(a, b, n)));
   }
@@ -184,7 +185,7 @@ std::vector<TentativeMatch> CoarseMatches(const SwathForMatching& src, const Swa
         const double r = radius_for(std::abs(at - target_at[k]));
         if ((d.position_m[j] - s.position_m[i]).squaredNorm() > r * r) return;
       }
-      choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j));
+      choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j, o.simd));
     });
     if (choice.Accept(o.ratio, o.max_descriptor_distance)) out.push_back({static_cast<int>(i), choice.best_index, choice.best});
   }
@@ -204,7 +205,7 @@ std::vector<TentativeMatch> GuidedMatches(const SwathForMatching& src, const Swa
     const double at = (*src.distance_m)[PingOf(s.keypoints[i], *src.distance_m)];
     Choice choice;
     index.ForEachWithin(s.position_m[i] + model.At(at), o.guided_radius_m,
-                        [&](int j) { choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j)); });
+                        [&](int j) { choice.Offer(j, DescriptorDistance(s, static_cast<int>(i), d, j, o.simd)); });
     if (choice.Accept(o.guided_ratio, o.max_descriptor_distance))
       out.push_back({static_cast<int>(i), choice.best_index, choice.best});
   }
@@ -294,10 +295,10 @@ struct GeoSamples {
     return n * n + e * e;
   }
   // Whether more than `to_beat` samples have Residual2 < threshold2; stops as soon as the rest
-  // could not make it.
-  bool MoreBelowThan(const GeoModel& m, double threshold2, int to_beat) const {
+  // could not make it. `simd`: MatchOptions::simd.
+  bool MoreBelowThan(const GeoModel& m, double threshold2, int to_beat, bool simd) const {
 #ifdef SSS_HAVE_AVX2_KERNELS
-    if (HasAvx2()) return MoreBelowThanAvx2(m, threshold2, to_beat);
+    if (simd && HasAvx2()) return MoreBelowThanAvx2(m, threshold2, to_beat);
 #endif
     const int n = static_cast<int>(north.size());
     int c = 0;
@@ -380,7 +381,7 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
   // count stops once even all the remaining matches could not beat `to_beat` (the answer, "not
   // more than to_beat", is the same).
   auto beats = [&](const SlidingFit& m, int to_beat) {
-    if (o.sliding == SlidingModel::kGeoOffset) return samples.MoreBelowThan(m.geo, threshold2, to_beat);
+    if (o.sliding == SlidingModel::kGeoOffset) return samples.MoreBelowThan(m.geo, threshold2, to_beat, o.simd);
     int c = 0;
     for (int k = 0; k < n; ++k) {
       if (c + (n - k) <= to_beat) return false;

@@ -60,6 +60,10 @@ struct MatchOptions {
   bool guided = true;
   double guided_radius_m = 2.0;
   double guided_ratio = 0.9;      // best / second-best inside the guided radius
+  // SIFT distances 32 bytes and the sliding check's inlier counts four matches at a time with
+  // AVX2 where the CPU has it (exactly the same results; false: the scalar loops only, for
+  // comparing the two).
+  bool simd = true;
 
   std::string Check() const;
 };
