@@ -3,9 +3,10 @@
 
 Builds the baseline commit (default c1e6087, the code before the speed work) in a git worktree
 under BUILD_DIR once, simulates each preset, then runs the baseline and the current binary in
-turn, ROUNDS times, with both mosaics. Wall time and peak RSS come from wait4 (whole process);
-the stage times and the ATE from each run's run.json. Prints the medians, the speed-up, the
-memory, the ATE of both, and the current binary's stages side by side for every preset.
+turn, ROUNDS times, with both mosaics. Wall time, CPU time (user + system) and peak RSS come
+from wait4 (whole process); the stage times and the ATE from each run's run.json. Prints the
+medians, the speed-up (wall; CPU alongside), the memory, the ATE of both, and the current
+binary's stages side by side for every preset.
 
 Usage: bench_speed.py BUILD_DIR [--rounds N] [--baseline COMMIT] [--presets P ...] [--no-baseline]
        (default: 3 rounds, c1e6087, presets paper)
@@ -33,7 +34,7 @@ def timed(cmd):
     code = os.waitstatus_to_exitcode(status)
     if code != 0:
         sys.exit(f"bench_speed: {' '.join(cmd)} exited {code}: {stderr.strip().splitlines()[-1:]}")
-    return seconds, usage.ru_maxrss / 1024.0
+    return seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
 
 
 def baseline_binary(build, commit):
@@ -65,9 +66,9 @@ def run_json(folder):
 def measure(binary, survey, out, rounds_log):
     if os.path.exists(out):
         shutil.rmtree(out)
-    seconds, mib = timed([binary, "run", survey, "--out", out])
+    seconds, mib, cpu = timed([binary, "run", survey, "--out", out])
     j = run_json(out)
-    rounds_log.append((seconds, mib, j))
+    rounds_log.append((seconds, mib, j, cpu))
     return seconds
 
 
@@ -100,7 +101,7 @@ def main():
           f"{os.cpu_count()} cores")
 
     def median(runs, k):
-        return statistics.median(r[k] for r in runs) if k < 2 else None
+        return statistics.median(r[k] for r in runs) if k in (0, 1, 3) else None
 
     first = args.presets[0]
     base = results[first].get("baseline")
@@ -109,12 +110,16 @@ def main():
     rows = [("current", cur)] + ([(f"baseline {args.baseline}", base)] if base else [])
     for name, runs in rows:
         j = runs[-1][2]
-        print(f"    {name:18s} {median(runs, 0):7.2f} s  {median(runs, 1):6.0f} MiB  ATE DR {j['ate_m']['dr']:.3f} m -> "
+        print(f"    {name:18s} {median(runs, 0):7.2f} s  {median(runs, 3):6.2f} s CPU  {median(runs, 1):6.0f} MiB  ATE DR {j['ate_m']['dr']:.3f} m -> "
               f"SLAM {j['ate_m']['slam']:.3f} m  (" + ", ".join(f"{r[0]:.2f}" for r in runs) + " s)")
     if base:
         print(f"    speed-up {median(base, 0) / median(cur, 0):.2f}x (target >= 5x), peak memory "
               f"{median(cur, 1):.0f} MiB (target <= 500 MiB), ATE SLAM "
               f"{100.0 * (cur[-1][2]['ate_m']['slam'] / base[-1][2]['ate_m']['slam'] - 1.0):+.1f} % against the baseline")
+        # CPU seconds (user + system, wait4) move less with the load of other guests on a shared
+        # host than wall time does; for comparing sittings, not a target.
+        print(f"    CPU: {median(base, 3) / median(cur, 3):.2f}x less (baseline {median(base, 3):.2f} s, current "
+              f"{median(cur, 3):.2f} s)")
 
     # Stages side by side (the current binary; its last run per preset).
     stages = []
