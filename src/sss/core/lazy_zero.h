@@ -1,7 +1,7 @@
 #pragma once
 // Large images that cost memory only where they are written. A cv::Mat created with
 // LazyZeroAllocator() gets its pixels from an anonymous memory map: every byte reads as zero, and
-// a page (4 KiB; 2 MiB for matrices up to kLazyZeroHugePageMaxBytes) becomes resident only when
+// a page (4 KiB; 2 MiB for matrices of 2 MiB up to kLazyZeroHugePageMaxBytes) becomes resident only when
 // something is written to it (reading untouched pages
 // maps the kernel's shared zero page). For grids much larger than the part that is drawn on,
 // e.g. a mosaic of two survey blocks whose bounding box is half empty, or one whose swaths are

@@ -17,7 +17,7 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
     for (int i = dims - 1; i >= 0; --i)
       step[i] = i == dims - 1 ? CV_ELEM_SIZE(type) : step[i + 1] * static_cast<size_t>(sizes[i + 1]);
   void* mapped = nullptr;
-  if (total <= huge_max_bytes_) {
+  if (total >= kHugePageBytes && total <= huge_max_bytes_) {
     // Whole huge pages, aligned: a mapping that starts or ends inside a 2 MiB stretch has that
     // stretch on 4 KiB pages (a 4.9 MiB image at any address: about half of it). Map one huge
     // page more, then unmap the unaligned head and the rest of the tail.
@@ -27,10 +27,10 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
     const uintptr_t start = (reinterpret_cast<uintptr_t>(raw) + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
     const size_t head = start - reinterpret_cast<uintptr_t>(raw);
     if (head > 0) munmap(raw, head);
-    if (kHugePageBytes - head > 0) munmap(reinterpret_cast<void*>(start + length), kHugePageBytes - head);
+    munmap(reinterpret_cast<void*>(start + length), kHugePageBytes - head);  // head < 2 MiB: never empty
     mapped = reinterpret_cast<void*>(start);
     madvise(mapped, length, MADV_HUGEPAGE);  // advice: 4 KiB pages without THP
-  } else {
+  } else {  // larger than huge pages may be (sparse), or smaller than one (no rounding up)
     mapped = mmap(nullptr, total, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (mapped == MAP_FAILED) throw std::bad_alloc();
   }
@@ -41,7 +41,8 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
 }
 
 size_t MappedMats::MappingLength(size_t bytes) const {
-  return bytes <= huge_max_bytes_ ? (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1) : bytes;
+  return bytes >= kHugePageBytes && bytes <= huge_max_bytes_ ? (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1)
+                                                               : bytes;
 }
 
 bool MappedMats::allocate(cv::UMatData* u, cv::AccessFlag /*flags*/, cv::UMatUsageFlags /*usage*/) const {

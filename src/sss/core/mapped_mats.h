@@ -7,8 +7,8 @@
 namespace sss {
 
 // cv::MatAllocator over anonymous memory maps (mmap/munmap; the kernel hands out zeroed pages on
-// first touch), each advised for transparent huge pages when at most `huge_max_bytes` (then
-// mapped as whole 2 MiB pages on a 2 MiB boundary, so that all of it can be huge pages). Matrices
+// first touch), each of 2 MiB to `huge_max_bytes` advised for transparent huge pages and mapped
+// as whole 2 MiB pages on a 2 MiB boundary (so that all of it can be huge pages). Matrices
 // below `min_bytes`, empty ones and headers over the caller's memory go to OpenCV's allocator.
 class MappedMats final : public cv::MatAllocator {
  public:
