@@ -180,7 +180,10 @@ CommandRunner RegisterMatch(CLI::App& app) {
   app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
   app.add_flag("!--no-pictures", args->pictures, "do not write pairs/*.jpg");
   app.add_option("--out", args->out, "output folder")->required();
-  return [args] { return RunMatch(*args); };
+  return [args] {
+    BoundLibraryThreads(args->options.threads);
+    return RunMatch(*args);
+  };
 }
 
 }  // namespace sss::app

@@ -141,6 +141,7 @@ CommandRunner RegisterMosaic(CLI::App& app) {
       ->required();
   return [args] {
     args->front_end.canonical.threads = args->mosaic.threads;
+    BoundLibraryThreads(args->mosaic.threads);
     return RunMosaic(*args);
   };
 }

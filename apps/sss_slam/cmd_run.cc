@@ -212,6 +212,7 @@ CommandRunner RegisterRun(CLI::App& app) {
     if (args->input.input.empty() && !args->print_config)
       throw InputError("", "input", "a survey folder, or an XTF or JSF recording, is required");
     if (args->out.empty() && !args->print_config) throw InputError("", "--out", "an output folder is required");
+    BoundLibraryThreads(args->options.threads);
     return RunRun(*args);
   };
 }

@@ -99,7 +99,10 @@ CommandRunner RegisterSimulate(CLI::App& app) {
   app.add_option("--map-size", args->map_size_px,
                  "longest side of previews/seabed_map.png, px; default 1600")
       ->check(CLI::Range(64, 20000));
-  return [args] { return RunSimulate(*args); };
+  return [args] {
+    BoundLibraryThreads(args->threads.value_or(0));
+    return RunSimulate(*args);
+  };
 }
 
 }  // namespace sss::app

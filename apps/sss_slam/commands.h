@@ -14,6 +14,10 @@ using CommandRunner = std::function<int()>;
 const CLI::Validator& PositiveNumber();
 const CLI::Validator& NonNegativeNumber();
 
+// `--threads N` (N > 0) also bounds OpenCV's own pool (its parallel loops in SIFT, the Gaussian
+// blurs, ...), which otherwise takes every core; 0 leaves OpenCV's default (all cores).
+void BoundLibraryThreads(int threads);
+
 CommandRunner RegisterSimulate(CLI::App& app);
 CommandRunner RegisterPreview(CLI::App& app);
 CommandRunner RegisterCanonical(CLI::App& app);
