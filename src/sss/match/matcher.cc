@@ -361,7 +361,7 @@ SlidingFit SlidingCheck(const std::vector<TentativeMatch>& tentative, const Swat
   // Inlier: residual < threshold, tested on squares (no square root per match and hypothesis).
   const double threshold = o.sliding == SlidingModel::kRowOffset ? o.row_threshold : o.geo_threshold_m;
   const double threshold2 = threshold * threshold;
-  // The geo model's residual as GeoResidualsBelow computes it, one operation at a time.
+  // The geo model's samples by component, for the inlier test and its four-at-a-time count.
   GeoSamples samples;
   if (o.sliding == SlidingModel::kGeoOffset) {
     samples.along_from_mean.resize(n), samples.north.resize(n), samples.east.resize(n);
