@@ -17,7 +17,7 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
     for (int i = dims - 1; i >= 0; --i)
       step[i] = i == dims - 1 ? CV_ELEM_SIZE(type) : step[i + 1] * static_cast<size_t>(sizes[i + 1]);
   void* mapped = nullptr;
-  if (total >= kHugePageBytes && total <= huge_max_bytes_) {
+  if (WholeHugePages(total)) {
     // Whole huge pages, aligned: a mapping that starts or ends inside a 2 MiB stretch has that
     // stretch on 4 KiB pages (a 4.9 MiB image at any address: about half of it). Map one huge
     // page more, then unmap the unaligned head and the rest of the tail.
@@ -40,9 +40,10 @@ cv::UMatData* MappedMats::allocate(int dims, const int* sizes, int type, void* d
   return u;
 }
 
+bool MappedMats::WholeHugePages(size_t bytes) const { return bytes >= kHugePageBytes && bytes <= huge_max_bytes_; }
+
 size_t MappedMats::MappingLength(size_t bytes) const {
-  return bytes >= kHugePageBytes && bytes <= huge_max_bytes_ ? (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1)
-                                                               : bytes;
+  return WholeHugePages(bytes) ? (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1) : bytes;
 }
 
 bool MappedMats::allocate(cv::UMatData* u, cv::AccessFlag /*flags*/, cv::UMatUsageFlags /*usage*/) const {

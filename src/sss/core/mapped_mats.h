@@ -22,6 +22,7 @@ class MappedMats final : public cv::MatAllocator {
   static constexpr size_t kHugePageBytes = size_t{2} << 20;
 
  private:
+  bool WholeHugePages(size_t bytes) const;   // a matrix of `bytes` is mapped as whole, aligned huge pages
   size_t MappingLength(size_t bytes) const;  // of a matrix of `bytes`
 
   size_t min_bytes_, huge_max_bytes_;
