@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "front_end_args.h"
+#include "geotiff_args.h"
 #include "progress.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
@@ -29,6 +30,7 @@ struct MosaicArgs {
   SurveyInputArgs input;
   FrontEndArgs front_end;
   mosaic::MosaicOptions mosaic;
+  io::GeoTiffOptions geotiff;
   mosaic::ConsistencyOptions consistency;
   std::string blend = "best-range";
   image::FootprintOptions footprint;
@@ -75,7 +77,7 @@ int RunMosaic(MosaicArgs args) {
   progress.Update("writing", 0.9);
   const std::string base = Base(args.out);
   if (fs::path(base).has_parent_path()) io::CreateOutputFolder(fs::path(base).parent_path());
-  const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey, args.mosaic.threads);
+  const mosaic::WrittenMosaic written = mosaic::WriteMosaicFiles(base, m, survey, args.geotiff);
 
   nlohmann::json j;
   j["input"] = args.input.input;
@@ -135,12 +137,14 @@ CommandRunner RegisterMosaic(CLI::App& app) {
   app.add_option("--consistency-cell", args->mosaic.consistency_cell_m,
                  "cell for the consistency score, m; default 1")
       ->check(PositiveNumber());
+  AddGeoTiffOptions(app, args->geotiff);
   app.add_option("--threads", args->mosaic.threads, "worker threads, 0 = all cores; default 0")
       ->check(NonNegativeNumber());
   app.add_option("--out", args->out, "output base name: BASE.png, BASE.tif, BASE_coverage.*, BASE.json")
       ->required();
   return [args] {
     args->front_end.canonical.threads = args->mosaic.threads;
+    args->geotiff.threads = args->mosaic.threads;
     BoundLibraryThreads(args->mosaic.threads);
     return RunMosaic(*args);
   };

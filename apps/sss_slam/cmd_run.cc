@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "front_end_args.h"
+#include "geotiff_args.h"
 #include "progress.h"
 #include "survey_input.h"
 #include "sss/core/error.h"
@@ -195,6 +196,7 @@ CommandRunner RegisterRun(CLI::App& app) {
   app.add_flag("--batch", args->batch, "solve the pose graph once with everything, not swath by swath");
   app.add_option("--resolution", args->options.mosaic.resolution_m, "mosaic cell, m; default 0.25")->check(PositiveNumber());
   app.add_flag("!--no-mosaics", args->options.mosaics, "do not write the DR and SLAM mosaics");
+  AddGeoTiffOptions(app, args->options.geotiff);
   app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
   app.add_option("--canonical-memory", args->options.canonical_memory_mib,
                  "when the canonical images of all swaths would take more, they are held on disk (in $TMPDIR) "

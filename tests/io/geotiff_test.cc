@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <string>
 
 #include "io_test_util.h"
@@ -140,8 +141,8 @@ TEST(GeoTiffTest, ThreadsDoNotChangeTheFile) {
   georef.cell_size_m = 0.25;
   georef.crs_wkt = ScotsmanCrs();
   const fs::path one = scratch.path() / "one.tif", three = scratch.path() / "three.tif";
-  WriteGeoTiff(one, image, georef, std::numeric_limits<double>::quiet_NaN(), 1);
-  WriteGeoTiff(three, image, georef, std::numeric_limits<double>::quiet_NaN(), 3);
+  WriteGeoTiff(one, image, georef, std::numeric_limits<double>::quiet_NaN(), {.threads = 1});
+  WriteGeoTiff(three, image, georef, std::numeric_limits<double>::quiet_NaN(), {.threads = 3});
   EXPECT_EQ(testing::ReadText(one), testing::ReadText(three));  // (bytes)
   size_t files = 0;
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(scratch.path())) ++files;
@@ -225,6 +226,65 @@ TEST(GeoTiffTest, RejectsUnsupportedImages) {
   zero_cell.cell_size_m = 0.0;
   EXPECT_THROW(WriteGeoTiff(scratch.path() / "d.tif", cv::Mat(4, 4, CV_8UC1), zero_cell),
                std::invalid_argument);
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "e.tif", cv::Mat(4, 4, CV_8UC1), {}, std::nullopt,
+                            {.min_deflate_saving = 1.5}),
+               std::invalid_argument);
+  EXPECT_THROW(WriteGeoTiff(scratch.path() / "f.tif", cv::Mat(4, 4, CV_8UC1), {}, std::nullopt, {.threads = -1}),
+               std::invalid_argument);
+}
+
+// Four 256 x 256 tiles: speckle (exponential intensities, as sonar's, which DEFLATE shrinks by
+// about a tenth), a constant, NaN (no data) and a smooth ramp.
+cv::Mat_<float> SpeckleAndSmoothTiles() {
+  cv::Mat_<float> image(512, 512);
+  cv::RNG rng(7);
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) {
+      const int tile = (r / 256) * 2 + c / 256;
+      image(r, c) = tile == 0   ? static_cast<float>(-std::log(1.0 - rng.uniform(0.0, 1.0)))
+                    : tile == 1 ? 0.75f
+                    : tile == 2 ? std::numeric_limits<float>::quiet_NaN()
+                                : 0.01f * static_cast<float>(r + c);
+    }
+  return image;
+}
+
+TEST(GeoTiffTest, TilesThatBarelyCompressAreStoredAndReadBackExactly) {
+  const testing::ScratchDir scratch;
+  const cv::Mat_<float> image = SpeckleAndSmoothTiles();
+  RasterGeoreference georef;
+  georef.cell_size_m = 0.25;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const fs::path stored = scratch.path() / "stored.tif", compressed = scratch.path() / "compressed.tif",
+                 all_stored = scratch.path() / "all_stored.tif";
+  WriteGeoTiff(stored, image, georef, nan);  // the default: the speckle tile stored
+  WriteGeoTiff(compressed, image, georef, nan, {.min_deflate_saving = 0.0});
+  WriteGeoTiff(all_stored, image, georef, nan, {.min_deflate_saving = 1.0});
+  constexpr double kTileBytes = 256.0 * 256.0 * 4.0;
+  const double stored_bytes = static_cast<double>(fs::file_size(stored));
+  const double compressed_bytes = static_cast<double>(fs::file_size(compressed));
+  const double all_stored_bytes = static_cast<double>(fs::file_size(all_stored));
+  // The speckle tile: DEFLATE saves between 2 % and 12 % of it (the other three shrink to almost
+  // nothing), stored it takes its own size.
+  EXPECT_GT(stored_bytes - compressed_bytes, 0.02 * kTileBytes);
+  EXPECT_LT(stored_bytes - compressed_bytes, 0.12 * kTileBytes);
+  EXPECT_GT(stored_bytes, kTileBytes);
+  EXPECT_LT(stored_bytes, 1.1 * kTileBytes);
+  EXPECT_GT(all_stored_bytes, 4.0 * kTileBytes);  // every tile stored
+  for (const fs::path& path : {stored, compressed, all_stored}) {
+    const cv::Mat read = ReadGeoTiff(path, nullptr);
+    ASSERT_EQ(read.type(), CV_32FC1) << path;
+    ASSERT_EQ(read.size(), image.size()) << path;
+    for (int r = 0; r < image.rows; ++r)
+      for (int c = 0; c < image.cols; ++c) {
+        const float expected = image(r, c), got = read.at<float>(r, c);
+        if (std::isnan(expected)) {
+          ASSERT_TRUE(std::isnan(got)) << path << " " << r << ", " << c;
+        } else {
+          ASSERT_EQ(got, expected) << path << " " << r << ", " << c;
+        }
+      }
+  }
 }
 
 }  // namespace

@@ -70,25 +70,51 @@ void CheckWritable(const cv::Mat& image, const RasterGeoreference& georef) {
 
 constexpr int kTilePx = 256;  // tile side, px (GDAL's default block)
 
-// One libdeflate compressor per thread, freed with it.
-libdeflate_compressor* ThreadCompressor() {
+// One libdeflate compressor per thread and level (0 or 1), freed with the thread.
+libdeflate_compressor* ThreadCompressor(int level) {
   struct Owner {
     libdeflate_compressor* compressor = nullptr;
     ~Owner() { libdeflate_free_compressor(compressor); }
   };
   // Level 1: measured on a 2022 x 5018 float mosaic (paper) 0.48 s instead of 0.73 s at GDAL's
-  // default 6; sonar speckle barely compresses at any level.
-  thread_local Owner owner{libdeflate_alloc_compressor(1)};
-  if (owner.compressor == nullptr) throw std::bad_alloc();
-  return owner.compressor;
+  // default 6; sonar speckle barely compresses at any level. Level 0: stored blocks only.
+  thread_local Owner owners[2] = {{libdeflate_alloc_compressor(0)}, {libdeflate_alloc_compressor(1)}};
+  libdeflate_compressor* compressor = owners[level == 0 ? 0 : 1].compressor;
+  if (compressor == nullptr) throw std::bad_alloc();
+  return compressor;
+}
+
+// The bytes of a tile DEFLATE tries before the whole tile is compressed (GeoTiffOptions::
+// min_deflate_saving): 8 KiB, 32 rows of a byte raster, 8 of a float one. On `paper`'s float
+// mosaic 8, 16 and 32 KiB stored the same tiles within 2 %.
+constexpr size_t kProbeBytes = 8192;
+
+// The tile as a zlib stream: DEFLATE level 1, or stored blocks when its first kProbeBytes
+// shrink by less than `min_saving` (0: always level 1).
+void CompressTile(const std::vector<uint8_t>& tile, double min_saving, std::vector<uint8_t>& out) {
+  int level = 1;
+  if (min_saving > 0.0 && tile.size() > kProbeBytes) {
+    thread_local std::vector<uint8_t> probe;
+    libdeflate_compressor* fast = ThreadCompressor(1);
+    probe.resize(libdeflate_deflate_compress_bound(fast, kProbeBytes));
+    const size_t probe_bytes = libdeflate_deflate_compress(fast, tile.data(), kProbeBytes, probe.data(), probe.size());
+    // 0 = did not fit the bound's buffer (cannot happen): compress as usual.
+    if (probe_bytes > 0 && static_cast<double>(probe_bytes) > (1.0 - min_saving) * static_cast<double>(kProbeBytes))
+      level = 0;
+  }
+  libdeflate_compressor* compressor = ThreadCompressor(level);
+  out.resize(libdeflate_zlib_compress_bound(compressor, tile.size()));
+  out.resize(libdeflate_zlib_compress(compressor, tile.data(), tile.size(), out.data(), out.size()));
 }
 
 // The pixels as a tiled TIFF of DEFLATE tiles (zlib streams, TIFF compression 8, no predictor;
 // BigTIFF when the pixels take 4 GiB or more): what GDAL's GTiff driver writes with TILED=YES
-// COMPRESS=DEFLATE ZLEVEL=1, but the tiles compressed on `threads` workers, a band of tile rows
-// at a time, and written in order (GDAL's own NUM_THREADS crashes in Debian 12's 3.6.2, see
+// COMPRESS=DEFLATE ZLEVEL=1 (with stored blocks for the tiles that barely compress, see
+// GeoTiffOptions), but the tiles compressed on `compression.threads` workers, a band of tile rows at
+// a time, and written in order (GDAL's own NUM_THREADS crashes in Debian 12's 3.6.2, see
 // geotiff.h). Pixels beyond the image in the last row and column of tiles are 0.
-void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv::Mat& image, int threads) {
+void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
+                       const GeoTiffOptions& compression) {
   std::string libtiff_error;
   auto on_error = [](TIFF*, void* user, const char* module, const char* format, va_list args) -> int {
     char text[512];
@@ -130,7 +156,7 @@ void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv
     fail("cannot set the TIFF tags");
   const int across = (image.cols + kTilePx - 1) / kTilePx, down = (image.rows + kTilePx - 1) / kTilePx;
   const size_t tile_bytes = static_cast<size_t>(kTilePx) * kTilePx * element;
-  const int workers = std::max(1, threads > 0 ? threads : HardwareThreads());
+  const int workers = std::max(1, compression.threads > 0 ? compression.threads : HardwareThreads());
   const int band = std::max(1, workers);  // tile rows compressed at a time
   std::vector<std::vector<uint8_t>> compressed(static_cast<size_t>(across) * band);
   for (int first = 0; first < down; first += band) {
@@ -144,10 +170,7 @@ void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv
       for (int r = 0; r < rows; ++r)
         std::memcpy(tile.data() + static_cast<size_t>(r) * kTilePx * element, image.ptr(r0 + r) + c0 * element,
                     cols * element);
-      libdeflate_compressor* compressor = ThreadCompressor();
-      std::vector<uint8_t>& out = compressed[k];
-      out.resize(libdeflate_zlib_compress_bound(compressor, tile_bytes));
-      out.resize(libdeflate_zlib_compress(compressor, tile.data(), tile_bytes, out.data(), out.size()));
+      CompressTile(tile, compression.min_deflate_saving, compressed[k]);
     }, workers);
     for (int k = 0; k < across * rows_of_tiles; ++k) {
       const uint32_t index = static_cast<uint32_t>((first + k / across) * across + k % across);
@@ -165,7 +188,7 @@ void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv
 // Writes the GeoTIFF at `temp_path`: the tiles (WriteDeflateTiles), then the georeference and
 // nodata by GDAL; errors become an InputError naming `path`.
 void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
-                   const RasterGeoreference& georef, std::optional<double> nodata, int threads) {
+                   const RasterGeoreference& georef, std::optional<double> nodata, const GeoTiffOptions& options) {
   OGRSpatialReference srs;
   {
     ScopedGdalErrors errors;
@@ -175,7 +198,7 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
       srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     }
   }
-  WriteDeflateTiles(temp_path, path, image, threads);
+  WriteDeflateTiles(temp_path, path, image, options);
 
   ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
@@ -197,12 +220,21 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Ma
 
 }  // namespace
 
+std::string GeoTiffOptions::Check() const {
+  if (threads < 0) return fmt::format("threads: expected 0 (all cores) or more, got {}", threads);
+  if (!(min_deflate_saving >= 0.0 && min_deflate_saving <= 1.0))
+    return fmt::format("min_deflate_saving: expected a fraction in [0, 1], got {}", min_deflate_saving);
+  return "";
+}
+
 void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoreference& georef,
-                  std::optional<double> nodata, int threads) {
+                  std::optional<double> nodata, const GeoTiffOptions& options) {
   CheckWritable(image, georef);
+  if (const std::string error = options.Check(); !error.empty())
+    throw std::invalid_argument("WriteGeoTiff: " + error);
   RegisterGdalOnce();
   WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
-    WriteWithGdal(temp_path, path, image, georef, nodata, threads);
+    WriteWithGdal(temp_path, path, image, georef, nodata, options);
     return true;
   });
 }

@@ -22,17 +22,28 @@ struct RasterGeoreference {
   std::string crs_wkt;       // CRS as WKT (sss::geo::LocalFrame::CrsWkt()); empty = no CRS
 };
 
+// How WriteGeoTiff compresses its 256 x 256 tiles (DEFLATE, libdeflate level 1).
+struct GeoTiffOptions {
+  int threads = 1;  // workers compressing tiles, 0 = all cores (the file is the same for any number)
+  // A tile whose first 8 KiB DEFLATE shrinks by less than this fraction is stored instead, in
+  // DEFLATE's uncompressed blocks (still a DEFLATE tile to any reader). Sonar speckle in float32
+  // barely compresses: `paper`'s mosaic tiles with data shrink by 10-15 %, and compressing them is
+  // two thirds of writing the file (docs/results.md, eighth sitting). 0 = compress every tile, 1.
+  double min_deflate_saving = 0.12;
+
+  std::string Check() const;  // empty when valid, else what is wrong
+};
+
 // Writes `image` (1 channel, CV_8U, CV_16U or CV_32F, non-empty) as a tiled (256 x 256),
-// DEFLATE-compressed GeoTIFF at `path`, atomically (temporary sibling + rename); the tiles are
-// compressed on `threads` workers (0 = all cores; the file is the same for any number). `nodata`
-// (may be NaN for float rasters) marks pixels without data. Throws std::invalid_argument for an
-// unsupported image or a non-finite / non-positive georeference, sss::InputError naming `path`
-// when it cannot be written (missing directory, invalid CRS, ...). (The tiles are compressed by
-// libdeflate and written by libtiff, GDAL then adds the georeference: GDAL's own NUM_THREADS
-// crashes now and then in Debian 12's GDAL 3.6.2 — a segfault in the CLI test, a crasher fixed
-// in GDAL 3.6.4/3.7, OSGeo/gdal#7963.)
-void WriteGeoTiff(const std::filesystem::path& path, const cv::Mat& image,
-                  const RasterGeoreference& georef, std::optional<double> nodata = std::nullopt, int threads = 1);
+// DEFLATE-compressed GeoTIFF at `path`, atomically (temporary sibling + rename), compressed as
+// `options` says. `nodata` (may be NaN for float rasters) marks pixels without data. Throws
+// std::invalid_argument for an unsupported image, a non-finite / non-positive georeference or
+// invalid options, sss::InputError naming `path` when it cannot be written (missing directory,
+// invalid CRS, ...). (The tiles are compressed by libdeflate and written by libtiff, GDAL then
+// adds the georeference: GDAL's own NUM_THREADS crashes now and then in Debian 12's GDAL 3.6.2 —
+// a segfault in the CLI test, a crasher fixed in GDAL 3.6.4/3.7, OSGeo/gdal#7963.)
+void WriteGeoTiff(const std::filesystem::path& path, const cv::Mat& image, const RasterGeoreference& georef,
+                  std::optional<double> nodata = std::nullopt, const GeoTiffOptions& options = {});
 
 // Reads the first band of the GeoTIFF (or any GDAL raster) at `path` as a 1-channel CV_8U, CV_16U
 // or CV_32F image. When given, `georef` receives the georeference (crs_wkt as WKT2, empty when

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sss/core/survey.h"
+#include "sss/io/geotiff.h"
 #include "sss/mosaic/mosaic.h"
 
 namespace sss::mosaic {
@@ -24,15 +25,16 @@ struct MosaicFileTask {
 };
 
 // The four files of WriteMosaicFiles as independent tasks, the longest first (the float GeoTIFF's
-// DEFLATE takes about as long as the other three together); `threads`: the PNG overview's and
-// the float GeoTIFF's tile compression.
+// DEFLATE takes about as long as the other three together); `tiff.threads`: the PNG overview's
+// and the float GeoTIFF's tile compression, and `tiff` how the GeoTIFFs are compressed.
 // Throws sss::InputError when the mosaic has no drawn pixel.
 std::vector<MosaicFileTask> MosaicFileTasks(const std::string& base, const Mosaic& mosaic, const Survey& survey,
-                                            int threads = 1);
+                                            const io::GeoTiffOptions& tiff = {});
 
 // BASE.tif, BASE_coverage.tif, BASE.png, BASE_coverage.png (each atomically).
-// `threads`: the four files written at a time, and the PNG overview's and the float GeoTIFF's
-// compression threads; 0 = all cores.
-WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey, int threads = 0);
+// `tiff.threads`: the four files written at a time, and the PNG overview's and the float
+// GeoTIFF's compression threads, 0 = all cores; `tiff`: how the GeoTIFFs are compressed.
+WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey,
+                               const io::GeoTiffOptions& tiff = {.threads = 0});
 
 }  // namespace sss::mosaic

@@ -100,6 +100,12 @@ std::string GraphSummary(const GraphStage& g) {
                      speed_scale.empty() ? "" : ", " + speed_scale);
 }
 
+// The mosaics' GeoTIFF options on `threads` threads.
+io::GeoTiffOptions TiffWith(io::GeoTiffOptions tiff, int threads) {
+  tiff.threads = threads;
+  return tiff;
+}
+
 }  // namespace
 
 void ReturnFreedMemory() {
@@ -130,7 +136,7 @@ std::string RunOptions::Check() const {
   if (threads < 0) return "threads: expected 0 (all cores) or more, got " + std::to_string(threads);
   if (!(canonical_memory_mib >= 0.0)) return "canonical_memory_mib: expected a number >= 0";
   if (!(mosaic_memory_mib >= 0.0)) return "mosaic_memory_mib: expected a number >= 0";
-  for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check()})
+  for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check(), geotiff.Check()})
     if (!e.empty()) return e;
   return "";
 }
@@ -442,7 +448,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       promise.set_value();
       if (!folder) return 0.0;
       const auto files_start = std::chrono::steady_clock::now();
-      mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *dr_stage->mosaic, survey, 1);
+      mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *dr_stage->mosaic, survey,
+                               TiffWith(options.geotiff, 1));
       if (scratch) {
         dr_stage->mosaic.reset();
         ReturnFreedMemory();
@@ -536,7 +543,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       dr_drawn.wait();
       m[1] = std::move(BuildMosaics(survey, {along[1]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
       const auto files_start = std::chrono::steady_clock::now();
-      mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey, options.threads);
+      mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey,
+                               TiffWith(options.geotiff, options.threads));
       m[1].mosaic.reset();
       dr_files.get();  // rethrows its error
       files_s = since(files_start);  // the SLAM mosaic's, and the wait for the DR one's
@@ -551,7 +559,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
         m[k] = std::move(BuildMosaics(survey, {along[k]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
         draw_s += m[k].draw_s;
         const auto files_start = std::chrono::steady_clock::now();
-        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, options.threads);
+        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey,
+                                 TiffWith(options.geotiff, options.threads));
         files_s += since(files_start);
         m[k].mosaic.reset();
         ReturnFreedMemory();
@@ -579,7 +588,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       const auto files_start = std::chrono::steady_clock::now();
       if (folder) {  // the two mosaics' files are independent: one thread each
         ParallelFor(0, 2, [&](int k) {
-          mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey, /*threads=*/1);
+          mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey,
+                                   TiffWith(options.geotiff, 1));
         }, options.threads);
         if (!request.keep_mosaics)
           for (MosaicStage& stage : m) stage.mosaic.reset();
@@ -613,7 +623,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     // mosaic's PNG overview (~0.25 s), the other run files largest first, the coverage files.
     const std::vector<RunFileTask> run_files = RunFileTasks(r);
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
-        (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, /*threads=*/1);
+        (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, TiffWith(options.geotiff, 1));
     std::vector<std::function<void()>> pool = {slam_files[0].write};
     for (auto it = run_files.rbegin(); it != run_files.rend(); ++it) {
       pool.push_back([&, it] { it->write(folder->staging() / it->name); });

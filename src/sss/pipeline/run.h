@@ -21,6 +21,7 @@
 #include "sss/core/survey.h"
 #include "sss/image/canonical.h"
 #include "sss/input/survey_source.h"
+#include "sss/io/geotiff.h"
 #include "sss/match/survey_matcher.h"
 #include "sss/mosaic/mosaic.h"
 #include "sss/slam/correction_through_gaps.h"
@@ -48,6 +49,7 @@ struct RunOptions {
   slam::RelativePoseOptions relative;
   slam::PoseGraphOptions graph;
   mosaic::MosaicOptions mosaic;
+  io::GeoTiffOptions geotiff;  // the mosaics' GeoTIFFs (its `threads` is set per file from `threads`)
   bool oracle = false;         // the survey's truth/correspondences.csv instead of detected matches
   bool loop_closures = true;   // false: no matching, the graph holds odometry and fixes only
   bool mosaics = true;         // build (and write) the DR and SLAM mosaics

@@ -1,0 +1,15 @@
+#include "geotiff_args.h"
+
+#include <fmt/format.h>
+
+namespace sss::app {
+
+void AddGeoTiffOptions(CLI::App& app, io::GeoTiffOptions& options) {
+  app.add_option("--tif-min-saving", options.min_deflate_saving,
+                 fmt::format("GeoTIFF tiles whose DEFLATE would save less than this fraction (tried on their first "
+                             "8 KiB) are stored uncompressed, 0 = compress every tile; default {:g}",
+                             io::GeoTiffOptions{}.min_deflate_saving))
+      ->check(CLI::Range(0.0, 1.0));
+}
+
+}  // namespace sss::app
