@@ -863,12 +863,22 @@ cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px) {
   const int f = OverviewFactor(mosaic.grid, max_size_px);
   const cv::Size size = mosaic.coverage.empty() ? cv::Size() : OverviewSize(mosaic.grid, max_size_px);
   cv::Mat_<uchar> most(size, uchar{0});
-  for (int r = 0; r < mosaic.coverage.rows; ++r)
-    for (int c = 0; c < mosaic.coverage.cols; ++c) most(r / f, c / f) = std::max(most(r / f, c / f), mosaic.coverage(r, c));
-  cv::Mat out(size, CV_8UC3);
-  for (int r = 0; r < out.rows; ++r)
-    for (int c = 0; c < out.cols; ++c)
-      out.at<cv::Vec3b>(r, c) = kColours[std::min<int>(most(r, c), 6)];
+  const int cols = mosaic.coverage.cols;
+  for (int r = 0; r < mosaic.coverage.rows; ++r) {  // row by row, f columns at a time (no division per cell)
+    const uchar* in = mosaic.coverage[r];
+    uchar* overview = most[r / f];
+    for (int c0 = 0, c = 0; c0 < cols; c0 += f, ++c) {
+      uchar m = overview[c];
+      for (int k = c0; k < std::min(c0 + f, cols); ++k) m = std::max(m, in[k]);
+      overview[c] = m;
+    }
+  }
+  cv::Mat_<cv::Vec3b> out(size);
+  for (int r = 0; r < out.rows; ++r) {
+    const uchar* count = most[r];
+    cv::Vec3b* colour = out[r];
+    for (int c = 0; c < out.cols; ++c) colour[c] = kColours[std::min<int>(count[c], 6)];
+  }
   return out;
 }
 
