@@ -146,7 +146,7 @@ CommandRunner RegisterMatch(CLI::App& app) {
   app.add_option("--fast-threshold", f.fast_threshold, "FAST threshold, grey levels; default 6")->check(CLI::Range(1, 255));
   app.add_option("--min-corner-ratio", f.min_corner_ratio,
                  "keypoints whose structure tensor eigenvalue ratio (smaller/larger) is below this are dropped as edges; 0 = keep all; default 0.1")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(Fraction());
   app.add_option("--size", f.keypoint_size_px, "SIFT keypoint size (the descriptor spans ~6x), px; default 4")
       ->check(PositiveNumber());
   app.add_option("--radius", m.radius_m, "geo search radius (floor of the DR-uncertainty radius), m; default 8")
@@ -176,7 +176,7 @@ CommandRunner RegisterMatch(CLI::App& app) {
       ->check(CLI::Range(0.01, 1.0));
   app.add_option("--min-overlap", args->options.footprint.min_overlap_fraction,
                  "pairs sharing at least this share of the smaller usable footprint (out to the outer mask) are matched; default 0.05")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(Fraction());
   app.add_option("--threads", args->options.threads, "worker threads, 0 = all cores; default 0")->check(NonNegativeNumber());
   app.add_flag("!--no-pictures", args->pictures, "do not write pairs/*.jpg");
   app.add_option("--out", args->out, "output folder")->required();

@@ -133,7 +133,7 @@ CommandRunner RegisterMosaic(CLI::App& app) {
                "leave out pings masked as turns; default: turns are drawn");
   app.add_option("--min-overlap", args->footprint.min_overlap_fraction,
                  "swath pairs sharing at least this share of the smaller footprint overlap; default 0.05")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(Fraction());
   app.add_option("--consistency-cell", args->mosaic.consistency_cell_m,
                  "cell for the consistency score, m; default 1")
       ->check(PositiveNumber());

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "commands.h"
+
 namespace sss::app {
 
 void AddGeoTiffOptions(CLI::App& app, io::GeoTiffOptions& options) {
@@ -9,7 +11,7 @@ void AddGeoTiffOptions(CLI::App& app, io::GeoTiffOptions& options) {
                  fmt::format("GeoTIFF tiles whose DEFLATE would save less than this fraction (tried on their first "
                              "8 KiB) are stored uncompressed, 0 = compress every tile; default {:g}",
                              io::GeoTiffOptions{}.min_deflate_saving))
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(Fraction());
 }
 
 }  // namespace sss::app

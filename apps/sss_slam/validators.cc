@@ -24,6 +24,20 @@ CLI::Validator NumberAtLeast(double minimum, bool inclusive, const std::string& 
 
 }  // namespace
 
+const CLI::Validator& Fraction() {
+  static const CLI::Validator validator(
+      [](std::string& value) -> std::string {
+        double number = 0.0;
+        const char* end = value.data() + value.size();
+        const auto [ptr, ec] = std::from_chars(value.data(), end, number);
+        if (ec != std::errc() || ptr != end || !(number >= 0.0 && number <= 1.0))
+          return "expected a fraction in [0, 1], got '" + value + "'";
+        return "";
+      },
+      "FRACTION");
+  return validator;
+}
+
 const CLI::Validator& PositiveNumber() {
   static const CLI::Validator validator = NumberAtLeast(0.0, false, "POSITIVE");
   return validator;

@@ -74,6 +74,12 @@ for f in dr.png dr.tif dr_coverage.tif dr_coverage.png dr.json; do
   [ -s "$work/mosaic/$f" ] || fail "mosaic did not write $f"
 done
 grep -q "consistency" "$work/out" || fail "mosaic did not print its consistency: $(cat "$work/out")"
+# --tif-min-saving reaches the GeoTIFF writer: 1 stores every tile (a larger file), 0 compresses all.
+expect 0 "" -- "$bin" mosaic "$work/a" --resolution 0.5 --tif-min-saving 1 --out "$work/mosaic/stored"
+expect 0 "" -- "$bin" mosaic "$work/a" --resolution 0.5 --tif-min-saving 0 --out "$work/mosaic/deflated"
+[ "$(stat -c %s "$work/mosaic/stored.tif")" -gt "$(stat -c %s "$work/mosaic/deflated.tif")" ] ||
+  fail "--tif-min-saving 1 did not store the tiles uncompressed"
+expect 2 "tif-min-saving: expected a fraction in .0, 1., got 'nan'" -- "$bin" mosaic "$work/a" --tif-min-saving nan --out "$work/mosaic/x"
 expect 0 "" -- "$bin" mosaic "$work/a" --truth --seabed bathymetry --resolution 0.5 --out "$work/mosaic/truth.png"
 [ -s "$work/mosaic/truth.tif" ] || fail "mosaic --out truth.png did not write truth.tif"
 expect 0 "" -- "$bin" mosaic "$data/real/opensidescan/scotsman-iver2.xtf" --resolution 0.1 --out "$work/real"
