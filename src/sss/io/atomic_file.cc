@@ -4,12 +4,16 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <mutex>
 #include <random>
+#include <set>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "sss/core/error.h"
 
@@ -20,17 +24,39 @@ namespace fs = std::filesystem;
 
 std::string ErrnoText(int error) { return std::generic_category().message(error); }
 
-// Flushes the file's data to the device so the rename below never exposes an empty file after a
-// power loss.
+// Flushes the file's (or folder's) data to the device so the rename below never exposes an empty
+// file after a power loss.
 // Errors name `destination`, not the temporary file the user never asked for.
-void SyncFile(const fs::path& temp_path, const fs::path& destination) {
-  const int fd = ::open(temp_path.c_str(), O_RDONLY | O_CLOEXEC);
+void SyncFile(const fs::path& temp_path, const fs::path& destination, int flags = O_RDONLY) {
+  const int fd = ::open(temp_path.c_str(), flags | O_CLOEXEC);
   if (fd < 0)
     throw InputError(destination.string(), "", "cannot reopen to flush: " + ErrnoText(errno));
   const int result = ::fsync(fd);
   const int error = errno;
   ::close(fd);
   if (result != 0) throw InputError(destination.string(), "", "cannot flush: " + ErrnoText(error));
+}
+
+// Starts writing the file's dirty pages to the device without waiting (Linux; elsewhere nothing:
+// DeferredFlush::Flush then does all the work).
+void StartWriteback(const fs::path& temp_path, const fs::path& destination) {
+#ifdef __linux__
+  const int fd = ::open(temp_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw InputError(destination.string(), "", "cannot reopen to flush: " + ErrnoText(errno));
+  ::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);  // a hint: errors show in Flush's fsync
+  ::close(fd);
+#else
+  (void)temp_path;
+  (void)destination;
+#endif
+}
+
+// `path` as an absolute, normalised string (without a trailing separator).
+std::string Normalised(const fs::path& path) {
+  std::string s = fs::absolute(path).lexically_normal().string();
+  while (s.size() > 1 && s.back() == fs::path::preferred_separator) s.pop_back();
+  return s;
 }
 
 void WriteAll(const fs::path& temp_path, const fs::path& destination, std::string_view content) {
@@ -49,11 +75,8 @@ void WriteAll(const fs::path& temp_path, const fs::path& destination, std::strin
     }
     written += static_cast<std::size_t>(n);
   }
-  const int result = ::fsync(fd);
-  const int error = errno;
-  if (::close(fd) != 0 || result != 0) {
-    throw InputError(destination.string(), "", "cannot flush file: " + ErrnoText(error));
-  }
+  if (::close(fd) != 0)  // flushed by WriteFileAtomicallyWith (now, or by a DeferredFlush)
+    throw InputError(destination.string(), "", "cannot write file: " + ErrnoText(errno));
 }
 
 void RemoveQuietly(const fs::path& path) {
@@ -62,6 +85,67 @@ void RemoveQuietly(const fs::path& path) {
 }
 
 }  // namespace
+
+struct DeferredFlush::State {
+  std::string folder;  // Normalised
+  mutable std::mutex mutex;
+  std::vector<fs::path> files;  // written and renamed, not yet flushed
+};
+
+namespace {
+
+// The live DeferredFlush scopes.
+std::mutex registry_mutex;
+std::vector<std::shared_ptr<DeferredFlush::State>>& Registry() {
+  static std::vector<std::shared_ptr<DeferredFlush::State>> registry;
+  return registry;
+}
+
+// The scope whose folder holds `path`, or null.
+std::shared_ptr<DeferredFlush::State> DeferredFor(const fs::path& path) {
+  std::lock_guard lock(registry_mutex);
+  if (Registry().empty()) return nullptr;
+  const std::string file = Normalised(path);
+  for (const std::shared_ptr<DeferredFlush::State>& state : Registry())
+    if (file.size() > state->folder.size() && file.compare(0, state->folder.size(), state->folder) == 0 &&
+        file[state->folder.size()] == fs::path::preferred_separator)
+      return state;
+  return nullptr;
+}
+
+}  // namespace
+
+DeferredFlush::DeferredFlush(const fs::path& folder) : state_(std::make_shared<State>()) {
+  state_->folder = Normalised(folder);
+  std::lock_guard lock(registry_mutex);
+  Registry().push_back(state_);
+}
+
+DeferredFlush::~DeferredFlush() {
+  std::lock_guard lock(registry_mutex);
+  std::erase(Registry(), state_);
+}
+
+void DeferredFlush::Flush() {
+  std::vector<fs::path> files;
+  {
+    std::lock_guard lock(state_->mutex);
+    files.swap(state_->files);
+  }
+  std::set<fs::path> folders;
+  for (const fs::path& file : files) {
+    SyncFile(file, file);
+    folders.insert(file.parent_path());
+  }
+  for (const fs::path& folder : folders) FlushFolder(folder);
+}
+
+size_t DeferredFlush::Pending() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->files.size();
+}
+
+void FlushFolder(const fs::path& path) { SyncFile(path, path, O_RDONLY | O_DIRECTORY); }
 
 void CreateOutputFolder(const fs::path& path, const std::string& where) {
   std::error_code error;
@@ -95,11 +179,16 @@ void WriteFileAtomically(const fs::path& path, std::string_view content) {
 void WriteFileAtomicallyWith(const fs::path& path,
                              const std::function<bool(const fs::path& temp_path)>& write) {
   const fs::path temp_path = UniqueSiblingPath(path, "tmp");
+  const std::shared_ptr<DeferredFlush::State> deferred = DeferredFor(path);
   try {
     if (!write(temp_path) || !fs::exists(temp_path)) {
       throw InputError(path.string(), "", "cannot write file (is the directory writable?)");
     }
-    SyncFile(temp_path, path);
+    if (deferred) {
+      StartWriteback(temp_path, path);
+    } else {
+      SyncFile(temp_path, path);
+    }
   } catch (...) {
     RemoveQuietly(temp_path);
     throw;
@@ -109,6 +198,10 @@ void WriteFileAtomicallyWith(const fs::path& path,
   if (error) {
     RemoveQuietly(temp_path);
     throw InputError(path.string(), "", "cannot replace file: " + error.message());
+  }
+  if (deferred) {
+    std::lock_guard lock(deferred->mutex);
+    deferred->files.push_back(path);
   }
 }
 

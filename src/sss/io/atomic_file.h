@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,36 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 void WriteFileAtomicallyWith(
     const std::filesystem::path& path,
     const std::function<bool(const std::filesystem::path& temp_path)>& write);
+
+// Defers the flushing of the files written atomically under `folder`, a folder that becomes
+// visible only as a whole (the run folder's temporary sibling, renamed into place at the end):
+// while this object lives, such a file is not flushed to the device before its rename (which
+// would keep its writer waiting for the disk); its write-back is started instead (Linux
+// sync_file_range, without waiting), and Flush() waits for all of them and their folders, once,
+// before the caller makes the folder visible. A folder given up on an error is never flushed.
+// Thread-safe: files may be written on any thread.
+class DeferredFlush {
+ public:
+  explicit DeferredFlush(const std::filesystem::path& folder);
+  ~DeferredFlush();
+  DeferredFlush(const DeferredFlush&) = delete;
+  DeferredFlush& operator=(const DeferredFlush&) = delete;
+
+  // Flushes (fsync) every file written under the folder since the last Flush, then their folders.
+  // Throws sss::InputError naming the file or folder that cannot be flushed.
+  void Flush();
+  // Files written under the folder and not yet flushed.
+  size_t Pending() const;
+
+  struct State;
+
+ private:
+  std::shared_ptr<State> state_;
+};
+
+// Flushes the folder `path` itself (fsync of its entries, e.g. after a rename into it). Throws
+// sss::InputError naming `path` when it cannot.
+void FlushFolder(const std::filesystem::path& path);
 
 // Creates `path` and its parents if missing. Throws sss::InputError naming `path` and `where`
 // (e.g. "--out") when it cannot: a file in the way, no permission.

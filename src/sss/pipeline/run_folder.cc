@@ -119,15 +119,18 @@ RunFolder::RunFolder(const fs::path& out) : out_(WithoutTrailingSeparator(out)) 
     throw InputError(name, "--out",
                      "cannot create a folder in " + parent.string() + ": " +
                          (error ? error.message() : std::string("it exists")));
+  flush_ = std::make_unique<io::DeferredFlush>(staging_);
 }
 
 RunFolder::~RunFolder() {
+  flush_.reset();
   if (committed_) return;
   std::error_code ignored;
   fs::remove_all(staging_, ignored);
 }
 
 void RunFolder::Commit() {
+  flush_->Flush();  // every file on the device before the folder is renamed into place
   std::error_code error;
   fs::path old;
   if (fs::exists(out_, error)) {
@@ -142,6 +145,7 @@ void RunFolder::Commit() {
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, error);
+  io::FlushFolder(out_.has_parent_path() ? out_.parent_path() : fs::path("."));  // the rename
 }
 
 std::vector<RunFileTask> RunFileTasks(const RunResult& r) {

@@ -1,15 +1,21 @@
 #pragma once
 // The run folder (docs/formats.md): written into a temporary sibling folder that is renamed to
 // its name only when everything is in it, so a run killed half-way leaves no folder that looks
-// complete. An existing run folder (one holding run.json) or an empty folder is replaced; any
+// complete. The files written into it are flushed to the device all at once just before that
+// rename (io::DeferredFlush), not one by one as they are written. An existing run folder (one holding run.json) or an empty folder is replaced; any
 // other existing path is refused, so a run never deletes a folder that is not its own.
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+namespace sss::io {
+class DeferredFlush;
+}
 
 namespace sss::pipeline {
 
@@ -27,11 +33,13 @@ class RunFolder {
 
   // Where the files go until Commit().
   const std::filesystem::path& staging() const { return staging_; }
-  // Renames the temporary folder to `out` (replacing an earlier run folder there).
+  // Flushes the files written into the temporary folder, then renames it to `out` (replacing an
+  // earlier run folder there).
   void Commit();
 
  private:
   std::filesystem::path out_, staging_;
+  std::unique_ptr<io::DeferredFlush> flush_;  // the staging folder's files
   bool committed_ = false;
 };
 
