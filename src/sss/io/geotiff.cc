@@ -11,6 +11,7 @@
 #include <libdeflate.h>
 #include <tiffio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -85,21 +86,26 @@ libdeflate_compressor* ThreadCompressor(int level) {
 }
 
 // The bytes of a tile DEFLATE tries before the whole tile is compressed (GeoTiffOptions::
-// min_deflate_saving): 8 KiB, 32 rows of a byte raster, 8 of a float one. On `paper`'s float
-// mosaic 8, 16 and 32 KiB stored the same tiles within 2 %.
+// min_deflate_saving): 8 KiB, as rows spread evenly over the tile (32 of a byte raster's 256, 8
+// of a float one's), so that a tile half without data (NaN, which compresses to nothing) is seen
+// as such whichever half it is.
 constexpr size_t kProbeBytes = 8192;
 
-// The tile as a zlib stream: DEFLATE level 1, or stored blocks when its first kProbeBytes
-// shrink by less than `min_saving` (0: always level 1).
-void CompressTile(const std::vector<uint8_t>& tile, double min_saving, std::vector<uint8_t>& out) {
+// The tile (kTilePx rows of `row_bytes`) as a zlib stream: DEFLATE level 1, or stored blocks when
+// its probe rows shrink by less than `min_saving` (0: always level 1).
+void CompressTile(const std::vector<uint8_t>& tile, size_t row_bytes, double min_saving, std::vector<uint8_t>& out) {
   int level = 1;
-  if (min_saving > 0.0 && tile.size() > kProbeBytes) {
-    thread_local std::vector<uint8_t> probe;
+  const size_t probe_rows = std::min<size_t>(kTilePx, std::max<size_t>(1, kProbeBytes / row_bytes));
+  if (min_saving > 0.0 && probe_rows < kTilePx) {
+    thread_local std::vector<uint8_t> rows, probe;
+    rows.resize(probe_rows * row_bytes);
+    for (size_t k = 0; k < probe_rows; ++k)
+      std::memcpy(rows.data() + k * row_bytes, tile.data() + (k * kTilePx / probe_rows) * row_bytes, row_bytes);
     libdeflate_compressor* fast = ThreadCompressor(1);
-    probe.resize(libdeflate_deflate_compress_bound(fast, kProbeBytes));
-    const size_t probe_bytes = libdeflate_deflate_compress(fast, tile.data(), kProbeBytes, probe.data(), probe.size());
+    probe.resize(libdeflate_deflate_compress_bound(fast, rows.size()));
+    const size_t probe_bytes = libdeflate_deflate_compress(fast, rows.data(), rows.size(), probe.data(), probe.size());
     // 0 = did not fit the bound's buffer (cannot happen): compress as usual.
-    if (probe_bytes > 0 && static_cast<double>(probe_bytes) > (1.0 - min_saving) * static_cast<double>(kProbeBytes))
+    if (probe_bytes > 0 && static_cast<double>(probe_bytes) > (1.0 - min_saving) * static_cast<double>(rows.size()))
       level = 0;
   }
   libdeflate_compressor* compressor = ThreadCompressor(level);
@@ -170,7 +176,7 @@ void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv
       for (int r = 0; r < rows; ++r)
         std::memcpy(tile.data() + static_cast<size_t>(r) * kTilePx * element, image.ptr(r0 + r) + c0 * element,
                     cols * element);
-      CompressTile(tile, compression.min_deflate_saving, compressed[k]);
+      CompressTile(tile, kTilePx * element, compression.min_deflate_saving, compressed[k]);
     }, workers);
     for (int k = 0; k < across * rows_of_tiles; ++k) {
       const uint32_t index = static_cast<uint32_t>((first + k / across) * across + k % across);

@@ -25,7 +25,8 @@ struct RasterGeoreference {
 // How WriteGeoTiff compresses its 256 x 256 tiles (DEFLATE, libdeflate level 1).
 struct GeoTiffOptions {
   int threads = 1;  // workers compressing tiles, 0 = all cores (the file is the same for any number)
-  // A tile whose first 8 KiB DEFLATE shrinks by less than this fraction is stored instead, in
+  // A tile whose DEFLATE shrinks 8 KiB of its rows (spread over the tile) by less than this
+  // fraction is stored instead, in
   // DEFLATE's uncompressed blocks (still a DEFLATE tile to any reader). Sonar speckle in float32
   // barely compresses: `paper`'s mosaic tiles with data shrink by 10-15 %, and compressing them is
   // two thirds of writing the file (docs/results.md, eighth sitting). 0 = compress every tile, 1.
