@@ -166,6 +166,12 @@ expect 0 "" -- "$bin" canonical "$work/line.jsf" --out "$work/jsf_canonical"
 [ -s "$work/jsf_canonical/line.png" ] && [ -s "$work/jsf_canonical/line_mask.png" ] || fail "canonical of the JSF file wrote no images"
 expect 0 "" -- "$bin" mosaic "$work/line.jsf" --resolution 0.25 --out "$work/jsf_mosaic"
 [ -s "$work/jsf_mosaic.tif" ] || fail "mosaic of the JSF file wrote no GeoTIFF"
+# Its PNG and GeoTIFF are the process's first uses of OpenCV's image codecs and of GDAL, written on
+# two threads: both register GDAL's drivers, which crashed (exit 139) in about half of the runs
+# until the two were made one registration (io::RegisterGdalAndCodecsOnce). Ten more runs.
+for k in 1 2 3 4 5 6 7 8 9 10; do
+  expect 0 "" -- "$bin" mosaic "$work/line.jsf" --resolution 0.25 --out "$work/jsf_mosaic_$k"
+done
 expect 0 "" -- "$bin" match "$work/line.jsf" --no-pictures --out "$work/jsf_match"
 grep -q "0 overlapping pairs" "$work/out" || fail "match on one JSF line should report 0 overlapping pairs: $(cat "$work/out")"
 head -c 3000 /dev/zero | tr '\0' 'U' > "$work/noise.jsf"

@@ -178,7 +178,7 @@ void WriteGeoPackage(const fs::path& path, const std::vector<Layer>& layers,
     throw std::invalid_argument("WriteGeoPackage: " + error);
   }
   for (const Layer& layer : layers) CheckLayer(layer);
-  io::RegisterGdalOnce();
+  io::RegisterGdalAndCodecsOnce();
   std::optional<ScopedThreadConfigOption> timestamp;
   if (!options.last_change_utc.empty())
     timestamp.emplace("OGR_CURRENT_DATE", options.last_change_utc);

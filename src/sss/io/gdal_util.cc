@@ -1,5 +1,7 @@
 #include "sss/io/gdal_util.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <gdal.h>
@@ -14,10 +16,11 @@ namespace {
 constexpr GIntBig kGdalCacheBytes = GIntBig{64} << 20;  // 64 MiB
 }  // namespace
 
-void RegisterGdalOnce() {
+void RegisterGdalAndCodecsOnce() {
   static std::once_flag once;
   std::call_once(once, [] {
     GDALAllRegister();
+    cv::haveImageWriter(".png");  // builds OpenCV's codec registry (GDALAllRegister again, here)
     // GDAL's block cache defaults to 5 % of the RAM and holds every block written until the file
     // is closed, i.e. a whole mosaic per GeoTIFF; our rasters are read and written in one
     // RasterIO each, so a small cache is as fast. GDAL_CACHEMAX, when set, still decides.

@@ -10,8 +10,13 @@
 
 namespace sss::io {
 
-// GDALAllRegister, once per process (thread-safe).
-void RegisterGdalOnce();
+// GDALAllRegister and OpenCV's image codec registry, once per process (thread-safe). OpenCV builds
+// its registry on the first imread / imencode / imwrite, and its GDAL decoder calls
+// GDALAllRegister there too: two threads making those first calls at once crashed inside GDAL's
+// registration (segfault in GDALRegister_WMS: `mosaic` of a JSF file, whose PNG and GeoTIFF are
+// written on two threads, in about half of the runs). So every use of GDAL's drivers or of
+// OpenCV's image codecs in the library calls this first.
+void RegisterGdalAndCodecsOnce();
 
 // Collects this thread's GDAL errors (CE_Failure and worse) while in scope instead of letting
 // GDAL print them, so they end up in one sss::InputError.

@@ -238,7 +238,7 @@ void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoref
   CheckWritable(image, georef);
   if (const std::string error = options.Check(); !error.empty())
     throw std::invalid_argument("WriteGeoTiff: " + error);
-  RegisterGdalOnce();
+  RegisterGdalAndCodecsOnce();
   WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
     WriteWithGdal(temp_path, path, image, georef, nodata, options);
     return true;
@@ -247,7 +247,7 @@ void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoref
 
 cv::Mat ReadGeoTiff(const fs::path& path, RasterGeoreference* georef,
                     std::optional<double>* nodata) {
-  RegisterGdalOnce();
+  RegisterGdalAndCodecsOnce();
   ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", errors.Describe(what));

@@ -10,6 +10,7 @@
 
 #include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
+#include "sss/io/gdal_util.h"
 
 namespace sss::io {
 
@@ -20,6 +21,7 @@ void WriteImageFile(const std::string& path_string, const cv::Mat& image) {
   if (extension != ".png" && extension != ".jpg" && extension != ".jpeg")
     throw InputError(path.string(), "--out", "expected a .png or .jpg file name");
   std::vector<uchar> buffer;
+  RegisterGdalAndCodecsOnce();
   if (!cv::imencode(extension, image, buffer, {cv::IMWRITE_JPEG_QUALITY, 90}))
     throw std::runtime_error("cannot encode " + path.string());
   WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buffer.data()), buffer.size()));

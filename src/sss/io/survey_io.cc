@@ -21,6 +21,7 @@
 #include "sss/io/atomic_file.h"
 #include "sss/io/correspondences_csv.h"
 #include "sss/io/csv.h"
+#include "sss/io/gdal_util.h"
 #include "sss/io/trajectory_csv.h"
 
 namespace sss::io {
@@ -211,6 +212,7 @@ Json SurveyJson(const Survey& survey) {
 }
 
 void WriteFloatTiff(const fs::path& path, const cv::Mat_<float>& image) {
+  RegisterGdalAndCodecsOnce();
   WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
     try {
       return cv::imwrite(temp_path.string(), image);
@@ -516,6 +518,7 @@ fs::path RequireFile(const fs::path& dir, const fs::path& relative, const std::s
 
 cv::Mat_<float> ReadFloatTiff(const fs::path& path) {
   cv::Mat image;
+  RegisterGdalAndCodecsOnce();
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& error) {

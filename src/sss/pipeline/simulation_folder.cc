@@ -10,6 +10,7 @@
 #include "sss/geo/local_frame.h"
 #include "sss/io/csv.h"
 #include "sss/io/fixes_csv.h"
+#include "sss/io/gdal_util.h"
 #include "sss/io/survey_io.h"
 #include "sss/sim/sim_config.h"
 #include "sss/viz/preview.h"
@@ -19,6 +20,7 @@ namespace {
 
 std::string EncodePng(const cv::Mat& image, const std::string& what) {
   std::vector<uchar> buffer;
+  io::RegisterGdalAndCodecsOnce();
   if (!cv::imencode(".png", image, buffer)) throw std::runtime_error("cannot encode " + what);
   return std::string(buffer.begin(), buffer.end());
 }

@@ -15,6 +15,7 @@
 #include "sss/io/atomic_file.h"
 #include "sss/eval/run_checks.h"
 #include "sss/io/csv.h"
+#include "sss/io/gdal_util.h"
 #include "sss/io/geotiff.h"
 #include "sss/mosaic/mosaic.h"
 #include "sss/slam/loop_closures_csv.h"
@@ -58,6 +59,7 @@ std::string Base64(const std::vector<uchar>& bytes) {
 // The mosaic PNG as a JPEG data URI, downscaled to kMaxMosaicWidthPx; empty when absent.
 std::string MosaicDataUri(const fs::path& path) {
   if (!fs::exists(path)) return "";
+  io::RegisterGdalAndCodecsOnce();
   cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   if (image.empty()) return "";
   if (image.cols > kMaxMosaicWidthPx) {
@@ -242,6 +244,7 @@ std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& 
     const fs::path png = run_dir / name;
     if (!*grid || !fs::exists(png)) return "";
     Layer l;
+    io::RegisterGdalAndCodecsOnce();
     l.image = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
     l.g = (*grid)->g;
     if (l.image.empty()) return "";
@@ -300,6 +303,7 @@ std::string SeamCrops(const fs::path& run_dir, const std::optional<MosaicGrid>& 
   if (chosen.empty()) return "";
   auto uri = [](const cv::Mat& image) {
     std::vector<uchar> jpeg;
+    io::RegisterGdalAndCodecsOnce();
     cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, kMosaicJpegQuality});
     return "data:image/jpeg;base64," + Base64(jpeg);
   };
