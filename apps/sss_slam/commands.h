@@ -10,9 +10,10 @@ namespace sss::app {
 
 using CommandRunner = std::function<int()>;
 
-// Option validators with one-line messages: a number > 0, and a number >= 0.
+// Option validators with one-line messages: a number > 0, a number in [0, 1], a number >= 0
+// (finite: not NaN, not inf).
 const CLI::Validator& PositiveNumber();
-const CLI::Validator& Fraction();  // a number in [0, 1] (not NaN)
+const CLI::Validator& Fraction();
 const CLI::Validator& NonNegativeNumber();
 
 // `--threads N` (N > 0) also bounds OpenCV's own pool (its parallel loops in SIFT, the Gaussian

@@ -26,10 +26,10 @@ struct RasterGeoreference {
 struct GeoTiffOptions {
   int threads = 1;  // workers compressing tiles, 0 = all cores (the file is the same for any number)
   // A tile whose DEFLATE shrinks 8 KiB of its rows (spread over the tile) by less than this
-  // fraction is stored instead, in
-  // DEFLATE's uncompressed blocks (still a DEFLATE tile to any reader). Sonar speckle in float32
-  // barely compresses: `paper`'s mosaic tiles with data shrink by 10-15 %, and compressing them is
-  // two thirds of writing the file (docs/results.md, eighth sitting). 0 = compress every tile, 1.
+  // fraction is stored instead, in DEFLATE's uncompressed blocks (still a DEFLATE tile to any
+  // reader). Sonar speckle in float32 barely compresses: `paper`'s mosaic tiles with data shrink
+  // by 10-15 %, and compressing them took 0.32 of the float mosaic's 0.34 s of DEFLATE
+  // (docs/formats.md, "GeoTIFF rasters"). 0 = compress every tile; fraction, 1.
   double min_deflate_saving = 0.12;
 
   std::string Check() const;  // empty when valid, else what is wrong
