@@ -7,12 +7,16 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <mutex>
 #include <random>
 #include <set>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "sss/core/error.h"
@@ -35,21 +39,6 @@ void SyncFile(const fs::path& temp_path, const fs::path& destination, int flags 
   const int error = errno;
   ::close(fd);
   if (result != 0) throw InputError(destination.string(), "", "cannot flush: " + ErrnoText(error));
-}
-
-// Starts writing the file's dirty pages to the device without waiting (Linux; elsewhere nothing:
-// DeferredFlush::Flush then does all the work).
-void StartWriteback(const fs::path& temp_path, const fs::path& destination) {
-#ifdef __linux__
-  const int fd = ::open(temp_path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw InputError(destination.string(), "", "cannot reopen to flush: " + ErrnoText(errno));
-  ::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);  // a hint: errors show in Flush's fsync
-  ::close(fd);
-#else
-  (void)temp_path;
-  (void)destination;
-#endif
 }
 
 // `path` as an absolute, normalised string (without a trailing separator).
@@ -89,7 +78,38 @@ void RemoveQuietly(const fs::path& path) {
 struct DeferredFlush::State {
   std::string folder;  // Normalised
   mutable std::mutex mutex;
-  std::vector<fs::path> files;  // written and renamed, not yet flushed
+  std::condition_variable changed;  // a file queued, one flushed, or stop
+  std::vector<fs::path> files;      // written and renamed since the last Flush
+  std::deque<fs::path> queue;       // of those, the ones the flusher has not reached yet
+  bool flushing = false;            // the flusher is inside an fsync
+  bool stop = false;
+  std::exception_ptr error;         // the flusher's first failure since the last Flush
+  std::thread flusher;
+
+  // The flusher: each file as soon as it is queued (the first fsync after much writing waits
+  // for the device, e.g. a virtual disk whose host flushes its cache: ~0.1 s for `paper`'s
+  // files, off the threads that compute).
+  void Run() {
+    std::unique_lock lock(mutex);
+    for (;;) {
+      changed.wait(lock, [&] { return stop || !queue.empty(); });
+      if (stop) return;
+      const fs::path file = std::move(queue.front());
+      queue.pop_front();
+      flushing = true;
+      lock.unlock();
+      std::exception_ptr failure;
+      try {
+        SyncFile(file, file);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      lock.lock();
+      flushing = false;
+      if (!error) error = failure;
+      changed.notify_all();
+    }
+  }
 };
 
 namespace {
@@ -117,21 +137,36 @@ std::shared_ptr<DeferredFlush::State> DeferredFor(const fs::path& path) {
 
 DeferredFlush::DeferredFlush(const fs::path& folder) : state_(std::make_shared<State>()) {
   state_->folder = Normalised(folder);
+  state_->flusher = std::thread([state = state_.get()] { state->Run(); });
   std::lock_guard lock(registry_mutex);
   Registry().push_back(state_);
 }
 
 DeferredFlush::~DeferredFlush() {
-  std::lock_guard lock(registry_mutex);
-  std::erase(Registry(), state_);
+  {
+    std::lock_guard lock(registry_mutex);
+    std::erase(Registry(), state_);
+  }
+  {
+    std::lock_guard lock(state_->mutex);
+    state_->stop = true;  // the files not reached yet are not flushed (a folder given up)
+  }
+  state_->changed.notify_all();
+  state_->flusher.join();
 }
 
 void DeferredFlush::Flush() {
   std::vector<fs::path> files;
+  std::exception_ptr error;
   {
-    std::lock_guard lock(state_->mutex);
+    std::unique_lock lock(state_->mutex);
+    state_->changed.wait(lock, [&] { return state_->queue.empty() && !state_->flushing; });
     files.swap(state_->files);
+    error.swap(state_->error);
   }
+  if (error) std::rethrow_exception(error);
+  // Each file once more, here: quick when the flusher has written it (nothing is dirty), and an
+  // error that happened to it since (e.g. the file is gone) names it, whatever the timing.
   std::set<fs::path> folders;
   for (const fs::path& file : files) {
     SyncFile(file, file);
@@ -184,11 +219,7 @@ void WriteFileAtomicallyWith(const fs::path& path,
     if (!write(temp_path) || !fs::exists(temp_path)) {
       throw InputError(path.string(), "", "cannot write file (is the directory writable?)");
     }
-    if (deferred) {
-      StartWriteback(temp_path, path);
-    } else {
-      SyncFile(temp_path, path);
-    }
+    if (!deferred) SyncFile(temp_path, path);  // else flushed after the rename, by the flusher
   } catch (...) {
     RemoveQuietly(temp_path);
     throw;
@@ -200,8 +231,12 @@ void WriteFileAtomicallyWith(const fs::path& path,
     throw InputError(path.string(), "", "cannot replace file: " + error.message());
   }
   if (deferred) {
-    std::lock_guard lock(deferred->mutex);
-    deferred->files.push_back(path);
+    {
+      std::lock_guard lock(deferred->mutex);
+      deferred->files.push_back(path);
+      deferred->queue.push_back(path);
+    }
+    deferred->changed.notify_all();
   }
 }
 

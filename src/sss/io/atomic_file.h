@@ -24,11 +24,13 @@ void WriteFileAtomicallyWith(
 
 // Defers the flushing of the files written atomically under `folder`, a folder that becomes
 // visible only as a whole (the run folder's temporary sibling, renamed into place at the end):
-// while this object lives, such a file is not flushed to the device before its rename (which
-// would keep its writer waiting for the disk); its write-back is started instead (Linux
-// sync_file_range, without waiting), and Flush() waits for all of them and their folders, once,
-// before the caller makes the folder visible. A folder given up on an error is never flushed.
-// Thread-safe: files may be written on any thread.
+// while this object lives, such a file is not flushed before its rename (which would keep its
+// writer waiting for the disk) but right after it, on a thread of this object's own, so that the
+// wait for the device overlaps the work still to do. Flush() waits for that thread, flushes
+// every file once more itself (quick: nothing is left dirty; an error since, e.g. a file gone,
+// names the file whatever the timing) and then their folders, once, before the caller makes the
+// folder visible. A folder given up on an error is not flushed further (the destructor stops the
+// thread after the file it is flushing). Thread-safe: files may be written on any thread.
 class DeferredFlush {
  public:
   explicit DeferredFlush(const std::filesystem::path& folder);
