@@ -515,6 +515,13 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.ate_slam = slam::AbsoluteTrajectoryError(r.graph.corrected, survey.truth->trajectory);
   }
 
+  // With the files in one pool, the run's files (largest first) are written by this thread while
+  // it would otherwise wait for the DR mosaic to be drawn (`paper`: ~0.2 s with a core idle); the
+  // rest go into the pool below.
+  std::vector<RunFileTask> run_files;
+  size_t run_files_early = 0;  // of run_files' reverse order (the largest first), written already
+  double run_files_early_s = 0.0;
+  if (files_in_one_pool) run_files = RunFileTasks(r);
   if (folder && !files_in_one_pool) {
     stages.Progress("writing", 0.75);
     r.files_written = WriteRunFiles(r, folder->staging());
@@ -567,6 +574,14 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       }
       for (MosaicStage& stage : m) stage.draw_s = draw_s;
     } else if (dr_files.valid()) {  // the DR mosaic drawn alongside: the SLAM one now (files below)
+      const auto early_start = std::chrono::steady_clock::now();
+      while (run_files_early < run_files.size() &&
+             dr_drawn.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+        const RunFileTask& file = run_files[run_files.size() - 1 - run_files_early];
+        file.write(folder->staging() / file.name);
+        ++run_files_early;
+      }
+      run_files_early_s = since(early_start);
       dr_drawn.wait();
       m[1] = std::move(BuildMosaics(survey, {along[1]}, r.match.matched.canonical, options.matching.canonical,
                                     options.mosaic, request.keep_canonical ? nullptr : &r.match.matched.canonical)[0]);
@@ -606,6 +621,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     std::vector<std::pair<std::string, double>> parts;
     if (draw_alongside_s > 0.0) {
       parts = {{"DR mosaic drawn alongside the back end", draw_alongside_s}, {"SLAM mosaic drawn", r.mosaic_slam->draw_s}};
+      if (run_files_early > 0)
+        parts.emplace_back(fmt::format("{} of the run's files written meanwhile", run_files_early), run_files_early_s);
       if (!files_in_one_pool) parts.emplace_back("files", files_s);
     } else {
       parts = {{"draw", r.mosaic_dr->draw_s},
@@ -621,14 +638,14 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     // The longest first, whichever thread is free taking the next: the SLAM mosaic's GeoTIFF
     // (paper: ~0.45 s of DEFLATE), the GeoPackage (~0.35 s, listed last of the run's files), the
     // mosaic's PNG overview (~0.25 s), the other run files largest first, the coverage files.
-    const std::vector<RunFileTask> run_files = RunFileTasks(r);
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
         (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, TiffWith(options.geotiff, 1));
     std::vector<std::function<void()>> pool = {slam_files[0].write};
-    for (auto it = run_files.rbegin(); it != run_files.rend(); ++it) {
+    for (auto it = run_files.rbegin() + static_cast<std::ptrdiff_t>(run_files_early); it != run_files.rend(); ++it) {
       pool.push_back([&, it] { it->write(folder->staging() / it->name); });
-      if (it == run_files.rbegin()) pool.push_back(slam_files[1].write);
+      if (pool.size() == 2) pool.push_back(slam_files[1].write);
     }
+    if (pool.size() == 1) pool.push_back(slam_files[1].write);
     for (size_t k = 2; k < slam_files.size(); ++k) pool.push_back(slam_files[k].write);
     ParallelFor(0, static_cast<int>(pool.size()), [&](int k) { pool[k](); }, options.threads);
     const double dr_files_s = dr_files.get();  // rethrows the DR mosaic's error
@@ -639,10 +656,13 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     for (const char* base : {"mosaic_dr", "mosaic_slam"})
       for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
         r.files_written.push_back(std::string(base) + suffix);
+    const std::string early =
+        run_files_early == 0 ? std::string()
+                             : fmt::format(", {} of the run's before, while the DR mosaic was being drawn", run_files_early);
     stages.Done("write",
-                fmt::format("{} files (the run's and the SLAM mosaic's, together; the DR mosaic's alongside the "
+                fmt::format("{} files (the run's and the SLAM mosaic's, together{}; the DR mosaic's alongside the "
                             "back end)",
-                            r.files_written.size()),
+                            r.files_written.size(), early),
                 {{"DR mosaic's files", dr_files_s}});
   }
   r.stages = stages.Take();
