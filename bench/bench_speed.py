@@ -5,8 +5,8 @@ Builds the baseline commit (default c1e6087, the code before the speed work) in 
 under BUILD_DIR once, simulates each preset, then runs the baseline and the current binary in
 turn, ROUNDS times, with both mosaics. Wall time, CPU time (user + system) and peak RSS come
 from wait4 (whole process); the stage times and the ATE from each run's run.json. Prints the
-medians, the speed-up (wall; CPU alongside), the memory, the ATE of both, and the current
-binary's stages side by side for every preset.
+medians, the speed-up (wall; CPU and each round's own ratio alongside), the memory, the ATE of
+both, and the current binary's stages side by side for every preset.
 
 Usage: bench_speed.py BUILD_DIR [--rounds N] [--baseline COMMIT] [--presets P ...] [--no-baseline]
        (default: 3 rounds, c1e6087, presets paper)
@@ -116,6 +116,12 @@ def main():
         print(f"    speed-up {median(base, 0) / median(cur, 0):.2f}x (target >= 5x), peak memory "
               f"{median(cur, 1):.0f} MiB (target <= 500 MiB), ATE SLAM "
               f"{100.0 * (cur[-1][2]['ate_m']['slam'] / base[-1][2]['ate_m']['slam'] - 1.0):+.1f} % against the baseline")
+        # Each round runs the two back to back: its ratio sees the same load of other guests on a
+        # shared host, which the medians above, taken minutes apart, do not (for reading the noise;
+        # the target is the line above).
+        pairs = sorted(b[0] / c[0] for b, c in zip(base, cur))
+        print(f"    the rounds' own ratios: {', '.join(f'{x:.2f}x' for x in pairs)} (median "
+              f"{statistics.median(pairs):.2f}x)")
         # CPU seconds (user + system, wait4) move less with the load of other guests on a shared
         # host than wall time does; for comparing sittings, not a target.
         print(f"    CPU: {median(base, 3) / median(cur, 3):.2f}x less (baseline {median(base, 3):.2f} s, current "
