@@ -1,8 +1,9 @@
 #pragma once
 // The run folder (docs/formats.md): written into a temporary sibling folder that is renamed to
 // its name only when everything is in it, so a run killed half-way leaves no folder that looks
-// complete. The files written into it are flushed to the device all at once just before that
-// rename (io::DeferredFlush), not one by one as they are written. An existing run folder (one
+// complete. The files written into it are flushed to the device by a thread of their own as
+// they are renamed into it, and all of them are on the device before the folder's own rename
+// (io::DeferredFlush), not each by its writer before its rename. An existing run folder (one
 // holding run.json) or an empty folder is replaced; any other existing path is refused, so a run
 // never deletes a folder that is not its own.
 
