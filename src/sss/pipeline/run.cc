@@ -635,9 +635,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   }
   if (files_in_one_pool) {
     stages.Progress("writing", 0.9);
-    // The longest first, whichever thread is free taking the next: the SLAM mosaic's GeoTIFF
-    // (paper: ~0.45 s of DEFLATE), the GeoPackage (~0.35 s, listed last of the run's files), the
-    // mosaic's PNG overview (~0.25 s), the other run files largest first, the coverage files.
+    // The longest first, whichever thread is free taking the next: the SLAM mosaic's GeoTIFF, the
+    // largest run file not written yet (the GeoPackage, ~0.3 s, when the DR mosaic's wait was too
+    // short for it), the mosaic's PNG overview, the other run files largest first, the coverage files.
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
         (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, TiffWith(options.geotiff, 1));
     std::vector<std::function<void()>> pool = {slam_files[0].write};
