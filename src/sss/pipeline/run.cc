@@ -621,8 +621,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     std::vector<std::pair<std::string, double>> parts;
     if (draw_alongside_s > 0.0) {
       parts = {{"DR mosaic drawn alongside the back end", draw_alongside_s}, {"SLAM mosaic drawn", r.mosaic_slam->draw_s}};
-      if (run_files_early > 0)
-        parts.emplace_back(fmt::format("{} of the run's files written meanwhile", run_files_early), run_files_early_s);
+      if (run_files_early > 0) parts.emplace_back("run files written meanwhile", run_files_early_s);
       if (!files_in_one_pool) parts.emplace_back("files", files_s);
     } else {
       parts = {{"draw", r.mosaic_dr->draw_s},
@@ -656,13 +655,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     for (const char* base : {"mosaic_dr", "mosaic_slam"})
       for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
         r.files_written.push_back(std::string(base) + suffix);
-    const std::string early =
-        run_files_early == 0 ? std::string()
-                             : fmt::format(", {} of the run's before, while the DR mosaic was being drawn", run_files_early);
+    // (How many of the run's files the DR mosaic's wait took depends on timing: not in the
+    // summary, which is the same for the same input, only in the parts' seconds.)
     stages.Done("write",
-                fmt::format("{} files (the run's and the SLAM mosaic's, together{}; the DR mosaic's alongside the "
-                            "back end)",
-                            r.files_written.size(), early),
+                fmt::format("{} files (the run's, the largest first while the DR mosaic was still being drawn, and "
+                            "the SLAM mosaic's; the DR mosaic's alongside the back end)",
+                            r.files_written.size()),
                 {{"DR mosaic's files", dr_files_s}});
   }
   r.stages = stages.Take();
