@@ -224,6 +224,78 @@ TEST(GeoJsonTest, TrajectoriesFeatureCollectionIsRfc7946LonLat) {
   EXPECT_EQ(text, TrajectoriesGeoJson({{"dr", dr}, {"slam", slam}}, frame));
 }
 
+// The text is written directly, not through nlohmann::json's document model as before: the same
+// document, numbers in that model's layout with the shortest digits that read back exactly.
+TEST(GeoJsonTest, TextIsTheJsonLibrarysDocumentWithShortestNumbers) {
+  using OrderedJson = nlohmann::ordered_json;
+  // Numbers whose Grisu2 digits (the model's) are the shortest: there the text is byte for byte
+  // the model's dump.
+  const std::vector<double> numbers = {0.0, -0.0, 1.0, -2.5, 0.1, 1234.0, 3.141592653589793, 1e15, 9.99e14,
+                                       1e16, 1.5e16, 123456789012345.6, 1e-4, 1.5e-4, 1e-5, 2.5e-7, 5e-324,
+                                       1.7976931348623157e308, 2.2250738585072014e-308, 100.0, 0.30000000000000004,
+                                       -1e21, 6.02214076e23, 59.008123456, -122.123456789, 1e-9, 17.000000001};
+  Layer points{"points", GeometryType::kPoint, {{"x", FieldType::kReal}, {"n", FieldType::kInteger},
+                                                {"label \"q\"", FieldType::kString}}, {}};
+  Layer lines{"lines", GeometryType::kLineString, {}, {}};
+  for (size_t k = 0; k < numbers.size(); ++k) {
+    const LonLat position{numbers[k] / 1e3, numbers[(k + 7) % numbers.size()] / 1e4};
+    points.features.push_back({{position}, {numbers[k], static_cast<int>(k) - 5,
+                                            std::string(k % 2 ? "a\"b\\c\n" : "s\xc3\xa4") + std::to_string(k)}});
+  }
+  points.features.push_back({{{18.0, 59.0}}, {std::nan(""), -2147483647 - 1, std::string()}});
+  lines.features.push_back({{{18.0, 59.0}, {18.5, 59.25}, {-0.0, 1e-12}}, {}});
+  // Positions of a survey (1e-9 deg steps), where Grisu2 sometimes gives 17 digits.
+  Layer pings{"pings", GeometryType::kPoint, {{"t", FieldType::kReal}}, {}};
+  for (int k = 0; k < 20000; ++k)
+    pings.features.push_back({{{11.45 + k * 3.7e-8, 58.25 + k * 4.6e-6}}, {1000.0 + k * 0.05}});
+
+  // The document model, as the writer built it before.
+  auto model = [](const std::vector<const Layer*>& layers) {
+    auto position = [](const LonLat& p) {
+      return OrderedJson::array({std::round(p.longitude_deg * 1e9) / 1e9, std::round(p.latitude_deg * 1e9) / 1e9});
+    };
+    std::string text = R"({"type":"FeatureCollection","name":"mixed","features":[)";
+    bool first = true;
+    for (const Layer* layer : layers)
+      for (const Feature& feature : layer->features) {
+        OrderedJson json;
+        json["type"] = "Feature";
+        OrderedJson geometry;
+        if (layer->geometry == GeometryType::kPoint) {
+          geometry["type"] = "Point";
+          geometry["coordinates"] = position(feature.positions[0]);
+        } else {
+          geometry["type"] = "LineString";
+          OrderedJson coordinates = OrderedJson::array();
+          for (const LonLat& p : feature.positions) coordinates.push_back(position(p));
+          geometry["coordinates"] = coordinates;
+        }
+        json["geometry"] = geometry;
+        OrderedJson properties = OrderedJson::object();
+        for (size_t k = 0; k < layer->fields.size(); ++k) {
+          const FieldValue& v = feature.values[k];
+          const std::string& key = layer->fields[k].name;
+          if (const double* d = std::get_if<double>(&v)) properties[key] = std::isfinite(*d) ? OrderedJson(*d) : OrderedJson(nullptr);
+          else if (const int* i = std::get_if<int>(&v)) properties[key] = *i;
+          else properties[key] = std::get<std::string>(v);
+        }
+        json["properties"] = properties;
+        text += first ? "\n" : ",\n";
+        text += json.dump();
+        first = false;
+      }
+    return text + "\n]}\n";
+  };
+  EXPECT_EQ(GeoJson({points, lines}, "mixed"), model({&points, &lines}));
+  const std::string text = GeoJson({points, lines, pings}, "mixed");
+  const std::string before = model({&points, &lines, &pings});
+  EXPECT_EQ(OrderedJson::parse(text), OrderedJson::parse(before));  // the same document, every number exact
+  EXPECT_LT(text.size(), before.size());                            // some of Grisu2's 17 digits are fewer here
+  const OrderedJson parsed = OrderedJson::parse(text);
+  for (size_t k = 0; k < numbers.size(); ++k)
+    EXPECT_EQ(parsed["features"][k]["properties"]["x"].get<double>(), numbers[k]) << k;
+}
+
 TEST(GeoJsonTest, FilesReadBackWithGdal) {
   const ScratchDir scratch;
   const geo::LocalFrame frame(Origin());

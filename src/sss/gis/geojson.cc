@@ -1,6 +1,10 @@
 #include "sss/gis/geojson.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "sss/io/atomic_file.h"
@@ -8,36 +12,83 @@
 namespace sss::gis {
 namespace {
 
-using Json = nlohmann::ordered_json;  // members in written order: "type" first
+using Json = nlohmann::ordered_json;
 
 // 1e-9 deg is 0.1 mm on the ground; the rounding keeps the text short without losing anything a
 // GIS can show.
 double RoundDegrees(double deg) { return std::round(deg * 1e9) / 1e9; }
 
-Json Position(const LonLat& p) {
-  return Json::array({RoundDegrees(p.longitude_deg), RoundDegrees(p.latitude_deg)});
-}
-
-Json Geometry(GeometryType type, const std::vector<LonLat>& positions) {
-  Json geometry;
-  if (type == GeometryType::kPoint) {
-    geometry["type"] = "Point";
-    geometry["coordinates"] = Position(positions.at(0));
+// A double in the layout nlohmann::json's dump() gives one (the document model this writer used
+// before: fixed notation while the decimal point falls at most 15 digits after the first digit
+// and at most 4 zeros before it, integral values with ".0", else d.ddde+NN with at least two
+// exponent digits; null when not finite), with the shortest digits that read back as the value
+// (std::to_chars). Where the model's Grisu2 gives more digits (11.450007876999999 for the
+// double nearest 11.450007877) the text is shorter, the value the same. Writing the text
+// directly: `paper`'s trajectories.geojson (7 MB) in ~0.02 s instead of ~0.11 s of CPU.
+void AppendNumber(std::string& out, double x) {
+  if (!std::isfinite(x)) {  // as the document model writes NaN and infinities
+    out += "null";
+    return;
+  }
+  if (std::signbit(x)) out += '-', x = -x;
+  if (x == 0.0) {
+    out += "0.0";
+    return;
+  }
+  char scientific[32];  // shortest round trip, "d.ddde+XX"
+  const char* const begin = scientific;
+  const char* const end = std::to_chars(scientific, scientific + sizeof scientific, x, std::chars_format::scientific).ptr;
+  const char* const e = std::find(begin, end, 'e');
+  std::string digits(1, scientific[0]);
+  if (e - begin > 2) digits.append(begin + 2, e);
+  int exponent = 0;
+  std::from_chars(e + 1 + (e[1] == '+'), end, exponent);
+  const int k = static_cast<int>(digits.size());
+  const int n = exponent + 1;  // the decimal point's position after the first digit
+  constexpr int kMinExp = -4, kMaxExp = 15;
+  if (k <= n && n <= kMaxExp) {
+    out += digits;
+    out.append(static_cast<size_t>(n - k), '0');
+    out += ".0";
+  } else if (0 < n && n <= kMaxExp) {
+    out.append(digits, 0, static_cast<size_t>(n));
+    out += '.';
+    out.append(digits, static_cast<size_t>(n));
+  } else if (kMinExp < n && n <= 0) {
+    out += "0.";
+    out.append(static_cast<size_t>(-n), '0');
+    out += digits;
   } else {
-    geometry["type"] = "LineString";
-    Json coordinates = Json::array();
-    for (const LonLat& p : positions) coordinates.push_back(Position(p));
-    geometry["coordinates"] = std::move(coordinates);
+    out += digits[0];
+    if (k > 1) {
+      out += '.';
+      out.append(digits, 1);
+    }
+    const int shown = n - 1;
+    out += shown < 0 ? "e-" : "e+";
+    const int magnitude = std::abs(shown);
+    if (magnitude < 10) out += '0';
+    out += std::to_string(magnitude);
   }
-  return geometry;
 }
 
-Json Value(const FieldValue& value) {
+void AppendPosition(std::string& out, const LonLat& p) {
+  out += '[';
+  AppendNumber(out, RoundDegrees(p.longitude_deg));
+  out += ',';
+  AppendNumber(out, RoundDegrees(p.latitude_deg));
+  out += ']';
+}
+
+void AppendValue(std::string& out, const FieldValue& value) {
   if (const double* d = std::get_if<double>(&value)) {
-    return std::isfinite(*d) ? Json(*d) : Json(nullptr);
+    AppendNumber(out, *d);  // null when not finite
+  } else if (const int* i = std::get_if<int>(&value)) {
+    char digits[16];
+    out.append(digits, std::to_chars(digits, digits + sizeof digits, *i).ptr);
+  } else {
+    out += Json(std::get<std::string>(value)).dump();  // its escaping (and UTF-8 check)
   }
-  if (const int* i = std::get_if<int>(&value)) return Json(*i);
-  return Json(std::get<std::string>(value));
 }
 
 }  // namespace
@@ -45,20 +96,36 @@ Json Value(const FieldValue& value) {
 std::string GeoJson(const std::vector<Layer>& layers, const std::string& name) {
   std::string text =
       R"({"type":"FeatureCollection","name":)" + Json(name).dump() + R"(,"features":[)";
+  size_t positions = 0;
+  for (const Layer& layer : layers)
+    for (const Feature& feature : layer.features) positions += feature.positions.size();
+  text.reserve(text.size() + positions * 64);
   bool first = true;
   for (const Layer& layer : layers) {
+    std::vector<std::string> keys;  // "name": of each field, escaped once
+    for (const Field& field : layer.fields) keys.push_back(Json(field.name).dump() + ":");
     for (const Feature& feature : layer.features) {
-      Json json;
-      json["type"] = "Feature";
-      json["geometry"] = Geometry(layer.geometry, feature.positions);
-      Json properties = Json::object();
-      for (std::size_t k = 0; k < layer.fields.size(); ++k) {
-        properties[layer.fields[k].name] = Value(feature.values.at(k));
-      }
-      json["properties"] = std::move(properties);
       text += first ? "\n" : ",\n";
-      text += json.dump();
       first = false;
+      text += R"({"type":"Feature","geometry":{"type":)";
+      if (layer.geometry == GeometryType::kPoint) {
+        text += R"("Point","coordinates":)";
+        AppendPosition(text, feature.positions.at(0));
+      } else {
+        text += R"("LineString","coordinates":[)";
+        for (size_t k = 0; k < feature.positions.size(); ++k) {
+          if (k > 0) text += ',';
+          AppendPosition(text, feature.positions[k]);
+        }
+        text += ']';
+      }
+      text += R"(},"properties":{)";
+      for (size_t k = 0; k < layer.fields.size(); ++k) {
+        if (k > 0) text += ',';
+        text += keys[k];
+        AppendValue(text, feature.values.at(k));
+      }
+      text += "}}";
     }
   }
   text += "\n]}\n";
