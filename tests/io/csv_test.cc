@@ -145,36 +145,39 @@ TEST(AtomicFileIoTest, FailedCallbackLeavesOldFileAndNoTemp) {
 }
 
 TEST(AtomicFileIoTest, DeferredFlushHoldsTheFilesUnderItsFolderUntilFlush) {
-  const testing::ScratchDir scratch;
-  namespace fs = std::filesystem;
-  fs::create_directories(scratch.path() / "run" / "sub");
-  fs::create_directories(scratch.path() / "runs");  // a sibling whose name starts the same
-  {
-    DeferredFlush flush(scratch.path() / "run" / "");  // a trailing separator names the same folder
-    WriteFileAtomically(scratch.path() / "run" / "a.csv", "a");
-    WriteFileAtomicallyWith(scratch.path() / "run" / "sub" / "b.tif", [](const fs::path& temp) {
-      testing::WriteText(temp, "b");
-      return true;
-    });
-    WriteFileAtomically(scratch.path() / "runs" / "c.csv", "c");  // outside: flushed at once
-    WriteFileAtomically(scratch.path() / "d.csv", "d");
-    EXPECT_EQ(flush.Pending(), 2u);
-    // Written from another thread too.
-    std::thread([&] { WriteFileAtomically(scratch.path() / "run" / "e.csv", "e"); }).join();
-    EXPECT_EQ(flush.Pending(), 3u);
-    EXPECT_EQ(testing::ReadText(scratch.path() / "run" / "sub" / "b.tif"), "b");  // renamed into place already
-    flush.Flush();
-    EXPECT_EQ(flush.Pending(), 0u);
-    WriteFileAtomically(scratch.path() / "run" / "a.csv", "again");
-    EXPECT_EQ(flush.Pending(), 1u);
-    fs::remove(scratch.path() / "run" / "a.csv");  // a file gone before Flush: an error naming it
-    const std::string message = InputErrorMessage([&] { flush.Flush(); });
-    EXPECT_TRUE(Contains(message, (scratch.path() / "run" / "a.csv").string() + ": cannot reopen to flush"));
+  for (const bool on_a_thread : {true, false}) {  // flushed as written, or all by Flush()
+    SCOPED_TRACE(on_a_thread ? "flushed on a thread" : "flushed by Flush");
+    const testing::ScratchDir scratch;
+    namespace fs = std::filesystem;
+    fs::create_directories(scratch.path() / "run" / "sub");
+    fs::create_directories(scratch.path() / "runs");  // a sibling whose name starts the same
+    {
+      DeferredFlush flush(scratch.path() / "run" / "", on_a_thread);  // a trailing separator names the same folder
+      WriteFileAtomically(scratch.path() / "run" / "a.csv", "a");
+      WriteFileAtomicallyWith(scratch.path() / "run" / "sub" / "b.tif", [](const fs::path& temp) {
+        testing::WriteText(temp, "b");
+        return true;
+      });
+      WriteFileAtomically(scratch.path() / "runs" / "c.csv", "c");  // outside: flushed at once
+      WriteFileAtomically(scratch.path() / "d.csv", "d");
+      EXPECT_EQ(flush.Pending(), 2u);
+      // Written from another thread too.
+      std::thread([&] { WriteFileAtomically(scratch.path() / "run" / "e.csv", "e"); }).join();
+      EXPECT_EQ(flush.Pending(), 3u);
+      EXPECT_EQ(testing::ReadText(scratch.path() / "run" / "sub" / "b.tif"), "b");  // renamed into place already
+      flush.Flush();
+      EXPECT_EQ(flush.Pending(), 0u);
+      WriteFileAtomically(scratch.path() / "run" / "a.csv", "again");
+      EXPECT_EQ(flush.Pending(), 1u);
+      fs::remove(scratch.path() / "run" / "a.csv");  // a file gone before Flush: an error naming it
+      const std::string message = InputErrorMessage([&] { flush.Flush(); });
+      EXPECT_TRUE(Contains(message, (scratch.path() / "run" / "a.csv").string() + ": cannot reopen to flush"));
+    }
+    DeferredFlush other(scratch.path() / "elsewhere");
+    WriteFileAtomically(scratch.path() / "run" / "f.csv", "f");  // the scope above has ended
+    EXPECT_EQ(other.Pending(), 0u);
+    EXPECT_EQ(testing::ReadText(scratch.path() / "run" / "f.csv"), "f");
   }
-  DeferredFlush other(scratch.path() / "elsewhere");
-  WriteFileAtomically(scratch.path() / "run" / "f.csv", "f");  // the scope above has ended
-  EXPECT_EQ(other.Pending(), 0u);
-  EXPECT_EQ(testing::ReadText(scratch.path() / "run" / "f.csv"), "f");
 }
 
 }  // namespace

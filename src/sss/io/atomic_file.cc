@@ -83,6 +83,7 @@ struct DeferredFlush::State {
   std::deque<fs::path> queue;       // of those, the ones the flusher has not reached yet
   bool flushing = false;            // the flusher is inside an fsync
   bool stop = false;
+  bool on_a_thread = true;          // else no flusher: Flush does it all
   std::exception_ptr error;         // the flusher's first failure since the last Flush
   std::thread flusher;
 
@@ -135,9 +136,10 @@ std::shared_ptr<DeferredFlush::State> DeferredFor(const fs::path& path) {
 
 }  // namespace
 
-DeferredFlush::DeferredFlush(const fs::path& folder) : state_(std::make_shared<State>()) {
+DeferredFlush::DeferredFlush(const fs::path& folder, bool on_a_thread) : state_(std::make_shared<State>()) {
   state_->folder = Normalised(folder);
-  state_->flusher = std::thread([state = state_.get()] { state->Run(); });
+  state_->on_a_thread = on_a_thread;
+  if (on_a_thread) state_->flusher = std::thread([state = state_.get()] { state->Run(); });
   std::lock_guard lock(registry_mutex);
   Registry().push_back(state_);
 }
@@ -152,7 +154,7 @@ DeferredFlush::~DeferredFlush() {
     state_->stop = true;  // the files not reached yet are not flushed (a folder given up)
   }
   state_->changed.notify_all();
-  state_->flusher.join();
+  if (state_->flusher.joinable()) state_->flusher.join();
 }
 
 void DeferredFlush::Flush() {
@@ -234,7 +236,7 @@ void WriteFileAtomicallyWith(const fs::path& path,
     {
       std::lock_guard lock(deferred->mutex);
       deferred->files.push_back(path);
-      deferred->queue.push_back(path);
+      if (deferred->on_a_thread) deferred->queue.push_back(path);
     }
     deferred->changed.notify_all();
   }

@@ -30,10 +30,11 @@ void WriteFileAtomicallyWith(
 // every file once more itself (quick: nothing is left dirty; an error since, e.g. a file gone,
 // names the file whatever the timing) and then their folders, once, before the caller makes the
 // folder visible. A folder given up on an error is not flushed further (the destructor stops the
-// thread after the file it is flushing). Thread-safe: files may be written on any thread.
+// thread after the file it is flushing). With `on_a_thread` false no thread is started and Flush()
+// does all the flushing (e.g. for `--threads 1`). Thread-safe: files may be written on any thread.
 class DeferredFlush {
  public:
-  explicit DeferredFlush(const std::filesystem::path& folder);
+  explicit DeferredFlush(const std::filesystem::path& folder, bool on_a_thread = true);
   ~DeferredFlush();
   DeferredFlush(const DeferredFlush&) = delete;
   DeferredFlush& operator=(const DeferredFlush&) = delete;

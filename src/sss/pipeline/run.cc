@@ -315,7 +315,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   if (const std::string e = options.Check(); !e.empty()) throw InputError("", "", e);
   // The folder is checked (and its temporary sibling made) before any work.
   std::optional<RunFolder> folder;
-  if (!request.out.empty()) folder.emplace(request.out);
+  if (!request.out.empty()) folder.emplace(request.out, /*flush_on_a_thread=*/options.threads != 1);
 
   Stages stages(callbacks);
   stages.Progress("reading", 0.0);

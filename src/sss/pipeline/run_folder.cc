@@ -95,7 +95,7 @@ std::string LastChangeUtc(const Survey& survey) {
 
 }  // namespace
 
-RunFolder::RunFolder(const fs::path& out) : out_(WithoutTrailingSeparator(out)) {
+RunFolder::RunFolder(const fs::path& out, bool flush_on_a_thread) : out_(WithoutTrailingSeparator(out)) {
   const std::string name = out_.string();
   std::error_code error;
   const fs::file_status status = fs::status(out_, error);
@@ -119,7 +119,7 @@ RunFolder::RunFolder(const fs::path& out) : out_(WithoutTrailingSeparator(out)) 
     throw InputError(name, "--out",
                      "cannot create a folder in " + parent.string() + ": " +
                          (error ? error.message() : std::string("it exists")));
-  flush_ = std::make_unique<io::DeferredFlush>(staging_);
+  flush_ = std::make_unique<io::DeferredFlush>(staging_, flush_on_a_thread);
 }
 
 RunFolder::~RunFolder() {

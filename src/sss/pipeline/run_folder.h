@@ -26,8 +26,10 @@ struct RunResult;
 class RunFolder {
  public:
   // Checks `out` and creates the temporary folder. Throws sss::InputError naming `out` when it
-  // cannot be used (a file in the way, a non-run folder, no permission).
-  explicit RunFolder(const std::filesystem::path& out);
+  // cannot be used (a file in the way, a non-run folder, no permission). `flush_on_a_thread`:
+  // the files are flushed by a thread of their own as they are written (io::DeferredFlush), else
+  // all at Commit() (no thread, e.g. for `--threads 1`).
+  explicit RunFolder(const std::filesystem::path& out, bool flush_on_a_thread = true);
   // Removes the temporary folder unless Commit() succeeded.
   ~RunFolder();
   RunFolder(const RunFolder&) = delete;
