@@ -640,11 +640,9 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     const std::vector<mosaic::MosaicFileTask> slam_files = mosaic::MosaicFileTasks(
         (folder->staging() / "mosaic_slam").string(), *r.mosaic_slam->mosaic, survey, TiffWith(options.geotiff, 1));
     std::vector<std::function<void()>> pool = {slam_files[0].write};
-    for (auto it = run_files.rbegin() + static_cast<std::ptrdiff_t>(run_files_early); it != run_files.rend(); ++it) {
+    for (auto it = run_files.rbegin() + static_cast<std::ptrdiff_t>(run_files_early); it != run_files.rend(); ++it)
       pool.push_back([&, it] { it->write(folder->staging() / it->name); });
-      if (pool.size() == 2) pool.push_back(slam_files[1].write);
-    }
-    if (pool.size() == 1) pool.push_back(slam_files[1].write);
+    pool.insert(pool.begin() + static_cast<std::ptrdiff_t>(std::min<size_t>(2, pool.size())), slam_files[1].write);
     for (size_t k = 2; k < slam_files.size(); ++k) pool.push_back(slam_files[k].write);
     ParallelFor(0, static_cast<int>(pool.size()), [&](int k) { pool[k](); }, options.threads);
     const double dr_files_s = dr_files.get();  // rethrows the DR mosaic's error
