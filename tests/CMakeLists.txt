@@ -74,7 +74,7 @@ sss_add_test(mosaic_presets_test
   DEPS sss::mosaic sss::sim)
 
 sss_add_test(match_test
-  SOURCES match/match_test.cc
+  SOURCES match/match_test.cc match/sift_descriptor_test.cc
   DEPS sss::match sss::sim)
 
 sss_add_test(slam_test

@@ -393,9 +393,11 @@ TEST(MatchTest, GridFastEqualsFastCellByCell) {
   }
 }
 
-// The survey's SIFT descriptors are 8-bit: OpenCV's float descriptors hold the same integers
-// (so the matcher's integer distances are exactly the float ones), for every keypoint of a swath.
-TEST(MatchTest, EightBitSiftDescriptorsEqualOpenCvFloatOnes) {
+// The survey's SIFT descriptors (DescribeSift) are OpenCV's SIFT descriptors of the same
+// keypoints up to float rounding: OpenCV's float descriptors hold integers (so the matcher's
+// integer distances are exactly the float ones), and every byte but a few in 10,000 is the same
+// integer, those few one off, for every keypoint of a swath.
+TEST(MatchTest, SurveySiftDescriptorsAreOpenCvsUpToRounding) {
   const SmallRun run = MatchSmall(1);
   const FeatureOptions o;
   const SwathFeatures f = DetectFeatures(run.matches.canonical[0], run.matches.georeferences[0], o);
@@ -411,9 +413,15 @@ TEST(MatchTest, EightBitSiftDescriptorsEqualOpenCvFloatOnes) {
   cv::SIFT::create(0, 1)->compute(m.image, keypoints, floats);
   ASSERT_EQ(floats.type(), CV_32F);
   ASSERT_EQ(floats.rows, f.descriptors.rows);
+  cv::Mat rounded;
+  floats.convertTo(rounded, CV_8U);
   cv::Mat as_float;
-  f.descriptors.convertTo(as_float, CV_32F);
-  EXPECT_EQ(cv::norm(floats, as_float, cv::NORM_INF), 0.0);
+  rounded.convertTo(as_float, CV_32F);
+  EXPECT_EQ(cv::norm(floats, as_float, cv::NORM_INF), 0.0);  // OpenCV's floats are integers in 0-255
+  cv::Mat difference;
+  cv::absdiff(rounded, f.descriptors, difference);
+  EXPECT_LE(cv::norm(difference, cv::NORM_INF), 1.0);
+  EXPECT_LE(cv::countNonZero(difference), difference.total() / 10000);
   EXPECT_GT(cv::norm(floats, cv::NORM_INF), 100.0);  // not all zero
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sss/core/statistics.h"
+#include "sss/match/sift_descriptor.h"
 
 namespace sss::match {
 namespace {
@@ -167,18 +168,17 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
       kp.angle = static_cast<float>(degrees);
     }
   }
-  if (o.descriptor == Descriptor::kSift) {
-    // Octave 0 for our own keypoints: describe at the matching image's resolution. They are
-    // described on the pyramid's first layer only (the same for any number of octave layers),
-    // but OpenCV blurs all nOctaveLayers + 3 of the octave: three layers take the least work
-    // (blurs of sigma 1.2-3.1 px, 87 taps in all; one layer has three of 2.8, 5.5 and 11.1 px,
-    // 157 taps: measured 0.1 s more CPU on `paper`).
-    // OpenCV rounds SIFT's float descriptors to integers in [0, 255] too (calcSIFTDescriptor's
-    // saturate_cast<uchar>), so 8-bit ones hold the same values in a quarter of the memory
-    // (unit-tested) and compare exactly with integer arithmetic (DescriptorDistance).
+  if (o.descriptor == Descriptor::kSift && o.detector == Detector::kGridFast) {
+    // Our own corners lie on the matching image's scale: described on the first layer of SIFT's
+    // pyramid, each pixel's gradient computed once (DescribeSift; the same bytes as OpenCV's
+    // SIFT::compute up to float rounding, ~2.8x faster on `paper`'s swaths).
+    out.descriptors = DescribeSift(m.image, keypoints);
+  } else if (o.descriptor == Descriptor::kSift) {
+    // SIFT's own keypoints, over several octaves: OpenCV's pyramid. OpenCV rounds SIFT's float
+    // descriptors to integers in [0, 255] too (calcSIFTDescriptor's saturate_cast<uchar>), so
+    // 8-bit ones hold the same values in a quarter of the memory (unit-tested) and compare exactly
+    // with integer arithmetic (DescriptorDistance).
     constexpr double kContrast = 0.04, kEdge = 10.0, kSigma = 1.6;  // OpenCV's defaults; compute() reads only sigma
-    if (o.detector == Detector::kGridFast)
-      for (cv::KeyPoint& kp : keypoints) kp.octave = 0;
     cv::SIFT::create(0, 3, kContrast, kEdge, kSigma, CV_8U)->compute(m.image, keypoints, out.descriptors);
   } else {
     cv::ORB::create()->compute(m.image, keypoints, out.descriptors);
