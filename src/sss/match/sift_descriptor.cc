@@ -194,13 +194,14 @@ void AddPixelsScalar(const WindowRow& w, int j_begin, int j_end, float* histogra
 }
 #endif
 
-// The open interval of j where lo < a j + b < hi, intersected with [first, last] (inclusive).
-void Narrow(float a, float b, float lo, float hi, int& first, int& last) {
+// The open interval of j where lo < a j + b < hi, intersected with [first, last] (inclusive);
+// inv_a = 1 / a, once per keypoint.
+void Narrow(float a, float inv_a, float b, float lo, float hi, int& first, int& last) {
   if (a == 0.0f) {
     if (!(b > lo && b < hi)) first = last + 1;
     return;
   }
-  float from = (lo - b) / a, to = (hi - b) / a;
+  float from = (lo - b) * inv_a, to = (hi - b) * inv_a;
   if (a < 0.0f) std::swap(from, to);
   // A pixel of slack at either end (the exact test decides there), and no float beyond an int.
   if (from > first) first = static_cast<int>(std::floor(std::min(from, static_cast<float>(last + 1))));
@@ -218,6 +219,7 @@ void DescribeOne(const Gradients& g, const cv::KeyPoint& kp, const Window& win, 
   WindowRow row{};
   row.cos_t = std::cos(radians) / win.cell_px, row.sin_t = std::sin(radians) / win.cell_px;
   row.angle_deg = angle;
+  const float inv_sin = row.sin_t != 0.0f ? 1.0f / row.sin_t : 0.0f, inv_cos = row.cos_t != 0.0f ? 1.0f / row.cos_t : 0.0f;
   std::fill(histogram, histogram + kHistogramSize, 0.0f);
   const int side = 2 * win.radius + 1;
   const int i_first = std::max(-win.radius, 1 - y), i_last = std::min(win.radius, rows - 2 - y);
@@ -225,8 +227,8 @@ void DescribeOne(const Gradients& g, const cv::KeyPoint& kp, const Window& win, 
     row.fi = static_cast<float>(i);
     int j_first = std::max(-win.radius, 1 - x), j_last = std::min(win.radius, cols - 2 - x);
     // row bin = j sin_t + i cos_t + centre, column bin = j cos_t - i sin_t + centre, each in (-1, kCells)
-    Narrow(row.sin_t, row.fi * row.cos_t + kCentre, -1.0f, kCells, j_first, j_last);
-    Narrow(row.cos_t, -row.fi * row.sin_t + kCentre, -1.0f, kCells, j_first, j_last);
+    Narrow(row.sin_t, inv_sin, row.fi * row.cos_t + kCentre, -1.0f, kCells, j_first, j_last);
+    Narrow(row.cos_t, inv_cos, -row.fi * row.sin_t + kCentre, -1.0f, kCells, j_first, j_last);
     if (j_first > j_last) continue;
     row.magnitude = g.magnitude[y + i] + x;
     row.degrees = g.degrees[y + i] + x;
