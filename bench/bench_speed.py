@@ -2,11 +2,13 @@
 """Speed and memory of a whole `sss-slam run` (issue 13), against a baseline commit.
 
 Builds the baseline commit (default c1e6087, the code before the speed work) in a git worktree
-under BUILD_DIR once, simulates each preset, then runs the baseline and the current binary in
-turn, ROUNDS times, with both mosaics. Wall time, CPU time (user + system) and peak RSS come
+under BUILD_DIR once, simulates each preset, then runs, ROUNDS times, round by round: the current
+binary and the baseline on the first preset, then the current binary on each other preset, all
+with both mosaics. Wall time, CPU time (user + system) and peak RSS come
 from wait4 (whole process); the stage times and the ATE from each run's run.json. Prints the
 medians, the speed-up (wall; CPU and each round's own ratio alongside), the memory, the ATE of
-both, and the current binary's stages side by side for every preset.
+both, the other presets' time against the first's (medians, and each round's own ratio), and
+the current binary's stages side by side for every preset.
 
 Usage: bench_speed.py BUILD_DIR [--rounds N] [--baseline COMMIT] [--presets P ...] [--no-baseline]
        (default: 3 rounds, c1e6087, presets paper)
@@ -85,17 +87,19 @@ def main():
     results = {}
     with tempfile.TemporaryDirectory() as work:
         for preset in args.presets:
-            survey = os.path.join(work, preset)
-            subprocess.run([current, "simulate", "--preset", preset, "--seed", "1", "--no-previews", "--out", survey],
-                           check=True, stdout=subprocess.DEVNULL)
-            runs = {"current": []}
+            subprocess.run([current, "simulate", "--preset", preset, "--seed", "1", "--no-previews", "--out",
+                            os.path.join(work, preset)], check=True, stdout=subprocess.DEVNULL)
+            results[preset] = {"current": []}
             if old and preset == args.presets[0]:
-                runs["baseline"] = []
-            for _ in range(args.rounds if preset == args.presets[0] else 1):
-                for name in runs:
-                    measure(old if name == "baseline" else current, survey, os.path.join(work, f"{preset}-{name}"),
-                            runs[name])
-            results[preset] = runs
+                results[preset]["baseline"] = []
+        # Round by round, every preset in turn (the first one's baseline run too): the presets' ratio
+        # (e.g. campaign / paper, a target) is then measured under the same load of other guests,
+        # round by round, instead of minutes apart.
+        for _ in range(args.rounds):
+            for preset in args.presets:
+                for name, runs in results[preset].items():
+                    measure(old if name == "baseline" else current, os.path.join(work, preset),
+                            os.path.join(work, f"{preset}-{name}"), runs)
 
     print(f"bench_speed: whole `sss-slam run` with both mosaics, seed 1, wall time and peak RSS from wait4, "
           f"{os.cpu_count()} cores")
@@ -167,6 +171,10 @@ def main():
               f"peak {median(results[preset]['current'], 1):.0f} MiB (target <= 3072 MiB), ATE DR "
               f"{j['ate_m']['dr']:.3f} m -> SLAM {j['ate_m']['slam']:.3f} m: -{reduction:.0f} % "
               f"({first}: -{reduction0:.0f} %; target: at least as much)")
+        own = sorted(c[0] / p[0] for p, c in zip(results[first]["current"], results[preset]["current"]))
+        print(f"    the rounds' own ratios ({preset} / {first}, run in the same round): "
+              f"{', '.join(f'{x:.1f}x' for x in own)} (median {statistics.median(own):.1f}x); {preset} runs "
+              + ", ".join(f"{r[0]:.2f}" for r in results[preset]["current"]) + " s")
 
 
 if __name__ == "__main__":

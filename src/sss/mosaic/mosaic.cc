@@ -653,12 +653,12 @@ MosaicBuilder StartMosaic(const SwathSource& swaths, const std::vector<image::Sw
 
 Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
   if (o.blend == Blend::kBestRange) {
-    for (int r = 0; r < b.value.rows; ++r) {  // no sample: NaN
+    ParallelFor(0, b.value.rows, [&](int r) {  // no sample: NaN (bands of rows: `campaign`'s grid is 1.1 GB)
       float* value = b.value[r];
       const Score* rank = b.rank[r];
       for (int c = 0; c < b.value.cols; ++c)
         if (rank[c] == 0) value[c] = kNaN;
-    }
+    }, o.threads, 64);
     b.rank.release();
     b.mosaic.intensity = BlockMean(b.value, b.k);
   } else {

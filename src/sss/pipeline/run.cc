@@ -546,9 +546,18 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
                                      options.mosaic);
       one_at_a_time = bytes > options.mosaic_memory_mib * 1024.0 * 1024.0;
     }
+    // Removing the scratch files frees their page cache (on `campaign`, 1.2 GB: ~1 s of the main
+    // thread at the end of the run, 21 files of ~50 ms): on a thread of its own as soon as the last
+    // mosaic has read them, while that mosaic's files are written (with --threads 1, below).
+    std::future<void> scratch_removed;
+    auto remove_scratch_meanwhile = [&] {
+      if (options.threads != 1)
+        scratch_removed = std::async(std::launch::async, [held = std::move(scratch)]() mutable { held.reset(); });
+    };
     if (scratch && dr_files.valid()) {  // the DR mosaic drawn from disk alongside; its files may still be written
       dr_drawn.wait();
       m[1] = std::move(BuildMosaics(survey, {along[1]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+      remove_scratch_meanwhile();
       const auto files_start = std::chrono::steady_clock::now();
       mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey,
                                TiffWith(options.geotiff, options.threads));
@@ -564,6 +573,7 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       double draw_s = 0.0;
       for (int k = 0; k < 2; ++k) {
         m[k] = std::move(BuildMosaics(survey, {along[k]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+        if (k == 1) remove_scratch_meanwhile();
         draw_s += m[k].draw_s;
         const auto files_start = std::chrono::steady_clock::now();
         mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey,
@@ -611,7 +621,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       }
       files_s = since(files_start);
     }
-    scratch.reset();  // the files are removed
+    scratch.reset();  // the files are removed (if not on their thread)
+    if (scratch_removed.valid()) scratch_removed.get();
     if (folder && !files_in_one_pool)
       for (const char* base : bases)
         for (const char* suffix : {".tif", "_coverage.tif", ".png", "_coverage.png"})
