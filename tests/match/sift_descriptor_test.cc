@@ -90,6 +90,16 @@ TEST(SiftDescriptorTest, ScalarAndAvx2GiveTheSameBytes) {
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
+TEST(SiftDescriptorTest, ThreadCountDoesNotChangeTheBytes) {
+  const cv::Mat image = Texture(400, 500, 13);
+  const std::vector<cv::KeyPoint> keypoints = Grid(image, 4.0f);  // > 512: several blocks
+  ASSERT_GT(keypoints.size(), 1000u);
+  SiftDescriptorOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  EXPECT_EQ(cv::norm(DescribeSift(image, keypoints, one), DescribeSift(image, keypoints, three), cv::NORM_INF), 0.0);
+}
+
 TEST(SiftDescriptorTest, KeypointsOutsideOrOnTinyImagesGetZeroDescriptors) {
   const cv::Mat image = Texture(40, 40, 5);
   const std::vector<cv::KeyPoint> outside{cv::KeyPoint(cv::Point2f(-500, 20), 4.0f, 0.0f),
@@ -116,6 +126,9 @@ TEST(SiftDescriptorTest, BadInputIsRejected) {
   EXPECT_THROW(DescribeSift(image, {good}, o), std::invalid_argument);
   o = {};
   o.image_blur_px = 2.0;  // more than sigma_px
+  EXPECT_FALSE(o.Check().empty());
+  o = {};
+  o.threads = -1;
   EXPECT_FALSE(o.Check().empty());
   EXPECT_TRUE(SiftDescriptorOptions{}.Check().empty());
 }

@@ -64,6 +64,7 @@ std::string FeatureOptions::Check() const {
   if (mask_margin_px < 0) return "mask_margin_px: expected an integer >= 0";
   if (!(min_corner_ratio >= 0.0 && min_corner_ratio <= 1.0)) return "min_corner_ratio: expected a number in [0, 1]";
   if (corner_block_px < 3 || corner_block_px % 2 == 0) return "corner_block_px: expected an odd integer >= 3";
+  if (threads < 0) return "threads: expected an integer >= 0";
   return "";
 }
 
@@ -172,7 +173,9 @@ SwathFeatures DetectFeatures(const image::CanonicalSwath& canonical, const image
     // Our own corners lie on the matching image's scale: described on the first layer of SIFT's
     // pyramid, each pixel's gradient computed once (DescribeSift; the same bytes as OpenCV's
     // SIFT::compute up to float rounding, ~2.8x faster on `paper`'s swaths).
-    out.descriptors = DescribeSift(m.image, keypoints);
+    SiftDescriptorOptions sift;
+    sift.threads = o.threads;
+    out.descriptors = DescribeSift(m.image, keypoints, sift);
   } else if (o.descriptor == Descriptor::kSift) {
     // SIFT's own keypoints, over several octaves: OpenCV's pyramid. OpenCV rounds SIFT's float
     // descriptors to integers in [0, 255] too (calcSIFTDescriptor's saturate_cast<uchar>), so

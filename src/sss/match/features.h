@@ -55,6 +55,7 @@ struct FeatureOptions {
   double min_corner_ratio = 0.1;
   int corner_block_px = 7;          // odd, matching-image px
   bool orient_by_heading = true;    // keypoint angle = heading (else SIFT/ORB's own or none)
+  int threads = 0;                  // workers describing one swath's keypoints, 0 = all cores
 
   std::string Check() const;
 };

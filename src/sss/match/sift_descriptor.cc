@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sss/core/cpu.h"
+#include "sss/core/parallel.h"
 
 namespace sss::match {
 
@@ -23,6 +24,7 @@ std::string SiftDescriptorOptions::Check() const {
   if (!(cell_scales > 0.0 && std::isfinite(cell_scales))) return "cell_scales must be > 0";
   if (!(clip > 0.0 && clip <= 1.0)) return "clip must be in (0, 1]";
   if (!(integer_scale > 0.0 && std::isfinite(integer_scale))) return "integer_scale must be > 0";
+  if (threads < 0) return "threads must be >= 0";
   return {};
 }
 
@@ -270,21 +272,30 @@ cv::Mat DescribeSift(const cv::Mat& image, const std::vector<cv::KeyPoint>& keyp
   if (image.type() != CV_8UC1) throw std::invalid_argument("DescribeSift: the image must be 8-bit, one channel");
   cv::Mat descriptors(static_cast<int>(keypoints.size()), kSiftLength, CV_8U);
   if (keypoints.empty()) return descriptors;
-  const Gradients g = GradientsOf(image, o);
-  const int max_radius = static_cast<int>(std::sqrt(static_cast<double>(image.cols) * image.cols +
-                                                    static_cast<double>(image.rows) * image.rows));
-  const bool use_avx2 = o.simd && HasAvx2();
-  Window w;
-  alignas(32) float histogram[kHistogramSize];
   for (size_t k = 0; k < keypoints.size(); ++k) {
     const cv::KeyPoint& kp = keypoints[k];
     if (!(kp.size > 0.0f && std::isfinite(kp.size) && std::isfinite(kp.angle) && std::isfinite(kp.pt.x) &&
           std::isfinite(kp.pt.y)))
       throw std::invalid_argument("DescribeSift: keypoint " + std::to_string(k) +
                                   " needs a finite position and angle and a size > 0");
-    if (kp.size != w.size) w.Make(kp.size, o, max_radius);
-    DescribeOne(g, kp, w, o, use_avx2, histogram, descriptors.ptr<uchar>(static_cast<int>(k)));
   }
+  const Gradients g = GradientsOf(image, o);
+  const int max_radius = static_cast<int>(std::sqrt(static_cast<double>(image.cols) * image.cols +
+                                                    static_cast<double>(image.rows) * image.rows));
+  const bool use_avx2 = o.simd && HasAvx2();
+  // Blocks of keypoints on the workers, each with its own window weights and histogram (the last
+  // swath of a survey is described while the other cores wait for its pairs).
+  constexpr int kBlock = 512;
+  const int blocks = static_cast<int>((keypoints.size() + kBlock - 1) / kBlock);
+  ParallelFor(0, blocks, [&](int block) {
+    Window w;
+    alignas(32) float histogram[kHistogramSize];
+    const size_t end = std::min(keypoints.size(), static_cast<size_t>(block + 1) * kBlock);
+    for (size_t k = static_cast<size_t>(block) * kBlock; k < end; ++k) {
+      if (keypoints[k].size != w.size) w.Make(keypoints[k].size, o, max_radius);
+      DescribeOne(g, keypoints[k], w, o, use_avx2, histogram, descriptors.ptr<uchar>(static_cast<int>(k)));
+    }
+  }, o.threads);
   return descriptors;
 }
 

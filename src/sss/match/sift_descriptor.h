@@ -33,6 +33,8 @@ struct SiftDescriptorOptions {
   // Eight window pixels at a time with AVX2 where the CPU has it (exactly the same bytes; false:
   // the scalar loop only, for comparing the two).
   bool simd = true;
+  // Workers describing the keypoints, 0 = all cores (the bytes are the same for any number).
+  int threads = 0;
 
   std::string Check() const;
 };

@@ -140,6 +140,8 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
   bool failed = false;
   double canonical_s = 0.0, features_s = 0.0, matching_s = 0.0;  // summed over the workers
 
+  FeatureOptions features = o.features;
+  features.threads = o.threads;  // --threads 1: one core for everything
   auto work = [&]() {
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
@@ -177,7 +179,7 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
           }
           made_s = SecondsSince(t);
           const auto u = std::chrono::steady_clock::now();
-          out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], o.features);
+          out.features[s] = DetectFeatures(out.canonical[s], out.georeferences[s], features);
           if (detected) detected(s, out.canonical[s]);
           detected_s = SecondsSince(u);
         } catch (...) {
