@@ -15,6 +15,10 @@ add_executable(bench_match bench_match.cc)
 target_link_libraries(bench_match PRIVATE sss::io sss::match)
 sss_target_settings(bench_match)
 
+add_executable(bench_descriptors bench_descriptors.cc)
+target_link_libraries(bench_descriptors PRIVATE sss::io sss::match opencv_features2d)
+sss_target_settings(bench_descriptors)
+
 add_executable(bench_slam bench_slam.cc)
 target_link_libraries(bench_slam PRIVATE nlohmann_json::nlohmann_json)
 sss_target_settings(bench_slam)
