@@ -240,7 +240,7 @@ struct SpanArgs {
 // The cells [c0, c1] of one grid row of a quad whose pixels are all usable, refined by
 // `chord_steps` chord steps (0: the affine guess), four at a time with AVX2: the scalar loop's
 // arithmetic operation by operation (no FMA, the same roundings), so both give the same bits.
-// Returns the first column not drawn (the scalar loop draws the last < 4).
+// The last group of fewer than 4 cells too, its lanes past c1 left undrawn. Returns c1 + 1.
 [[gnu::target("avx2")]] int DrawSpanAvx2(const SpanArgs& a, int c0, int c1, Score* quality_row, float* value_row) {
   const __m256d lo = _mm256_set1_pd(-QuadInverse::kInsideEps), hi = _mm256_set1_pd(1.0 + QuadInverse::kInsideEps);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
@@ -249,7 +249,8 @@ struct SpanArgs {
   const __m128i last_column = _mm_set1_epi32(a.cols - 1), zero_i = _mm_setzero_si128(), one_i = _mm_set1_epi32(1);
   const __m128 exponent = _mm_castsi128_ps(_mm_set1_epi32(0x7f800000));
   int col = c0;
-  for (; col + 3 <= c1; col += 4) {
+  for (; col <= c1; col += 4) {
+    const int lanes = (1 << std::min(4, c1 - col + 1)) - 1;  // the cells of [col, col + 3] within the span
     const __m256d column = _mm256_setr_pd(col, col + 1, col + 2, col + 3);
     const __m256d s_guess = _mm256_add_pd(_mm256_set1_pd(a.s0), _mm256_mul_pd(column, _mm256_set1_pd(a.ds)));
     const __m256d t_guess = _mm256_add_pd(_mm256_set1_pd(a.t0), _mm256_mul_pd(column, _mm256_set1_pd(a.dt)));
@@ -261,11 +262,15 @@ struct SpanArgs {
     }
     const __m256d inside = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(s, lo, _CMP_GE_OQ), _mm256_cmp_pd(s, hi, _CMP_LE_OQ)),
                                          _mm256_and_pd(_mm256_cmp_pd(t, lo, _CMP_GE_OQ), _mm256_cmp_pd(t, hi, _CMP_LE_OQ)));
-    if (_mm256_movemask_pd(inside) == 0) continue;
+    if ((_mm256_movemask_pd(inside) & lanes) == 0) continue;
     // ScoreOfSteps(|score0 + s score1|): min(steps, kWorst - 1) + 0.5, truncated.
     const __m256d steps = _mm256_andnot_pd(sign, _mm256_add_pd(_mm256_set1_pd(a.score0), _mm256_mul_pd(s, _mm256_set1_pd(a.score1))));
     const __m128i score = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_min_pd(worst, steps), half));
-    const __m128i best = _mm_cvtepu16_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(quality_row + col)));
+    // (A short last group reads only its own cells: the row may end there.)
+    alignas(16) Score tail[4] = {kWorst, kWorst, kWorst, kWorst};
+    if (lanes != 0xF) std::copy(quality_row + col, quality_row + c1 + 1, tail);
+    const Score* quality = lanes == 0xF ? quality_row + col : tail;
+    const __m128i best = _mm_cvtepu16_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(quality)));
     const __m128i better = _mm_cmplt_epi32(score, best);
     // SampleCanonical<true>: bilinear between the two rows and the two columns around `column`.
     const __m256d at = _mm256_add_pd(_mm256_set1_pd(a.column0), _mm256_mul_pd(s, _mm256_set1_pd(a.column1)));
@@ -298,7 +303,8 @@ struct SpanArgs {
     const __m256d bottom = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tc), v10), _mm256_mul_pd(tc, v11));
     const __m128 v = _mm256_cvtpd_ps(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(one, tp), top), _mm256_mul_pd(tp, bottom)));
     const __m128 finite = _mm_cmpneq_ps(_mm_and_ps(v, exponent), exponent);
-    const int draw = _mm256_movemask_pd(inside) & _mm_movemask_ps(_mm_castsi128_ps(better)) & _mm_movemask_ps(finite);
+    const int draw =
+        _mm256_movemask_pd(inside) & _mm_movemask_ps(_mm_castsi128_ps(better)) & _mm_movemask_ps(finite) & lanes;
     if (draw == 0) continue;
     alignas(16) float values[4];
     alignas(16) int32_t scores[4];
@@ -307,7 +313,7 @@ struct SpanArgs {
     for (int k = 0; k < 4; ++k)
       if (draw & (1 << k)) value_row[col + k] = values[k], quality_row[col + k] = static_cast<Score>(scores[k]);
   }
-  return col;
+  return c1 + 1;
 }
 #endif
 
