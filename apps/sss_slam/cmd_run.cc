@@ -202,9 +202,9 @@ CommandRunner RegisterRun(CLI::App& app) {
                  "when the canonical images of all swaths would take more, they are held on disk (in $TMPDIR) "
                  "between matching and mosaics, MiB; 0 = always; default 1024")
       ->check(NonNegativeNumber());
-  app.add_option("--mosaic-memory", args->options.mosaic_memory_mib,
-                 "with the canonical images on disk: when the two mosaics' grids would take more, they are drawn "
-                 "one after the other, MiB; 0 = always; default 2048")
+  app.add_option("--mosaic-memory", args->options.mosaic.band_memory_mib,
+                 "with the canonical images on disk the mosaics are drawn band by band and written as they go: "
+                 "the memory of a band's accumulators, MiB; 0 = the smallest bands (1 m high); default 64")
       ->check(NonNegativeNumber());
   app.add_option("--config", args->config, "YAML file of back-end options (sections matching, relative_pose, pose_graph; see --print-config)")
       ->check(CLI::ExistingFile);

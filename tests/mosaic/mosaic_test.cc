@@ -1,4 +1,5 @@
 #include "sss/mosaic/mosaic.h"
+#include "sss/mosaic/overview.h"
 
 #include <algorithm>
 #include <cmath>

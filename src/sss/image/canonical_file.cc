@@ -27,6 +27,26 @@ struct Header {
   double bin_size_m;
 };
 
+// The header of the open file `f`, checked.
+Header ReadHeader(std::FILE* f, const std::filesystem::path& path) {
+  Header h{};
+  if (std::fread(&h, 1, sizeof h, f) != sizeof h)
+    throw InputError(path.string(), "header", "the file ends early: expected a " + std::to_string(sizeof h) + "-byte header");
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    throw InputError(path.string(), "header", "not a canonical image file (expected the magic SSSCAN01)");
+  if (h.rows < 0 || h.cols < 0 || h.bins_per_side < 0 || h.cols != 2 * h.bins_per_side || !(h.bin_size_m > 0.0))
+    throw InputError(path.string(), "header", "expected rows, cols = 2 x bins_per_side >= 0 and a bin size > 0");
+  return h;
+}
+
+// The bytes of a file with header `h`.
+uint64_t FileBytes(const Header& h) {
+  const uint64_t pixels = static_cast<uint64_t>(h.rows) * static_cast<uint64_t>(h.cols);
+  const int masks = ((h.flags & kHasMask) ? 1 : 0) + ((h.flags & kHasMaskWithTurns) ? 1 : 0);
+  return sizeof(Header) + pixels * (sizeof(float) + masks) + static_cast<uint64_t>(h.cols) * sizeof(double) +
+         2 * static_cast<uint64_t>(h.rows);
+}
+
 }  // namespace
 
 void WriteCanonicalFile(const std::filesystem::path& path, const CanonicalSwath& c) {
@@ -69,12 +89,7 @@ CanonicalSwath ReadCanonicalFile(const std::filesystem::path& path) {
     if (bytes > 0 && std::fread(data, 1, bytes, f.get()) != bytes)
       throw InputError(path.string(), what, "the file ends early: expected " + std::to_string(bytes) + " more bytes");
   };
-  Header h{};
-  get(&h, sizeof h, "header");
-  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
-    throw InputError(path.string(), "header", "not a canonical image file (expected the magic SSSCAN01)");
-  if (h.rows < 0 || h.cols < 0 || h.bins_per_side < 0 || h.cols != 2 * h.bins_per_side || !(h.bin_size_m > 0.0))
-    throw InputError(path.string(), "header", "expected rows, cols = 2 x bins_per_side >= 0 and a bin size > 0");
+  const Header h = ReadHeader(f.get(), path);
   CanonicalSwath c;
   c.ground_axis = {h.bins_per_side, h.bin_size_m};
   auto get_mat = [&](auto& m, const char* what) {
@@ -91,6 +106,40 @@ CanonicalSwath ReadCanonicalFile(const std::filesystem::path& path) {
   c.glitch_pings.resize(h.rows);
   get(c.glitch_pings.data(), c.glitch_pings.size(), "glitch_pings");
   if (std::fgetc(f.get()) != EOF) throw InputError(path.string(), "", "expected the end of the file after glitch_pings");
+  return c;
+}
+
+CanonicalSwath ReadCanonicalFileRows(const std::filesystem::path& path, int ping_begin, int ping_end) {
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw InputError(path.string(), "", std::string("cannot open the canonical image: ") + std::strerror(errno));
+  const Header h = ReadHeader(f.get(), path);
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || size != FileBytes(h))
+    throw InputError(path.string(), "",
+                     "expected " + std::to_string(FileBytes(h)) + " bytes for its header's " + std::to_string(h.rows) +
+                         " x " + std::to_string(h.cols) + " pixels, the file has " +
+                         (error ? error.message() : std::to_string(size)));
+  if (ping_begin < 0 || ping_begin > ping_end || ping_end > h.rows)
+    throw std::out_of_range("ReadCanonicalFileRows: pings [" + std::to_string(ping_begin) + ", " +
+                            std::to_string(ping_end) + ") of a file of " + std::to_string(h.rows));
+  CanonicalSwath c;
+  c.ground_axis = {h.bins_per_side, h.bin_size_m};
+  const uint64_t pixels = static_cast<uint64_t>(h.rows) * static_cast<uint64_t>(h.cols);
+  uint64_t offset = sizeof(Header);  // of the matrix read next
+  auto get_rows = [&](auto& m, size_t element, const char* what) {
+    m.create(ping_end - ping_begin, h.cols);
+    const uint64_t at = offset + static_cast<uint64_t>(ping_begin) * h.cols * element;
+    const size_t bytes = static_cast<size_t>(m.rows) * h.cols * element;
+    if (bytes > 0 && (fseeko(f.get(), static_cast<off_t>(at), SEEK_SET) != 0 ||
+                      std::fread(m.data, 1, bytes, f.get()) != bytes))
+      throw InputError(path.string(), what, "cannot read pings " + std::to_string(ping_begin) + ".." +
+                                                std::to_string(ping_end - 1) + ": " + std::strerror(errno));
+    offset += pixels * element;
+  };
+  get_rows(c.intensity, sizeof(float), "intensity");
+  if (h.flags & kHasMask) get_rows(c.mask, 1, "mask");
+  if (h.flags & kHasMaskWithTurns) get_rows(c.mask_with_turns, 1, "mask_with_turns");
   return c;
 }
 

@@ -22,4 +22,11 @@ void WriteCanonicalFile(const std::filesystem::path& path, const CanonicalSwath&
 // these files, or truncated.
 CanonicalSwath ReadCanonicalFile(const std::filesystem::path& path);
 
+// Pings [ping_begin, ping_end) of the file only (row 0 = ping ping_begin): the ground axis, the
+// intensity and the masks present, without gain, turn_pings and glitch_pings (for drawing a
+// mosaic band by band). Throws sss::InputError naming `path` as ReadCanonicalFile does (the
+// file's size is checked against its header), and std::out_of_range naming the pings when they
+// are not 0 <= ping_begin <= ping_end <= rows.
+CanonicalSwath ReadCanonicalFileRows(const std::filesystem::path& path, int ping_begin, int ping_end);
+
 }  // namespace sss::image

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <stdexcept>
 #include <exception>
 #include <mutex>
 #include <random>
@@ -213,33 +214,37 @@ void WriteFileAtomically(const fs::path& path, std::string_view content) {
   });
 }
 
-void WriteFileAtomicallyWith(const fs::path& path,
-                             const std::function<bool(const fs::path& temp_path)>& write) {
-  const fs::path temp_path = UniqueSiblingPath(path, "tmp");
-  const std::shared_ptr<DeferredFlush::State> deferred = DeferredFor(path);
-  try {
-    if (!write(temp_path) || !fs::exists(temp_path)) {
-      throw InputError(path.string(), "", "cannot write file (is the directory writable?)");
-    }
-    if (!deferred) SyncFile(temp_path, path);  // else flushed after the rename, by the flusher
-  } catch (...) {
-    RemoveQuietly(temp_path);
-    throw;
-  }
+AtomicFile::AtomicFile(const fs::path& path)
+    : path_(path), temp_path_(UniqueSiblingPath(path, "tmp")) {}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) RemoveQuietly(temp_path_);
+}
+
+void AtomicFile::Commit() {
+  if (committed_) throw std::logic_error("AtomicFile::Commit: " + path_.string() + " is committed already");
+  const std::shared_ptr<DeferredFlush::State> deferred = DeferredFor(path_);
+  if (!fs::exists(temp_path_)) throw InputError(path_.string(), "", "cannot write file (is the directory writable?)");
+  if (!deferred) SyncFile(temp_path_, path_);  // else flushed after the rename, by the flusher
   std::error_code error;
-  fs::rename(temp_path, path, error);
-  if (error) {
-    RemoveQuietly(temp_path);
-    throw InputError(path.string(), "", "cannot replace file: " + error.message());
-  }
+  fs::rename(temp_path_, path_, error);
+  if (error) throw InputError(path_.string(), "", "cannot replace file: " + error.message());
+  committed_ = true;
   if (deferred) {
     {
       std::lock_guard lock(deferred->mutex);
-      deferred->files.push_back(path);
-      if (deferred->on_a_thread) deferred->queue.push_back(path);
+      deferred->files.push_back(path_);
+      if (deferred->on_a_thread) deferred->queue.push_back(path_);
     }
     deferred->changed.notify_all();
   }
+}
+
+void WriteFileAtomicallyWith(const fs::path& path,
+                             const std::function<bool(const fs::path& temp_path)>& write) {
+  AtomicFile file(path);
+  if (!write(file.temp_path())) throw InputError(path.string(), "", "cannot write file (is the directory writable?)");
+  file.Commit();
 }
 
 }  // namespace sss::io

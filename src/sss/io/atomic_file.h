@@ -22,6 +22,28 @@ void WriteFileAtomicallyWith(
     const std::filesystem::path& path,
     const std::function<bool(const std::filesystem::path& temp_path)>& write);
 
+// A file written atomically over time (e.g. band by band while the data is made): the caller
+// writes temp_path(), a unique temporary sibling of `path` with its extension, then Commit()
+// flushes it and renames it over `path` (as WriteFileAtomicallyWith). Destroyed without a Commit
+// (an error on the way), it removes the temporary file: `path` is left as it was.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::filesystem::path& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& temp_path() const { return temp_path_; }
+  // Throws sss::InputError naming path() when the temporary file is missing or cannot be flushed
+  // or renamed (the temporary file is then removed by the destructor).
+  void Commit();
+
+ private:
+  std::filesystem::path path_, temp_path_;
+  bool committed_ = false;
+};
+
 // Defers the flushing of the files written atomically under `folder`, a folder that becomes
 // visible only as a whole (the run folder's temporary sibling, renamed into place at the end):
 // while this object lives, such a file is not flushed before its rename (which would keep its

@@ -16,6 +16,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -57,8 +58,8 @@ int CvTypeOf(GDALDataType type) {
   }
 }
 
-void CheckWritable(const cv::Mat& image, const RasterGeoreference& georef) {
-  if (image.empty() || image.channels() != 1 || GdalTypeOf(image.depth()) == GDT_Unknown) {
+void CheckWritable(int rows, int cols, int cv_type, const RasterGeoreference& georef) {
+  if (rows <= 0 || cols <= 0 || CV_MAT_CN(cv_type) != 1 || GdalTypeOf(CV_MAT_DEPTH(cv_type)) == GDT_Unknown) {
     throw std::invalid_argument(
         "WriteGeoTiff: expected a non-empty 1-channel CV_8U, CV_16U or CV_32F image");
   }
@@ -118,94 +119,158 @@ void CompressTile(const std::vector<uint8_t>& tile, size_t row_bytes, double min
 // COMPRESS=DEFLATE ZLEVEL=1 (with stored blocks for the tiles that barely compress, see
 // GeoTiffOptions), but the tiles compressed on `compression.threads` workers, a band of tile rows at
 // a time, and written in order (GDAL's own NUM_THREADS crashes in Debian 12's 3.6.2, see
-// geotiff.h). Pixels beyond the image in the last row and column of tiles are 0.
-void WriteDeflateTiles(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
-                       const GeoTiffOptions& compression) {
-  std::string libtiff_error;
-  auto on_error = [](TIFF*, void* user, const char* module, const char* format, va_list args) -> int {
+// geotiff.h). The rows come in order, any number at a time; whole rows of tiles are compressed
+// from the caller's rows, the rest kept until the next rows complete them. Pixels beyond the image
+// in the last row and column of tiles are 0.
+class TileFile {
+ public:
+  TileFile(const fs::path& temp_path, const fs::path& path, int rows, int cols, int cv_type,
+           const GeoTiffOptions& compression)
+      : path_(path), rows_(rows), cols_(cols), type_(cv_type), element_(CV_ELEM_SIZE(cv_type)),
+        compression_(compression) {
+    TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
+    TIFFOpenOptionsSetErrorHandlerExtR(options, OnError, &libtiff_error_);
+    TIFFOpenOptionsSetWarningHandlerExtR(options, OnWarning, nullptr);
+    const bool big = static_cast<double>(rows) * cols * static_cast<double>(element_) >= 4294967296.0 - 268435456.0;
+    tiff_.reset(TIFFOpenExt(temp_path.c_str(), big ? "w8" : "w", options));
+    TIFFOpenOptionsFree(options);
+    if (tiff_ == nullptr) Fail("cannot create the file (does the directory exist?)");
+    const uint16_t sample_format = CV_MAT_DEPTH(cv_type) == CV_32F ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT;
+    if (!TIFFSetField(tiff_.get(), TIFFTAG_IMAGEWIDTH, static_cast<uint32_t>(cols)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_IMAGELENGTH, static_cast<uint32_t>(rows)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_BITSPERSAMPLE, static_cast<uint16_t>(8 * element_)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_SAMPLESPERPIXEL, static_cast<uint16_t>(1)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_SAMPLEFORMAT, sample_format) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_PHOTOMETRIC, static_cast<uint16_t>(PHOTOMETRIC_MINISBLACK)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_PLANARCONFIG, static_cast<uint16_t>(PLANARCONFIG_CONTIG)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_TILEWIDTH, static_cast<uint32_t>(kTilePx)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_TILELENGTH, static_cast<uint32_t>(kTilePx)) ||
+        !TIFFSetField(tiff_.get(), TIFFTAG_COMPRESSION, static_cast<uint16_t>(COMPRESSION_ADOBE_DEFLATE)))
+      Fail("cannot set the TIFF tags");
+  }
+  TileFile(const TileFile&) = delete;
+  TileFile& operator=(const TileFile&) = delete;
+
+  int rows_written() const { return next_row_ + pending_rows_; }
+
+  void Append(const cv::Mat& rows) {
+    if (rows.empty()) return;
+    if (rows.cols != cols_ || rows.type() != type_ || rows_written() + rows.rows > rows_)
+      throw std::invalid_argument(fmt::format("GeoTiffWriter: expected at most {} more rows of {} columns of the "
+                                              "raster's type, got {} x {}",
+                                              rows_ - rows_written(), cols_, rows.rows, rows.cols));
+    int r = 0;
+    if (pending_rows_ > 0 || rows.rows < std::min(kTilePx, rows_ - next_row_)) {  // complete the kept row of tiles
+      if (pending_.empty()) pending_.create(kTilePx, cols_, type_);
+      const int n = std::min(rows.rows, std::min(kTilePx, rows_ - next_row_) - pending_rows_);
+      rows.rowRange(0, n).copyTo(pending_.rowRange(pending_rows_, pending_rows_ + n));
+      pending_rows_ += n;
+      r = n;
+      if (pending_rows_ == std::min(kTilePx, rows_ - next_row_)) {
+        WriteTileRows(pending_.rowRange(0, pending_rows_));
+        pending_rows_ = 0;
+      }
+    }
+    // Whole rows of tiles from the caller's rows (the last row of tiles of the image may be short).
+    const int remaining = rows.rows - r;
+    int whole = remaining / kTilePx * kTilePx;
+    if (next_row_ + remaining == rows_) whole = remaining;
+    if (whole > 0) WriteTileRows(rows.rowRange(r, r + whole));
+    r += whole;
+    if (r < rows.rows) {  // the start of the next row of tiles
+      if (pending_.empty()) pending_.create(kTilePx, cols_, type_);
+      rows.rowRange(r, rows.rows).copyTo(pending_.rowRange(0, rows.rows - r));
+      pending_rows_ = rows.rows - r;
+    }
+  }
+
+  // After every row: the TIFF directory.
+  void Close() {
+    if (rows_written() != rows_)
+      throw std::logic_error(fmt::format("GeoTiffWriter: {} of {} rows written", rows_written(), rows_));
+    TIFF* tiff = tiff_.release();
+    const bool written = TIFFFlush(tiff) != 0;  // the directory
+    TIFFClose(tiff);
+    if (!written || !libtiff_error_.empty()) Fail("cannot write the TIFF directory");
+  }
+
+ private:
+  static int OnError(TIFF*, void* user, const char* module, const char* format, va_list args) {
     char text[512];
     std::vsnprintf(text, sizeof(text), format, args);
     std::string& error = *static_cast<std::string*>(user);
     if (error.empty()) error = fmt::format("{}{}{}", module ? module : "", module ? ": " : "", text);
     return 1;
-  };
-  auto on_warning = [](TIFF*, void*, const char*, const char*, va_list) -> int { return 1; };
-  auto fail = [&](const std::string& what) {
-    throw InputError(path.string(), "",
-                     "cannot write GeoTIFF: " + what + (libtiff_error.empty() ? "" : " (libtiff: " + libtiff_error + ")"));
-  };
-  TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
-  TIFFOpenOptionsSetErrorHandlerExtR(options, on_error, &libtiff_error);
-  TIFFOpenOptionsSetWarningHandlerExtR(options, on_warning, nullptr);
-  const size_t element = image.elemSize();
-  const bool big = static_cast<double>(image.total()) * static_cast<double>(element) >= 4294967296.0 - 268435456.0;
-  TIFF* tiff = TIFFOpenExt(temp_path.c_str(), big ? "w8" : "w", options);
-  TIFFOpenOptionsFree(options);
-  if (tiff == nullptr) fail("cannot create the file (does the directory exist?)");
-  struct Closer {
-    TIFF* tiff;
-    ~Closer() {
-      if (tiff) TIFFClose(tiff);
-    }
-  } closer{tiff};
-  const uint16_t sample_format = image.depth() == CV_32F ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT;
-  if (!TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, static_cast<uint32_t>(image.cols)) ||
-      !TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, static_cast<uint32_t>(image.rows)) ||
-      !TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, static_cast<uint16_t>(8 * element)) ||
-      !TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, static_cast<uint16_t>(1)) ||
-      !TIFFSetField(tiff, TIFFTAG_SAMPLEFORMAT, sample_format) ||
-      !TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, static_cast<uint16_t>(PHOTOMETRIC_MINISBLACK)) ||
-      !TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, static_cast<uint16_t>(PLANARCONFIG_CONTIG)) ||
-      !TIFFSetField(tiff, TIFFTAG_TILEWIDTH, static_cast<uint32_t>(kTilePx)) ||
-      !TIFFSetField(tiff, TIFFTAG_TILELENGTH, static_cast<uint32_t>(kTilePx)) ||
-      !TIFFSetField(tiff, TIFFTAG_COMPRESSION, static_cast<uint16_t>(COMPRESSION_ADOBE_DEFLATE)))
-    fail("cannot set the TIFF tags");
-  const int across = (image.cols + kTilePx - 1) / kTilePx, down = (image.rows + kTilePx - 1) / kTilePx;
-  const size_t tile_bytes = static_cast<size_t>(kTilePx) * kTilePx * element;
-  const int workers = std::max(1, compression.threads > 0 ? compression.threads : HardwareThreads());
-  const int band = std::max(1, workers);  // tile rows compressed at a time
-  std::vector<std::vector<uint8_t>> compressed(static_cast<size_t>(across) * band);
-  for (int first = 0; first < down; first += band) {
-    const int rows_of_tiles = std::min(band, down - first);
-    ParallelFor(0, across * rows_of_tiles, [&](int k) {
-      const int tile_row = first + k / across, tile_col = k % across;
-      thread_local std::vector<uint8_t> tile;
-      tile.assign(tile_bytes, 0);
-      const int r0 = tile_row * kTilePx, c0 = tile_col * kTilePx;
-      const int rows = std::min(kTilePx, image.rows - r0), cols = std::min(kTilePx, image.cols - c0);
-      for (int r = 0; r < rows; ++r)
-        std::memcpy(tile.data() + static_cast<size_t>(r) * kTilePx * element, image.ptr(r0 + r) + c0 * element,
-                    cols * element);
-      CompressTile(tile, kTilePx * element, compression.min_deflate_saving, compressed[k]);
-    }, workers);
-    for (int k = 0; k < across * rows_of_tiles; ++k) {
-      const uint32_t index = static_cast<uint32_t>((first + k / across) * across + k % across);
-      if (compressed[k].empty() ||
-          TIFFWriteRawTile(tiff, index, compressed[k].data(), static_cast<tmsize_t>(compressed[k].size())) < 0)
-        fail(fmt::format("cannot write tile {}", index));
-    }
   }
-  closer.tiff = nullptr;
-  const bool written = TIFFFlush(tiff) != 0;  // the directory
-  TIFFClose(tiff);
-  if (!written || !libtiff_error.empty()) fail("cannot write the TIFF directory");
+  static int OnWarning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw InputError(path_.string(), "",
+                     "cannot write GeoTIFF: " + what + (libtiff_error_.empty() ? "" : " (libtiff: " + libtiff_error_ + ")"));
+  }
+
+  // Image rows [next_row_, next_row_ + rows.rows): whole rows of tiles, or the image's last rows.
+  void WriteTileRows(const cv::Mat& rows) {
+    const int across = (cols_ + kTilePx - 1) / kTilePx;
+    const int down = (rows.rows + kTilePx - 1) / kTilePx;
+    const size_t tile_bytes = static_cast<size_t>(kTilePx) * kTilePx * element_;
+    const int workers = std::max(1, compression_.threads > 0 ? compression_.threads : HardwareThreads());
+    const int band = workers;  // tile rows compressed at a time
+    compressed_.resize(static_cast<size_t>(across) * band);
+    const int first_tile_row = next_row_ / kTilePx;
+    for (int first = 0; first < down; first += band) {
+      const int rows_of_tiles = std::min(band, down - first);
+      ParallelFor(0, across * rows_of_tiles, [&](int k) {
+        const int tile_row = first + k / across, tile_col = k % across;
+        thread_local std::vector<uint8_t> tile;
+        tile.assign(tile_bytes, 0);
+        const int r0 = tile_row * kTilePx, c0 = tile_col * kTilePx;
+        const int n = std::min(kTilePx, rows.rows - r0), cols = std::min(kTilePx, cols_ - c0);
+        for (int r = 0; r < n; ++r)
+          std::memcpy(tile.data() + static_cast<size_t>(r) * kTilePx * element_, rows.ptr(r0 + r) + c0 * element_,
+                      cols * element_);
+        CompressTile(tile, kTilePx * element_, compression_.min_deflate_saving, compressed_[k]);
+      }, workers);
+      for (int k = 0; k < across * rows_of_tiles; ++k) {
+        const uint32_t index = static_cast<uint32_t>((first_tile_row + first + k / across) * across + k % across);
+        if (compressed_[k].empty() ||
+            TIFFWriteRawTile(tiff_.get(), index, compressed_[k].data(), static_cast<tmsize_t>(compressed_[k].size())) < 0)
+          Fail(fmt::format("cannot write tile {}", index));
+      }
+    }
+    next_row_ += rows.rows;
+  }
+
+  fs::path path_;
+  int rows_, cols_, type_;
+  size_t element_;
+  GeoTiffOptions compression_;
+  std::string libtiff_error_;
+  struct Closer {
+    void operator()(TIFF* tiff) const { TIFFClose(tiff); }
+  };
+  std::unique_ptr<TIFF, Closer> tiff_;
+  int next_row_ = 0;      // rows written to the file (whole rows of tiles)
+  cv::Mat pending_;       // the next row of tiles while it is incomplete
+  int pending_rows_ = 0;  // rows of pending_ filled
+  std::vector<std::vector<uint8_t>> compressed_;
+};
+
+// The CRS of `georef` (checked before any pixel is written).
+OGRSpatialReference ParseCrs(const RasterGeoreference& georef, const fs::path& path) {
+  OGRSpatialReference srs;
+  ScopedGdalErrors errors;
+  if (!georef.crs_wkt.empty()) {
+    if (srs.importFromWkt(georef.crs_wkt.c_str()) != OGRERR_NONE)
+      throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe("invalid CRS WKT"));
+    srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  }
+  return srs;
 }
 
-// Writes the GeoTIFF at `temp_path`: the tiles (WriteDeflateTiles), then the georeference and
-// nodata by GDAL; errors become an InputError naming `path`.
-void WriteWithGdal(const fs::path& temp_path, const fs::path& path, const cv::Mat& image,
-                   const RasterGeoreference& georef, std::optional<double> nodata, const GeoTiffOptions& options) {
-  OGRSpatialReference srs;
-  {
-    ScopedGdalErrors errors;
-    if (!georef.crs_wkt.empty()) {
-      if (srs.importFromWkt(georef.crs_wkt.c_str()) != OGRERR_NONE)
-        throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe("invalid CRS WKT"));
-      srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    }
-  }
-  WriteDeflateTiles(temp_path, path, image, options);
-
+// The georeference and nodata of the tiles at `temp_path`, by GDAL; errors become an InputError
+// naming `path`.
+void AddGeoreference(const fs::path& temp_path, const fs::path& path, const RasterGeoreference& georef,
+                     const OGRSpatialReference& srs, std::optional<double> nodata) {
   ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", "cannot write GeoTIFF: " + errors.Describe(what));
@@ -233,16 +298,57 @@ std::string GeoTiffOptions::Check() const {
   return "";
 }
 
+struct GeoTiffWriter::State {
+  State(const fs::path& path, int rows, int cols, int cv_type, const RasterGeoreference& georef,
+        std::optional<double> nodata, const GeoTiffOptions& options)
+      : file(path), georef(georef), srs(ParseCrs(georef, path)), nodata(nodata),
+        tiles(file.temp_path(), path, rows, cols, cv_type, options) {}
+  AtomicFile file;
+  RasterGeoreference georef;
+  OGRSpatialReference srs;
+  std::optional<double> nodata;
+  TileFile tiles;
+  bool finished = false;
+};
+
+namespace {
+const GeoTiffOptions& Checked(const GeoTiffOptions& options) {
+  if (const std::string error = options.Check(); !error.empty()) throw std::invalid_argument("WriteGeoTiff: " + error);
+  return options;
+}
+}  // namespace
+
+GeoTiffWriter::GeoTiffWriter(const fs::path& path, int rows, int cols, int cv_type, const RasterGeoreference& georef,
+                             std::optional<double> nodata, const GeoTiffOptions& options) {
+  CheckWritable(rows, cols, cv_type, georef);
+  Checked(options);
+  RegisterGdalAndCodecsOnce();
+  state_ = std::make_unique<State>(path, rows, cols, cv_type, georef, nodata, options);
+}
+
+GeoTiffWriter::~GeoTiffWriter() = default;
+
+void GeoTiffWriter::Append(const cv::Mat& rows) {
+  if (state_->finished) throw std::logic_error("GeoTiffWriter::Append after Finish");
+  state_->tiles.Append(rows);
+}
+
+int GeoTiffWriter::rows_written() const { return state_->tiles.rows_written(); }
+
+void GeoTiffWriter::Finish() {
+  if (state_->finished) throw std::logic_error("GeoTiffWriter::Finish called twice");
+  state_->tiles.Close();
+  AddGeoreference(state_->file.temp_path(), state_->file.path(), state_->georef, state_->srs, state_->nodata);
+  state_->file.Commit();
+  state_->finished = true;
+}
+
 void WriteGeoTiff(const fs::path& path, const cv::Mat& image, const RasterGeoreference& georef,
                   std::optional<double> nodata, const GeoTiffOptions& options) {
-  CheckWritable(image, georef);
-  if (const std::string error = options.Check(); !error.empty())
-    throw std::invalid_argument("WriteGeoTiff: " + error);
-  RegisterGdalAndCodecsOnce();
-  WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
-    WriteWithGdal(temp_path, path, image, georef, nodata, options);
-    return true;
-  });
+  if (image.empty()) CheckWritable(0, 0, image.type(), georef);
+  GeoTiffWriter writer(path, image.rows, image.cols, image.type(), georef, nodata, options);
+  writer.Append(image);
+  writer.Finish();
 }
 
 cv::Mat ReadGeoTiff(const fs::path& path, RasterGeoreference* georef,

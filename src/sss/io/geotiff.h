@@ -3,6 +3,7 @@
 // See docs/formats.md "GeoTIFF rasters".
 
 #include <filesystem>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -45,6 +46,31 @@ struct GeoTiffOptions {
 // a segfault in the CLI test, a crasher fixed in GDAL 3.6.4/3.7, OSGeo/gdal#7963.)
 void WriteGeoTiff(const std::filesystem::path& path, const cv::Mat& image, const RasterGeoreference& georef,
                   std::optional<double> nodata = std::nullopt, const GeoTiffOptions& options = {});
+
+// The same file written band by band of rows, for rasters not in memory whole (e.g. a mosaic
+// drawn in bands): the rows come in order, any number at a time; Finish() after the last one
+// adds the georeference and renames the file into place (atomically, as WriteGeoTiff). Destroyed
+// without Finish (an error on the way), it leaves no file. Memory: one row of 256 x 256 tiles
+// while it is incomplete, and the compressed tiles of one band of rows. Throws as WriteGeoTiff
+// (the CRS is checked, and the file created, by the constructor); Append and Finish throw
+// std::invalid_argument / std::logic_error for rows of another size or type, too many or too few.
+class GeoTiffWriter {
+ public:
+  GeoTiffWriter(const std::filesystem::path& path, int rows, int cols, int cv_type, const RasterGeoreference& georef,
+                std::optional<double> nodata = std::nullopt, const GeoTiffOptions& options = {});
+  ~GeoTiffWriter();
+  GeoTiffWriter(const GeoTiffWriter&) = delete;
+  GeoTiffWriter& operator=(const GeoTiffWriter&) = delete;
+
+  void Append(const cv::Mat& rows);  // the next rows.rows rows (all columns, the raster's type)
+  int rows_written() const;
+  void Finish();
+
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
+};
 
 // Reads the first band of the GeoTIFF (or any GDAL raster) at `path` as a 1-channel CV_8U, CV_16U
 // or CV_32F image. When given, `georef` receives the georeference (crs_wkt as WKT2, empty when

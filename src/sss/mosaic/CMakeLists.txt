@@ -1,3 +1,3 @@
 sss_add_library(mosaic
-  SOURCES mosaic.cc mosaic_files.cc
+  SOURCES mosaic.cc mosaic_files.cc overview.cc
   DEPS sss::geo sss::image sss::io sss::viz opencv_imgproc)

@@ -20,7 +20,7 @@
 #include "sss/core/huge_pages.h"
 #include "sss/core/lazy_zero.h"
 #include "sss/core/parallel.h"
-#include "sss/viz/preview.h"
+#include "sss/mosaic/log_mean.h"
 
 namespace sss::mosaic {
 namespace {
@@ -35,24 +35,6 @@ using Score = uint16_t;
 constexpr double kScoreStep_m = 0.004;
 constexpr Score kWorst = std::numeric_limits<Score>::max();
 constexpr double kPerScoreStep = 1.0 / kScoreStep_m;
-// The mean log of positive values, as the log of their product (one log per mean instead of one
-// per value), renormalised before a double could overflow or underflow: a float factor is within
-// [1e-45, 3e38], so the product stays within [1e-195, 1e189].
-class LogMean {
- public:
-  void Add(float v) {  // values that are not finite and > 0 are skipped
-    if (!(std::isfinite(v) && v > 0.0f)) return;
-    product_ *= v;
-    ++n_;
-    if (product_ < 1e-150 || product_ > 1e150) log_sum_ += std::log(product_), product_ = 1.0;
-  }
-  int count() const { return n_; }
-  double Mean() const { return (log_sum_ + std::log(product_)) / n_; }  // count() > 0
-
- private:
-  double log_sum_ = 0.0, product_ = 1.0;
-  int n_ = 0;
-};
 Score ScoreOfSteps(double steps) {  // steps >= 0; rounds half up
   return static_cast<Score>(static_cast<int>(std::min(steps, static_cast<double>(kWorst - 1)) + 0.5));
 }
@@ -362,17 +344,30 @@ void QuadCells(const GroundGrid& grid, const Eigen::Vector2d& a, const Eigen::Ve
   *c1 = std::min(grid.cols - 1, static_cast<int>(std::ceil((hi.y() - grid.east_min_m) / grid.resolution_m - 0.5)));
 }
 
+// Canonical columns per quad for `geo`'s seabed model.
+int ColumnsPerQuad(const image::SwathGeoreference& geo, const MosaicOptions& o) {
+  return std::max(1, geo.model() == image::SeabedModel::kFlat ? o.columns_per_quad : o.bathymetry_columns_per_quad);
+}
+
+// The quads' column-block edges, bins: every `step` bins from near range, and the farthest bin.
+std::vector<int> QuadEdges(int bins, int step) {
+  std::vector<int> edges;
+  for (int b = 0; b < bins - 1; b += step) edges.push_back(b);
+  edges.push_back(bins - 1);
+  return edges;
+}
+
 // The quads of a swath and the window of the grid they touch, aligned to `align` cells (so that
-// k x k block means of the window fall on the grid's blocks).
+// k x k block means of the window fall on the grid's blocks). `canonical` holds the swath's pings
+// from `first_ping` on (row 0 = ping first_ping of `geo`: PingRows).
 SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathGeoreference& geo,
-                     const GroundGrid& grid, const MosaicOptions& o, int align) {
+                     const GroundGrid& grid, const MosaicOptions& o, int align, int first_ping = 0) {
   SwathQuads q;
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = o.turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;
   const int bins = axis.bins_per_side;
-  const int step = std::max(1, geo.model() == image::SeabedModel::kFlat ? o.columns_per_quad : o.bathymetry_columns_per_quad);
-  for (int b = 0; b < bins - 1; b += step) q.edges.push_back(b);
-  q.edges.push_back(bins - 1);
+  q.edges = QuadEdges(bins, ColumnsPerQuad(geo, o));
+  const int pings = std::min(mask.rows, geo.NumPings() - first_ping);
   const int blocks = static_cast<int>(q.edges.size()) - 1;
   // The corners of the drawn quads; their cells (QuadCells of the bounding box, which is the
   // union of the quads' own cell ranges) are the window.
@@ -380,13 +375,14 @@ SwathQuads MakeQuads(const image::CanonicalSwath& canonical, const image::SwathG
   for (Side side : {Side::kPort, Side::kStarboard}) {
     const int si = side == Side::kPort ? 0 : 1;
     std::vector<std::vector<Eigen::Vector2d>>& pos = q.position[si];
-    pos.resize(geo.NumPings());
-    for (int p = 0; p < geo.NumPings(); ++p) {
+    pos.resize(std::max(0, pings));
+    for (int p = 0; p < pings; ++p) {
       pos[p].reserve(q.edges.size());
-      for (int b : q.edges) pos[p].push_back(geo.SampleGround(p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
+      for (int b : q.edges)
+        pos[p].push_back(geo.SampleGround(first_ping + p, side, (b + 0.5) * axis.bin_size_m).point_world_m.head<2>());
     }
-    q.use[si].assign(static_cast<size_t>(std::max(0, geo.NumPings() - 1)) * blocks, kNoPixel);
-    for (int p = 0; p + 1 < geo.NumPings(); ++p)
+    q.use[si].assign(static_cast<size_t>(std::max(0, pings - 1)) * blocks, kNoPixel);
+    for (int p = 0; p + 1 < pings; ++p)
       for (int e = 0; e < blocks; ++e) {
         const QuadUse use = BlockUse(mask, axis, side, p, q.edges[e], q.edges[e + 1]);
         q.use[si][static_cast<size_t>(p) * blocks + e] = use;
@@ -509,6 +505,7 @@ std::string MosaicOptions::Check() const {
   if (!(consistency_cell_m > 0.0) || !std::isfinite(consistency_cell_m))
     return "consistency_cell_m: expected a number > 0";
   if (threads < 0) return "threads: expected an integer >= 0";
+  if (!(band_memory_mib >= 0.0) || !std::isfinite(band_memory_mib)) return "band_memory_mib: expected a number >= 0";
   return "";
 }
 
@@ -541,6 +538,7 @@ struct MosaicBuilder {
   Mosaic mosaic;
   GroundGrid fine;
   int k = 1;                   // fine cells per mosaic cell side
+  int row0 = 0;                // fine row of the grid where the matrices below (and the coverage) start
   cv::Mat_<float> value;       // fine: best-range sample so far (where rank > 0), or (average) unused
   cv::Mat_<Score> rank;        // fine: kWorst - its range score (higher is better), 0 = no sample
   cv::Mat_<double> sum;        // fine, average blend: sum of the samples
@@ -567,10 +565,10 @@ void MergeSwathRows(const SwathRaster& raster, const cv::Mat_<float>& cells, con
     const int r = y - w.y;
     const float* value = raster.value[r];
     const Score* quality = raster.quality[r];
-    uchar* coverage = count_here ? m.coverage[y] + w.x : nullptr;
+    uchar* coverage = count_here ? m.coverage[y - b.row0] + w.x : nullptr;
     if (o.blend == Blend::kBestRange) {
-      Score* best = b.rank[y] + w.x;
-      float* out = b.value[y] + w.x;
+      Score* best = b.rank[y - b.row0] + w.x;
+      float* out = b.value[y - b.row0] + w.x;
       for (int c = 0; c < w.width; ++c) {
         const float v = value[c];
         if (!std::isfinite(v)) continue;
@@ -579,8 +577,8 @@ void MergeSwathRows(const SwathRaster& raster, const cv::Mat_<float>& cells, con
         if (count_here && coverage[c] < 255) ++coverage[c];
       }
     } else {
-      double* sum = b.sum[y] + w.x;
-      uint16_t* count = b.count[y] + w.x;
+      double* sum = b.sum[y - b.row0] + w.x;
+      uint16_t* count = b.count[y - b.row0] + w.x;
       for (int c = 0; c < w.width; ++c) {
         const float v = value[c];
         if (!std::isfinite(v)) continue;
@@ -593,9 +591,11 @@ void MergeSwathRows(const SwathRaster& raster, const cv::Mat_<float>& cells, con
   if (count_here) return;
   // The swath on mosaic cells (its window is aligned to k): mosaic rows of these fine rows.
   const cv::Rect mw(w.x / b.k, w.y / b.k, cells.cols, cells.rows);
+  const int coverage_row0 = b.row0 / b.k;
   for (int r = std::max(row_begin / b.k, mw.y); r < std::min(row_end / b.k, mw.y + mw.height); ++r)
     for (int c = 0; c < mw.width; ++c)
-      if (std::isfinite(cells(r - mw.y, c)) && m.coverage(r, mw.x + c) < 255) ++m.coverage(r, mw.x + c);
+      if (std::isfinite(cells(r - mw.y, c)) && m.coverage(r - coverage_row0, mw.x + c) < 255)
+        ++m.coverage(r - coverage_row0, mw.x + c);
 }
 
 // A swath's consistency layer: the mean log intensity of its mosaic cells (`cells`, the swath on
@@ -630,6 +630,7 @@ int SubCells(const MosaicOptions& o) {
   return std::max(1, static_cast<int>(std::ceil(o.resolution_m / o.max_sample_spacing_m - 1e-9)));
 }
 
+// A mosaic's builder: its grid, consistency grid and layers, without accumulators (Allocate).
 MosaicBuilder StartMosaic(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
                           const MosaicOptions& o) {
   MosaicBuilder b;
@@ -641,20 +642,26 @@ MosaicBuilder StartMosaic(const SwathSource& swaths, const std::vector<image::Sw
   b.fine.resolution_m = m.grid.resolution_m / b.k;
   b.fine.rows *= b.k;
   b.fine.cols *= b.k;
-  // The grids take memory only where swaths are drawn (a bounding box of two blocks is half empty).
-  if (o.blend == Blend::kBestRange) {
-    b.value = LazyZeroMat<float>(b.fine.rows, b.fine.cols);
-    b.rank = LazyZeroMat<Score>(b.fine.rows, b.fine.cols);
-  } else {
-    b.sum = LazyZeroMat<double>(b.fine.rows, b.fine.cols);
-    b.count = LazyZeroMat<uint16_t>(b.fine.rows, b.fine.cols);
-  }
-  m.coverage = LazyZeroMat<uchar>(m.grid.rows, m.grid.cols);
   m.layer_factor = std::max(1, static_cast<int>(std::lround(o.consistency_cell_m / m.grid.resolution_m)));
   m.layer_rows = m.grid.rows / m.layer_factor;
   m.layer_cols = m.grid.cols / m.layer_factor;
   m.layers.resize(swaths.swaths);
   return b;
+}
+
+// The accumulators and the coverage of mosaic rows [row0, row0 + rows) (whole grid: 0, grid.rows).
+void Allocate(MosaicBuilder& b, const MosaicOptions& o, int row0, int rows) {
+  b.row0 = row0 * b.k;
+  const int fine_rows = rows * b.k;
+  // The grids take memory only where swaths are drawn (a bounding box of two blocks is half empty).
+  if (o.blend == Blend::kBestRange) {
+    b.value = LazyZeroMat<float>(fine_rows, b.fine.cols);
+    b.rank = LazyZeroMat<Score>(fine_rows, b.fine.cols);
+  } else {
+    b.sum = LazyZeroMat<double>(fine_rows, b.fine.cols);
+    b.count = LazyZeroMat<uint16_t>(fine_rows, b.fine.cols);
+  }
+  b.mosaic.coverage = LazyZeroMat<uchar>(rows, b.mosaic.grid.cols);
 }
 
 Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
@@ -668,7 +675,7 @@ Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
     b.rank.release();
     b.mosaic.intensity = BlockMean(b.value, b.k);
   } else {
-    cv::Mat_<float> blended(b.fine.rows, b.fine.cols, kNaN);
+    cv::Mat_<float> blended(b.sum.rows, b.sum.cols, kNaN);
     for (int r = 0; r < blended.rows; ++r)
       for (int c = 0; c < blended.cols; ++c)
         if (b.count(r, c) > 0) blended(r, c) = static_cast<float>(b.sum(r, c) / b.count(r, c));
@@ -681,6 +688,11 @@ Mosaic FinishMosaic(MosaicBuilder& b, const MosaicOptions& o) {
 }
 
 }  // namespace
+
+GroundGrid MosaicGrid(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
+                      const MosaicOptions& o) {
+  return GridAround(swaths, geos, o);
+}
 
 double MosaicBytes(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
                    const MosaicOptions& o) {
@@ -730,21 +742,30 @@ SwathSource InMemory(const std::vector<image::CanonicalSwath>& canonical, TurnPi
   source.load = [&canonical](int s) {
     return std::shared_ptr<const image::CanonicalSwath>(std::shared_ptr<void>(), &canonical[s]);
   };
+  source.load_pings = [&canonical](int s, int ping_begin, int ping_end) {
+    return std::make_shared<const image::CanonicalSwath>(PingRows(canonical[s], ping_begin, ping_end));
+  };
   return source;
 }
 
-std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<std::vector<image::SwathGeoreference>>& geos,
-                                 const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
-  for (const std::vector<image::SwathGeoreference>& g : geos)
-    if (static_cast<int>(g.size()) != swaths.swaths) throw std::invalid_argument("BuildMosaics: one georeference per swath");
-  std::vector<Mosaic> out(geos.size());
-  if (swaths.swaths == 0) return out;
-  std::vector<MosaicBuilder> builders;
-  for (const std::vector<image::SwathGeoreference>& g : geos) builders.push_back(StartMosaic(swaths, g, o));
-  // Jobs swath-major (every mosaic of swath 0, then of swath 1, ...), `threads` at a time;
-  // each batch is merged in job order, which is swath order within each mosaic.
-  const int mosaics = static_cast<int>(geos.size());
-  const int jobs = swaths.swaths * mosaics;
+namespace {
+
+// One swath's pings drawn into one mosaic.
+struct DrawJob {
+  int swath = 0, mosaic = 0;
+  int ping_begin = 0, ping_end = 0;  // the pings drawn, [begin, end)
+};
+
+// Draws `jobs` into their builders' fine rows [row_begin, row_end) (the rows the builders hold),
+// `batch` at a time, each batch merged in job order: the jobs must be in swath order within each
+// mosaic (the jobs of a swath next to each other, so that its pings are loaded once for all of
+// them). Each job's consistency layer goes to its builder's layers[swath]. `load` gives a job's
+// pings (row 0 = ping_begin); `batch_done(j)` is called once jobs [0, j) are merged.
+void DrawJobs(const std::vector<DrawJob>& jobs,
+              const std::function<std::shared_ptr<const image::CanonicalSwath>(const DrawJob&)>& load,
+              const std::vector<const std::vector<image::SwathGeoreference>*>& geos, const MosaicOptions& o,
+              const std::vector<MosaicBuilder*>& builders, int row_begin, int row_end,
+              const std::function<void(int jobs_done)>& batch_done) {
   const int batch = std::max(1, o.threads > 0 ? o.threads : HardwareThreads());
   std::vector<SwathRaster> rasters(batch);
   std::vector<SwathQuads> quads(batch);
@@ -758,21 +779,25 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
     buffer.allocator = HugePageAllocator();
     buffer.create(1, static_cast<int>(cells), type);
   };
-  int drawn = 0;  // swaths merged into every mosaic so far
-  std::map<int, std::shared_ptr<const image::CanonicalSwath>> loaded;  // the swaths of this batch (and the next)
-  for (int first = 0; first < jobs; first += batch) {
-    const int last = std::min(jobs, first + batch);
-    for (int s = first / mosaics; s <= (last - 1) / mosaics; ++s)
-      if (!loaded.count(s)) {
-        loaded[s] = swaths.load(s);
-        if (loaded[s] == nullptr) throw std::invalid_argument("BuildMosaics: the source has no swath " + std::to_string(s));
+  const int jobs_count = static_cast<int>(jobs.size());
+  // The pings of this batch's jobs (and of the next batch's, when a swath's jobs span both).
+  std::map<int, std::shared_ptr<const image::CanonicalSwath>> loaded;
+  for (int first = 0; first < jobs_count; first += batch) {
+    const int last = std::min(jobs_count, first + batch);
+    for (int j = first; j < last; ++j)
+      if (!loaded.count(jobs[j].swath)) {
+        loaded[jobs[j].swath] = load(jobs[j]);
+        if (loaded[jobs[j].swath] == nullptr)
+          throw std::invalid_argument("BuildMosaics: the source has no swath " + std::to_string(jobs[j].swath));
       }
-    ParallelFor(first, last, [&](int job) {
-      const int s = job / mosaics, m = job % mosaics;
-      const MosaicBuilder& b = builders[m];
-      const int slot = job - first;
-      quads[slot] = MakeQuads(*loaded.at(s), geos[m][s], b.fine, o, b.k);
+    ParallelFor(first, last, [&](int j) {
+      const DrawJob& job = jobs[j];
+      const MosaicBuilder& b = *builders[job.mosaic];
+      const int slot = j - first;
+      quads[slot] = MakeQuads(*loaded.at(job.swath), (*geos[job.mosaic])[job.swath], b.fine, o, b.k, job.ping_begin);
       SwathRaster& raster = rasters[slot];
+      // (RasteriseSwath draws into the window's rows only: the band's.)
+      quads[slot].window &= cv::Rect(0, row_begin, b.fine.cols, row_end - row_begin);
       raster.window = quads[slot].window;
       const size_t cells = static_cast<size_t>(raster.window.area());
       reserve(slot_value[slot], cells, cv::DataType<float>::type);
@@ -787,38 +812,201 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<st
     const int parts = 2 * ((batch + (last - first) - 1) / (last - first));
     ParallelFor(0, (last - first) * parts, [&](int task) {
       const int slot = task / parts, part = task % parts;
-      const int s = (first + slot) / mosaics, m = (first + slot) % mosaics;
+      const DrawJob& job = jobs[first + slot];
       const cv::Rect& w = rasters[slot].window;
-      RasteriseSwath(*loaded.at(s), quads[slot], builders[m].fine, o, w.y + w.height * part / parts,
+      RasteriseSwath(*loaded.at(job.swath), quads[slot], builders[job.mosaic]->fine, o, w.y + w.height * part / parts,
                      w.y + w.height * (part + 1) / parts, rasters[slot].value, rasters[slot].quality);
     }, o.threads);
     // Each swath on mosaic cells and its consistency layer: one job each.
     std::vector<cv::Mat_<float>> cells(last - first);
-    ParallelFor(first, last, [&](int job) {
-      const int m = job % mosaics;
-      cells[job - first] = BlockMean(rasters[job - first].value, builders[m].k);
-      MakeSwathLayer(rasters[job - first], cells[job - first], builders[m], builders[m].mosaic.layers[job / mosaics]);
+    ParallelFor(first, last, [&](int j) {
+      MosaicBuilder& b = *builders[jobs[j].mosaic];
+      cells[j - first] = BlockMean(rasters[j - first].value, b.k);
+      MakeSwathLayer(rasters[j - first], cells[j - first], b, b.mosaic.layers[jobs[j].swath]);
     }, o.threads);
     // The merges, band by band of mosaic rows: different mosaics and different bands touch
     // different memory; within a band, each mosaic's swaths go in swath order.
+    const int mosaics = static_cast<int>(builders.size());
     int bands = 0;
-    for (const MosaicBuilder& b : builders) bands = std::max(bands, (b.mosaic.grid.rows + kMergeBandRows - 1) / kMergeBandRows);
+    for (const MosaicBuilder* b : builders)
+      bands = std::max(bands, ((row_end - row_begin) / b->k + kMergeBandRows - 1) / kMergeBandRows);
     ParallelFor(0, mosaics * bands, [&](int task) {
       const int m = task % mosaics, band = task / mosaics;
-      MosaicBuilder& b = builders[m];
-      const int row_begin = band * kMergeBandRows * b.k, row_end = (band + 1) * kMergeBandRows * b.k;
-      for (int job = first + (m - first % mosaics + mosaics) % mosaics; job < last; job += mosaics) {
-        const SwathRaster& raster = rasters[job - first];
-        if (raster.window.y >= row_end || raster.window.y + raster.window.height <= row_begin) continue;
-        MergeSwathRows(raster, cells[job - first], o, b, row_begin, row_end);
+      MosaicBuilder& b = *builders[m];
+      const int band_begin = row_begin + band * kMergeBandRows * b.k;
+      const int band_end = std::min(row_end, band_begin + kMergeBandRows * b.k);
+      for (int j = first; j < last; ++j) {
+        if (jobs[j].mosaic != m) continue;
+        const SwathRaster& raster = rasters[j - first];
+        if (raster.window.y >= band_end || raster.window.y + raster.window.height <= band_begin) continue;
+        MergeSwathRows(raster, cells[j - first], o, b, band_begin, band_end);
       }
     }, o.threads);
-    for (; drawn < last / mosaics; ++drawn) {  // swath `drawn` is in every mosaic
-      loaded.erase(drawn);
-      if (swath_drawn) swath_drawn(drawn);
-    }
+    // The pings no later job needs.
+    for (auto it = loaded.begin(); it != loaded.end();)
+      it = last < jobs_count && it->first == jobs[last].swath ? std::next(it) : loaded.erase(it);
+    if (batch_done) batch_done(last);
   }
+}
+
+}  // namespace
+
+std::vector<Mosaic> BuildMosaics(const SwathSource& swaths, const std::vector<std::vector<image::SwathGeoreference>>& geos,
+                                 const MosaicOptions& o, const std::function<void(int swath)>& swath_drawn) {
+  for (const std::vector<image::SwathGeoreference>& g : geos)
+    if (static_cast<int>(g.size()) != swaths.swaths) throw std::invalid_argument("BuildMosaics: one georeference per swath");
+  std::vector<Mosaic> out(geos.size());
+  if (swaths.swaths == 0) return out;
+  std::vector<MosaicBuilder> builders;
+  for (const std::vector<image::SwathGeoreference>& g : geos) {
+    builders.push_back(StartMosaic(swaths, g, o));
+    Allocate(builders.back(), o, 0, builders.back().mosaic.grid.rows);
+  }
+  // Jobs swath-major (every mosaic of swath 0, then of swath 1, ...), every ping of each.
+  const int mosaics = static_cast<int>(geos.size());
+  std::vector<DrawJob> jobs;
+  for (int s = 0; s < swaths.swaths; ++s)
+    for (int m = 0; m < mosaics; ++m) jobs.push_back({s, m, 0, geos[m][s].NumPings()});
+  std::vector<MosaicBuilder*> pointers;
+  std::vector<const std::vector<image::SwathGeoreference>*> geo_pointers;
+  for (int m = 0; m < mosaics; ++m) pointers.push_back(&builders[m]), geo_pointers.push_back(&geos[m]);
+  int drawn = 0;  // swaths merged into every mosaic so far
+  int rows = 0;
+  for (const MosaicBuilder& b : builders) rows = std::max(rows, b.fine.rows);
+  DrawJobs(jobs, [&](const DrawJob& job) { return swaths.load(job.swath); }, geo_pointers, o, pointers, 0, rows,
+           [&](int jobs_done) {
+             for (; drawn < jobs_done / mosaics; ++drawn)
+               if (swath_drawn) swath_drawn(drawn);
+           });
   for (int m = 0; m < mosaics; ++m) out[m] = FinishMosaic(builders[m], o);
+  return out;
+}
+
+namespace {
+
+// Per ping pair p of a swath (pings p and p + 1), the fine rows [first, last] its drawn quads may
+// reach (a few more: the set of pings a band needs may be larger, never smaller); first > last
+// when it has no usable pixel. From the UsableBins: a drawn quad's block holds a usable bin of
+// one of its two pings.
+std::vector<std::array<int, 2>> PingPairRows(const UsableBins& usable, const image::SwathGeoreference& geo,
+                                             const GroundGrid& fine, const MosaicOptions& o) {
+  const RangeAxis& axis = geo.ground_axis();
+  const int step = ColumnsPerQuad(geo, o);
+  const std::vector<int> edges = QuadEdges(axis.bins_per_side, step);
+  const int blocks = static_cast<int>(edges.size()) - 1;
+  // Flat seabed: a ping's ground positions are linear in range, so the extreme edges bound the
+  // others; over bathymetry every edge is taken.
+  const bool linear = geo.model() == image::SeabedModel::kFlat;
+  const int pings = std::min(geo.NumPings(), static_cast<int>(usable.per_ping.size()));
+  std::vector<std::array<int, 2>> rows(std::max(0, pings - 1), std::array<int, 2>{1, 0});
+  for (int p = 0; p + 1 < pings; ++p) {
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (Side side : {Side::kPort, Side::kStarboard}) {
+      const int k = side == Side::kPort ? 0 : 2;
+      int nearest = std::numeric_limits<int>::max(), farthest = -1;
+      for (int q : {p, p + 1})
+        if (usable.per_ping[q][k] >= 0) {
+          nearest = std::min(nearest, usable.per_ping[q][k]);
+          farthest = std::max(farthest, usable.per_ping[q][k + 1]);
+        }
+      if (farthest < 0) continue;
+      // Blocks [e_lo, e_hi] hold the usable bins (a bin on an edge is in the blocks either side).
+      const int e_lo = std::max(0, std::min(nearest / step, blocks - 1) - 1);
+      const int e_hi = std::min(farthest / step, blocks - 1);
+      for (int q : {p, p + 1})
+        for (int e = e_lo; e <= e_hi + 1; e += linear ? std::max(1, e_hi + 1 - e_lo) : 1) {
+          const Eigen::Vector2d v = geo.SampleGround(q, side, (edges[e] + 0.5) * axis.bin_size_m).point_world_m.head<2>();
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+    }
+    if (lo.x() > hi.x()) continue;
+    // QuadCells' rows, one more either side.
+    rows[p] = {static_cast<int>(std::floor((fine.north_max_m - hi.x()) / fine.resolution_m - 0.5)) - 1,
+               static_cast<int>(std::ceil((fine.north_max_m - lo.x()) / fine.resolution_m - 0.5)) + 1};
+  }
+  return rows;
+}
+
+// A swath's layer from its layers of several bands (disjoint rows of consistency cells).
+SwathLayer JoinLayers(const std::vector<SwathLayer>& parts) {
+  SwathLayer layer;
+  for (const SwathLayer& part : parts) layer.cells = layer.cells.area() == 0 ? part.cells : layer.cells | part.cells;
+  layer.log_mean = cv::Mat_<float>(layer.cells.height, layer.cells.width, kNaN);
+  layer.seen = cv::Mat_<uint16_t>(layer.cells.height, layer.cells.width, uint16_t{0});
+  for (const SwathLayer& part : parts) {
+    const cv::Rect at(part.cells.tl() - layer.cells.tl(), part.cells.size());
+    part.log_mean.copyTo(layer.log_mean(at));
+    part.seen.copyTo(layer.seen(at));
+  }
+  return layer;
+}
+
+}  // namespace
+
+Mosaic DrawMosaicInBands(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
+                         const MosaicOptions& o, const std::function<void(const MosaicBand&)>& band_done) {
+  if (static_cast<int>(geos.size()) != swaths.swaths)
+    throw std::invalid_argument("DrawMosaicInBands: one georeference per swath");
+  if (const std::string e = o.Check(); !e.empty()) throw std::invalid_argument("DrawMosaicInBands: " + e);
+  MosaicBuilder b = StartMosaic(swaths, geos, o);
+  const GroundGrid& grid = b.mosaic.grid;
+  if (swaths.swaths == 0 || grid.rows <= 0 || grid.cols <= 0) return std::move(b.mosaic);
+  // Bands of whole consistency cells, so that each cell's layer is made in one band.
+  const int f = b.mosaic.layer_factor;
+  const double per_fine_cell = o.blend == Blend::kBestRange ? sizeof(float) + sizeof(Score) : sizeof(double) + sizeof(uint16_t);
+  const double row_bytes = static_cast<double>(grid.cols) * (b.k * b.k * per_fine_cell + 1.0);
+  const double fitting = std::floor(o.band_memory_mib * 1024.0 * 1024.0 / row_bytes);
+  const int band_rows = std::max(1, static_cast<int>(std::ceil(std::min(fitting, 1.0 * grid.rows) / f))) * f;
+  std::vector<std::vector<std::array<int, 2>>> pair_rows(swaths.swaths);
+  ParallelFor(0, swaths.swaths, [&](int s) { pair_rows[s] = PingPairRows(swaths.usable(s), geos[s], b.fine, o); },
+              o.threads);
+  std::vector<std::vector<SwathLayer>> layer_parts(swaths.swaths);
+  const std::vector<const std::vector<image::SwathGeoreference>*> geo_pointers = {&geos};
+  auto load = [&](const DrawJob& job) -> std::shared_ptr<const image::CanonicalSwath> {
+    if (swaths.load_pings) return swaths.load_pings(job.swath, job.ping_begin, job.ping_end);
+    std::shared_ptr<const image::CanonicalSwath> whole = swaths.load(job.swath);
+    if (whole == nullptr) return nullptr;
+    // (The rows share `whole`'s pixels, which stay while they are drawn.)
+    return std::make_shared<const image::CanonicalSwath>(PingRows(*whole, job.ping_begin, job.ping_end));
+  };
+  for (int row0 = 0; row0 < grid.rows; row0 += band_rows) {
+    const int rows = std::min(band_rows, grid.rows - row0);
+    const int fine_begin = row0 * b.k, fine_end = (row0 + rows) * b.k;
+    // Each swath's pings whose quads may reach the band (from the first such pair to the last).
+    std::vector<DrawJob> jobs;
+    for (int s = 0; s < swaths.swaths; ++s) {
+      int first = -1, last = -1;
+      for (int p = 0; p < static_cast<int>(pair_rows[s].size()); ++p)
+        if (pair_rows[s][p][0] <= pair_rows[s][p][1] && pair_rows[s][p][0] < fine_end && pair_rows[s][p][1] >= fine_begin) {
+          if (first < 0) first = p;
+          last = p;
+        }
+      if (first >= 0) jobs.push_back({s, 0, first, last + 2});
+    }
+    Allocate(b, o, row0, rows);
+    DrawJobs(jobs, load, geo_pointers, o, {&b}, fine_begin, fine_end, {});
+    for (const DrawJob& job : jobs) {
+      SwathLayer& part = b.mosaic.layers[job.swath];
+      if (part.cells.area() > 0) layer_parts[job.swath].push_back(std::move(part));
+      part = {};
+    }
+    Mosaic band = FinishMosaic(b, o);
+    band_done(MosaicBand{row0, std::move(band.intensity), std::move(band.coverage)});
+    b.mosaic = std::move(band);
+    b.mosaic.intensity.release();
+    b.mosaic.coverage.release();
+  }
+  for (int s = 0; s < swaths.swaths; ++s) b.mosaic.layers[s] = JoinLayers(layer_parts[s]);
+  return std::move(b.mosaic);
+}
+
+image::CanonicalSwath PingRows(const image::CanonicalSwath& canonical, int ping_begin, int ping_end) {
+  image::CanonicalSwath out;
+  out.ground_axis = canonical.ground_axis;
+  out.intensity = canonical.intensity.rowRange(ping_begin, ping_end);
+  if (!canonical.mask.empty()) out.mask = canonical.mask.rowRange(ping_begin, ping_end);
+  if (!canonical.mask_with_turns.empty()) out.mask_with_turns = canonical.mask_with_turns.rowRange(ping_begin, ping_end);
   return out;
 }
 
@@ -826,66 +1014,6 @@ Mosaic BuildMosaic(const std::vector<image::CanonicalSwath>& canonical,
                    const std::vector<image::SwathGeoreference>& geos, const MosaicOptions& o) {
   if (canonical.size() != geos.size()) throw std::invalid_argument("BuildMosaic: one georeference per swath");
   return std::move(BuildMosaics(canonical, {geos}, o)[0]);
-}
-
-int OverviewFactor(const GroundGrid& grid, int max_size_px) {
-  const int longer = std::max({grid.rows, grid.cols, 1});
-  return (longer + std::max(max_size_px, 1) - 1) / std::max(max_size_px, 1);
-}
-
-cv::Size OverviewSize(const GroundGrid& grid, int max_size_px) {
-  const int f = OverviewFactor(grid, max_size_px);
-  return {(grid.cols + f - 1) / f, (grid.rows + f - 1) / f};
-}
-
-cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px, int threads) {
-  viz::WaterfallPreviewOptions options;
-  const int f = OverviewFactor(mosaic.grid, max_size_px);
-  if (mosaic.intensity.empty() || f == 1) {
-    options.max_width_px = std::max(mosaic.intensity.cols, 1);
-    return viz::RenderWaterfallPreview(mosaic.intensity, options);
-  }
-  // The overview: each pixel is the mean log intensity of the cells with data among its f x f
-  // (the preview's stretch is then taken from the overview: a robust statistic of the same data).
-  const cv::Size size = OverviewSize(mosaic.grid, max_size_px);
-  cv::Mat_<float> overview(size, kNaN);
-  ParallelFor(0, size.height, [&](int r) {
-    std::vector<LogMean> means(size.width);
-    for (int rr = r * f; rr < std::min((r + 1) * f, mosaic.intensity.rows); ++rr) {
-      const float* row = mosaic.intensity[rr];
-      for (int c = 0; c < mosaic.intensity.cols; ++c) means[c / f].Add(row[c]);
-    }
-    for (int c = 0; c < size.width; ++c)
-      if (means[c].count() > 0) overview(r, c) = static_cast<float>(std::exp(means[c].Mean()));
-  }, threads, 16);
-  options.max_width_px = size.width;
-  return viz::RenderWaterfallPreview(overview, options);
-}
-
-cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px) {
-  static const cv::Vec3b kColours[] = {{0, 0, 0},     {110, 110, 110}, {200, 160, 60},
-                                       {60, 200, 60}, {40, 200, 230},  {40, 100, 240}, {200, 60, 200}};
-  // Overview pixel (r, c) shows the most swaths seen in its f x f cells.
-  const int f = OverviewFactor(mosaic.grid, max_size_px);
-  const cv::Size size = mosaic.coverage.empty() ? cv::Size() : OverviewSize(mosaic.grid, max_size_px);
-  cv::Mat_<uchar> most(size, uchar{0});
-  const int cols = mosaic.coverage.cols;
-  for (int r = 0; r < mosaic.coverage.rows; ++r) {  // row by row, f columns at a time (no division per cell)
-    const uchar* in = mosaic.coverage[r];
-    uchar* overview = most[r / f];
-    for (int c0 = 0, c = 0; c0 < cols; c0 += f, ++c) {
-      uchar m = overview[c];
-      for (int k = c0; k < std::min(c0 + f, cols); ++k) m = std::max(m, in[k]);
-      overview[c] = m;
-    }
-  }
-  cv::Mat_<cv::Vec3b> out(size);
-  for (int r = 0; r < out.rows; ++r) {
-    const uchar* count = most[r];
-    cv::Vec3b* colour = out[r];
-    for (int c = 0; c < out.cols; ++c) colour[c] = kColours[std::min<int>(count[c], 6)];
-  }
-  return out;
 }
 
 ConsistencyReport MeasureConsistency(const Mosaic& mosaic, const ConsistencyOptions& o) {

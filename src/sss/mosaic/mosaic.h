@@ -51,7 +51,10 @@ struct MosaicOptions {
   // Draw four cells at a time with AVX2 where the CPU has it (the same bits as without; false:
   // the scalar loop only, for comparing the two).
   bool simd = true;
-
+  // DrawMosaicInBands: a band has as many rows as make its accumulators this large (6 bytes per
+  // sub-cell with the best-range blend, 10 averaging, and 1 per cell for the coverage), rounded
+  // up to whole consistency cells; 0 = one consistency cell high, MiB.
+  double band_memory_mib = 64.0;
 
   std::string Check() const;
 };
@@ -98,7 +101,14 @@ struct SwathSource {
   int swaths = 0;
   std::function<UsableBins(int swath)> usable;
   std::function<std::shared_ptr<const image::CanonicalSwath>(int swath)> load;
+  // Optional, for DrawMosaicInBands: pings [ping_begin, ping_end) of a swath only (its ground
+  // axis, intensity and masks, row 0 = ping_begin). Without it the bands take rows of `load`'s.
+  std::function<std::shared_ptr<const image::CanonicalSwath>(int swath, int ping_begin, int ping_end)> load_pings;
 };
+
+// Pings [ping_begin, ping_end) of `canonical` as a swath of their own: the ground axis and the
+// rows of the intensity and the masks, not copied (they share `canonical`'s pixels).
+image::CanonicalSwath PingRows(const image::CanonicalSwath& canonical, int ping_begin, int ping_end);
 
 // The swaths already in memory as a SwathSource (not owned: `canonical` must outlive it; their
 // UsableBins are found once, here).
@@ -123,6 +133,10 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
                                  const std::vector<std::vector<image::SwathGeoreference>>& georeferences,
                                  const MosaicOptions& options,
                                  const std::function<void(int swath)>& swath_drawn = {});
+// The grid of the mosaic of `swaths` along `georeferences` (BuildMosaic's and DrawMosaicInBands').
+GroundGrid MosaicGrid(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
+                      const MosaicOptions& options);
+
 // The bytes a mosaic of `swaths` along `georeferences` holds at most while it is drawn: its
 // accumulators over the grid's bounding box (best range: 4 + 2 bytes per sub-cell, average: 8 + 2)
 // and the coverage (1 per cell); pages no swath reaches are not taken (LazyZeroMat), so the
@@ -137,18 +151,24 @@ std::vector<Mosaic> BuildMosaics(const SwathSource& swaths,
                                  const MosaicOptions& options,
                                  const std::function<void(int swath)>& swath_drawn = {});
 
-// The pictures below are overviews: a grid larger than max_size_px on its longer side is drawn
-// with one pixel per f x f cells, f = OverviewFactor, the smallest integer that fits it (the
-// GeoTIFFs keep every cell). Pixel (0, 0) starts at the grid's corner; OverviewSize is the
-// picture's (width, height), ceil(cols / f) x ceil(rows / f).
-constexpr int kOverviewMaxSizePx = 4096;
-int OverviewFactor(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
-cv::Size OverviewSize(const GroundGrid& grid, int max_size_px = kOverviewMaxSizePx);
-// 8-bit picture of the blended mosaic (log intensity, robust stretch; no data = black).
-// `threads`: 0 = all cores (the picture is the same for any).
-cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx, int threads = 0);
-// Colour picture of the coverage count (0 = black, 1 = grey, 2, 3, ... = warmer colours).
-cv::Mat RenderCoverage(const Mosaic& mosaic, int max_size_px = kOverviewMaxSizePx);
+// A band of a mosaic's rows as DrawMosaicInBands hands it over: mosaic rows
+// [row0, row0 + intensity.rows) of the grid, every column.
+struct MosaicBand {
+  int row0 = 0;
+  cv::Mat_<float> intensity;  // as Mosaic::intensity
+  cv::Mat_<uchar> coverage;   // as Mosaic::coverage
+};
+
+// One mosaic drawn band by band (options.band_memory_mib), north to south, for surveys whose
+// mosaic need not be in memory whole: each band is drawn from the pings whose quads reach it
+// (SwathSource::load_pings, every swath in swath order) and handed to `band_done` (on the calling
+// thread, in row order; it may throw to stop). Returns the mosaic without its pixels: the grid,
+// the consistency grid and every swath's layer (MeasureConsistency gives BuildMosaic's numbers).
+// Each band's cells are the cells of BuildMosaic's mosaic, bit for bit. Memory: one band's
+// accumulators, one swath window and one range of pings per thread, and the layers (~1/16 of
+// one byte per mosaic cell a swath sees at 0.25 m cells, 1 m consistency cells).
+Mosaic DrawMosaicInBands(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
+                         const MosaicOptions& options, const std::function<void(const MosaicBand&)>& band_done);
 
 // (The cell size is MosaicOptions::consistency_cell_m: the layers are kept on those cells.)
 struct ConsistencyOptions {

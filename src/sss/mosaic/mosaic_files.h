@@ -37,4 +37,22 @@ std::vector<MosaicFileTask> MosaicFileTasks(const std::string& base, const Mosai
 WrittenMosaic WriteMosaicFiles(const std::string& base, const Mosaic& mosaic, const Survey& survey,
                                const io::GeoTiffOptions& tiff = {.threads = 0});
 
+// WriteMosaicFiles' four files for a mosaic drawn band by band (DrawMosaicInBands), never in
+// memory whole: each band goes to the two GeoTIFFs (GeoTiffWriter) and the two overviews as soon
+// as it is drawn; the PNGs are written from the overviews at the end. The files are the ones
+// WriteMosaicFiles writes for BuildMosaic's mosaic, byte for byte. Returns the mosaic without
+// its pixels (the grid and the consistency layers, for MeasureConsistency). `band_drawn(rows
+// done, rows)`, when given, is called after each band (progress; it may throw to stop, and then
+// no file is left). `tiff.threads`: the float GeoTIFF's compression and the overviews, 0 = all
+// cores. Throws sss::InputError when the mosaic has no drawn pixel (before any file is made).
+struct StreamedMosaic {
+  WrittenMosaic written;
+  Mosaic mosaic;  // intensity and coverage empty
+};
+StreamedMosaic StreamMosaicFiles(const std::string& base, const SwathSource& swaths,
+                                 const std::vector<image::SwathGeoreference>& georeferences,
+                                 const MosaicOptions& options, const Survey& survey,
+                                 const io::GeoTiffOptions& tiff = {.threads = 0},
+                                 const std::function<void(int rows_done, int rows)>& band_drawn = {});
+
 }  // namespace sss::mosaic

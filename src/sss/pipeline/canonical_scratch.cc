@@ -60,6 +60,10 @@ mosaic::SwathSource CanonicalScratch::Source() const {
     if (files_.at(s).empty()) throw std::logic_error("CanonicalScratch: swath " + std::to_string(s) + " was not put");
     return std::make_shared<const image::CanonicalSwath>(image::ReadCanonicalFile(files_[s]));
   };
+  source.load_pings = [this](int s, int ping_begin, int ping_end) {
+    if (files_.at(s).empty()) throw std::logic_error("CanonicalScratch: swath " + std::to_string(s) + " was not put");
+    return std::make_shared<const image::CanonicalSwath>(image::ReadCanonicalFileRows(files_[s], ping_begin, ping_end));
+  };
   return source;
 }
 

@@ -25,7 +25,7 @@ class CanonicalScratch {
   // Writes swath `s`'s images to disk. Calls for different swaths may run on different threads.
   void Put(int s, const image::CanonicalSwath& canonical);
   // The swaths for mosaic::BuildMosaics: each read back from disk when it is drawn (every swath
-  // must have been Put).
+  // must have been Put); for mosaic::DrawMosaicInBands, the pings each band needs.
   mosaic::SwathSource Source() const;
 
   const std::filesystem::path& folder() const { return folder_; }

@@ -135,7 +135,6 @@ image::CanonicalOptions ResolveCanonicalOptions(const FrontEndOptions& front_end
 std::string RunOptions::Check() const {
   if (threads < 0) return "threads: expected 0 (all cores) or more, got " + std::to_string(threads);
   if (!(canonical_memory_mib >= 0.0)) return "canonical_memory_mib: expected a number >= 0";
-  if (!(mosaic_memory_mib >= 0.0)) return "mosaic_memory_mib: expected a number >= 0";
   for (const std::string& e : {relative.Check(), graph.Check(), mosaic.Check(), geotiff.Check()})
     if (!e.empty()) return e;
   return "";
@@ -298,6 +297,31 @@ std::vector<MosaicStage> BuildMosaics(const Survey& survey, const std::vector<co
   return out;
 }
 
+namespace {
+
+// The mosaic along `trajectory` drawn band by band from `swaths`, its files written as it goes
+// (mosaic::StreamMosaicFiles): its stage without the mosaic (draw_s includes the files).
+// `band_drawn` as StreamMosaicFiles'.
+MosaicStage StreamMosaic(const std::string& base, const Survey& survey, const std::vector<Trajectory>& trajectory,
+                         const mosaic::SwathSource& swaths, const image::CanonicalOptions& canonical_options,
+                         const mosaic::MosaicOptions& options, const io::GeoTiffOptions& tiff,
+                         const std::function<void(int rows_done, int rows)>& band_drawn) {
+  const auto start = std::chrono::steady_clock::now();
+  const mosaic::StreamedMosaic streamed = mosaic::StreamMosaicFiles(
+      base, swaths, MosaicGeoreferences(survey, trajectory, canonical_options), options, survey, tiff, band_drawn);
+  MosaicStage stage;
+  stage.draw_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto measured = std::chrono::steady_clock::now();
+  const mosaic::ConsistencyReport consistency = mosaic::MeasureConsistency(streamed.mosaic, {});
+  stage.consistency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - measured).count();
+  stage.mean_ncc = consistency.mean_ncc;
+  stage.pairs = consistency.scored_pairs;
+  stage.per_pair = consistency.pairs;
+  return stage;
+}
+
+}  // namespace
+
 MosaicStage BuildMosaic(const Survey& survey, const std::vector<Trajectory>& trajectories,
                         const std::vector<image::CanonicalSwath>& canonical,
                         const image::CanonicalOptions& canonical_options, const mosaic::MosaicOptions& options) {
@@ -425,11 +449,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   std::promise<void> dr_drawn_promise;
   std::shared_future<void> dr_drawn = dr_drawn_promise.get_future().share();
   std::future<double> dr_files;  // the DR mosaic's files' wall time, s
-  // With the canonical images on disk (a large survey) the DR mosaic reads them from there, and
-  // its grid is released before the SLAM mosaic is drawn: one mosaic's grid at a time, as the
-  // one-at-a-time mosaics below.
+  // With the canonical images on disk (a large survey) and the mosaics not kept, each mosaic is
+  // drawn band by band from there and its files written as it goes (its memory is one band's,
+  // not the survey's): the DR mosaic alongside, the SLAM mosaic when it is done.
+  const bool streamed = scratch && folder && !request.keep_mosaics;
   const bool dr_from_memory = !scratch && !r.match.matched.canonical.empty();
-  const bool dr_from_disk = scratch && folder && !request.keep_mosaics;
+  const bool dr_from_disk = streamed;
   if (options.mosaics && workers > 1 && (dr_from_memory || dr_from_disk)) {
     dr_files = std::async(std::launch::async, [&, dr_stage, promise = std::move(dr_drawn_promise)]() mutable {
       try {
@@ -438,22 +463,23 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
         std::function<void(int)> cancel_point = [&](int) {
           if (callbacks.cancel_requested && callbacks.cancel_requested()) throw Cancelled();
         };
-        const mosaic::SwathSource source =
-            scratch ? scratch->Source() : mosaic::InMemory(r.match.matched.canonical, one.turns);
-        *dr_stage = std::move(BuildMosaics(survey, {&r.dr}, source, options.matching.canonical, one, cancel_point)[0]);
+        if (streamed) {
+          *dr_stage = StreamMosaic((folder->staging() / "mosaic_dr").string(), survey, r.dr, scratch->Source(),
+                                   options.matching.canonical, one, TiffWith(options.geotiff, 1),
+                                   [&](int, int) { cancel_point(0); });
+        } else {
+          const mosaic::SwathSource source = mosaic::InMemory(r.match.matched.canonical, one.turns);
+          *dr_stage = std::move(BuildMosaics(survey, {&r.dr}, source, options.matching.canonical, one, cancel_point)[0]);
+        }
       } catch (...) {
         promise.set_value();
         throw;
       }
       promise.set_value();
-      if (!folder) return 0.0;
+      if (!folder || streamed) return 0.0;  // (streamed: the files are in draw_s)
       const auto files_start = std::chrono::steady_clock::now();
       mosaic::WriteMosaicFiles((folder->staging() / "mosaic_dr").string(), *dr_stage->mosaic, survey,
                                TiffWith(options.geotiff, 1));
-      if (scratch) {
-        dr_stage->mosaic.reset();
-        ReturnFreedMemory();
-      }
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - files_start).count();
     });
   }
@@ -537,15 +563,12 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
     double draw_alongside_s = 0.0;  // the DR mosaic's, on its own thread
-    bool one_at_a_time = false;
-    if (scratch && folder && !request.keep_mosaics && !dr_files.valid()) {
-      const mosaic::SwathSource swaths = scratch->Source();
-      double bytes = 0.0;
-      for (const std::vector<Trajectory>* trajectory : along)
-        bytes += mosaic::MosaicBytes(swaths, MosaicGeoreferences(survey, *trajectory, options.matching.canonical),
-                                     options.mosaic);
-      one_at_a_time = bytes > options.mosaic_memory_mib * 1024.0 * 1024.0;
-    }
+    // A streamed mosaic's progress: its share of the stage as its bands are drawn.
+    auto band_progress = [&](int k) {
+      return [&, k](int rows_done, int rows) {
+        stages.Progress("mosaics", 0.8 + 0.1 * (k + static_cast<double>(rows_done) / std::max(rows, 1)) / 2.0);
+      };
+    };
     // Removing the scratch files frees their page cache (on `campaign`, 1.2 GB: ~1 s of the main
     // thread at the end of the run, 21 files of ~50 ms): on a thread of its own as soon as the last
     // mosaic has read them, while that mosaic's files are written (with --threads 1, below).
@@ -554,33 +577,24 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
       if (options.threads != 1)
         scratch_removed = std::async(std::launch::async, [held = std::move(scratch)]() mutable { held.reset(); });
     };
-    if (scratch && dr_files.valid()) {  // the DR mosaic drawn from disk alongside; its files may still be written
+    if (streamed && dr_files.valid()) {  // the DR mosaic streamed alongside; it may not be done
       dr_drawn.wait();
-      m[1] = std::move(BuildMosaics(survey, {along[1]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+      m[1] = StreamMosaic((folder->staging() / bases[1]).string(), survey, *along[1], scratch->Source(),
+                          options.matching.canonical, options.mosaic, TiffWith(options.geotiff, options.threads),
+                          band_progress(1));
       remove_scratch_meanwhile();
-      const auto files_start = std::chrono::steady_clock::now();
-      mosaic::WriteMosaicFiles((folder->staging() / bases[1]).string(), *m[1].mosaic, survey,
-                               TiffWith(options.geotiff, options.threads));
-      m[1].mosaic.reset();
       dr_files.get();  // rethrows its error
-      files_s = since(files_start);  // the SLAM mosaic's, and the wait for the DR one's
       m[0] = std::move(*dr_stage);
       draw_alongside_s = m[0].draw_s;
       ReturnFreedMemory();
-    } else if (one_at_a_time) {
-      // One mosaic at a time, each reading the swaths back from disk: half the memory of one pass
-      // (on `campaign` the mosaics' grids are most of the run's memory).
+    } else if (streamed) {  // one after the other (one thread)
       double draw_s = 0.0;
       for (int k = 0; k < 2; ++k) {
-        m[k] = std::move(BuildMosaics(survey, {along[k]}, scratch->Source(), options.matching.canonical, options.mosaic)[0]);
+        m[k] = StreamMosaic((folder->staging() / bases[k]).string(), survey, *along[k], scratch->Source(),
+                            options.matching.canonical, options.mosaic, TiffWith(options.geotiff, options.threads),
+                            band_progress(k));
         if (k == 1) remove_scratch_meanwhile();
         draw_s += m[k].draw_s;
-        const auto files_start = std::chrono::steady_clock::now();
-        mosaic::WriteMosaicFiles((folder->staging() / bases[k]).string(), *m[k].mosaic, survey,
-                                 TiffWith(options.geotiff, options.threads));
-        files_s += since(files_start);
-        m[k].mosaic.reset();
-        ReturnFreedMemory();
       }
       for (MosaicStage& stage : m) stage.draw_s = draw_s;
     } else if (dr_files.valid()) {  // the DR mosaic drawn alongside: the SLAM one now (files below)

@@ -57,13 +57,10 @@ struct RunOptions {
   // When the canonical images of all swaths would take more than this, they are made and matched
   // `threads` swaths at a time (a survey folder's waterfalls read group by group) and held on disk
   // until the mosaics draw them (CanonicalScratch), MiB; 0 = always. Not with
-  // RunRequest::keep_canonical or keep_waterfalls (then everything stays in memory).
+  // RunRequest::keep_canonical or keep_waterfalls (then everything stays in memory). The mosaics
+  // are then drawn band by band and written as they go (mosaic::StreamMosaicFiles; bands of
+  // mosaic.band_memory_mib), unless RunRequest::keep_mosaics.
   double canonical_memory_mib = 1024.0;
-  // With the canonical images on disk: when the DR and SLAM mosaics' grids together
-  // (mosaic::MosaicBytes) would take more than this, they are drawn and written one after the
-  // other (each reading the swaths back; about 10 % slower on `campaign`), else in one pass, MiB;
-  // 0 = always one after the other.
-  double mosaic_memory_mib = 2048.0;
 
   // "" when valid, else what is wrong (one line).
   std::string Check() const;

@@ -18,6 +18,7 @@
 #include "sss/io/gdal_util.h"
 #include "sss/io/geotiff.h"
 #include "sss/mosaic/mosaic.h"
+#include "sss/mosaic/overview.h"
 #include "sss/slam/loop_closures_csv.h"
 
 #ifndef SSS_PLOTLY_JS_DEFAULT
