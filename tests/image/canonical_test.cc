@@ -261,6 +261,33 @@ TEST(CanonicalFileTest, RoundTripAndDamagedFiles) {
     EXPECT_EQ(back.turn_pings, c.turn_pings);
     EXPECT_EQ(back.glitch_pings, c.glitch_pings);
   }
+  // Rows of the file: the pings asked for, with both masks (and one when only one is kept).
+  WriteCanonicalFile(file, c);
+  for (const auto& [begin, end] : {std::pair{0, 1}, std::pair{7, 40}, std::pair{c.intensity.rows - 3, c.intensity.rows},
+                                  std::pair{5, 5}}) {
+    const CanonicalSwath rows = ReadCanonicalFileRows(file, begin, end);
+    EXPECT_EQ(rows.ground_axis.bins_per_side, c.ground_axis.bins_per_side);
+    ASSERT_EQ(rows.intensity.rows, end - begin);
+    ASSERT_EQ(rows.mask_with_turns.rows, end - begin);
+    EXPECT_TRUE(rows.mask.empty());  // released above
+    if (end == begin) continue;
+    EXPECT_EQ(std::memcmp(rows.intensity.data, c.intensity.ptr(begin), rows.intensity.total() * sizeof(float)), 0);
+    EXPECT_EQ(cv::norm(rows.mask_with_turns, c.mask_with_turns.rowRange(begin, end), cv::NORM_INF), 0.0);
+  }
+  EXPECT_THROW(ReadCanonicalFileRows(file, -1, 3), std::out_of_range);
+  EXPECT_THROW(ReadCanonicalFileRows(file, 4, 3), std::out_of_range);
+  EXPECT_THROW(ReadCanonicalFileRows(file, 0, c.intensity.rows + 1), std::out_of_range);
+  {
+    const auto whole = std::filesystem::file_size(file);
+    std::filesystem::resize_file(file, whole - 1);  // any byte missing: the size is checked first
+    try {
+      ReadCanonicalFileRows(file, 0, 1);
+      ADD_FAILURE() << "rows of a truncated file were read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), file.string());
+    }
+  }
+  WriteCanonicalFile(file, c);
   const auto size = std::filesystem::file_size(file);
   std::filesystem::resize_file(file, size - 10);  // the glitch pings cut short
   try {

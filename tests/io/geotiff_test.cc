@@ -170,6 +170,69 @@ TEST(GeoTiffTest, ThreadsDoNotChangeTheFile) {
   EXPECT_TRUE(SameCrs(read_georef.crs_wkt, georef.crs_wkt));
 }
 
+// Rows appended in any chunks (one row, parts of a row of tiles, several rows of tiles, the
+// partial last one) make WriteGeoTiff's file, byte for byte, for float and byte rasters; nothing
+// is in place until Finish, and a writer given up leaves no file.
+TEST(GeoTiffTest, WriterAppendingRowsInChunksWritesWriteGeoTiffsFile) {
+  const testing::ScratchDir scratch;
+  cv::Mat_<float> image(1100, 777);  // 5 x 4 tiles, the last row and column partial
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c)
+      image(r, c) = (r + c) % 11 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                      : std::sin(0.01f * static_cast<float>(r * c)) * 100.0f + static_cast<float>(c);
+  cv::Mat_<uchar> bytes(image.size());
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) bytes(r, c) = static_cast<uchar>((r / 3 + c / 5) % 7);
+  RasterGeoreference georef;
+  georef.north_max_m = 500.0;
+  georef.east_min_m = -250.0;
+  georef.cell_size_m = 0.25;
+  georef.crs_wkt = ScotsmanCrs();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  WriteGeoTiff(scratch.path() / "whole.tif", image, georef, nan, {.threads = 2});
+  WriteGeoTiff(scratch.path() / "whole8.tif", bytes, georef, std::nullopt, {.threads = 1});
+  const std::vector<std::vector<int>> chunkings = {
+      {1100}, {1, 255, 256, 300, 288}, {4, 4, 4, 600, 488}, {513, 1, 586}, {256, 256, 256, 256, 76}};
+  for (const std::vector<int>& chunks : chunkings) {
+    fs::remove(scratch.path() / "bands.tif");
+    fs::remove(scratch.path() / "bands8.tif");
+    {
+      GeoTiffWriter writer(scratch.path() / "bands.tif", image.rows, image.cols, CV_32FC1, georef, nan, {.threads = 2});
+      GeoTiffWriter writer8(scratch.path() / "bands8.tif", image.rows, image.cols, CV_8UC1, georef, std::nullopt,
+                            {.threads = 1});
+      int row = 0;
+      for (const int n : chunks) {
+        writer.Append(image.rowRange(row, row + n));
+        writer8.Append(bytes.rowRange(row, row + n));
+        row += n;
+        EXPECT_EQ(writer.rows_written(), row);
+        EXPECT_FALSE(fs::exists(scratch.path() / "bands.tif"));  // not before Finish
+      }
+      writer.Finish();
+      writer8.Finish();
+    }
+    EXPECT_EQ(testing::ReadText(scratch.path() / "bands.tif"), testing::ReadText(scratch.path() / "whole.tif"))
+        << chunks.size() << " chunks";
+    EXPECT_EQ(testing::ReadText(scratch.path() / "bands8.tif"), testing::ReadText(scratch.path() / "whole8.tif"))
+        << chunks.size() << " chunks";
+  }
+  // Misuse: rows of another width or type, too many, too few; given up: no file, no temporary.
+  {
+    GeoTiffWriter writer(scratch.path() / "bad.tif", 10, 20, CV_32FC1, georef);
+    EXPECT_THROW(writer.Append(cv::Mat_<float>(2, 21, 0.0f)), std::invalid_argument);
+    EXPECT_THROW(writer.Append(cv::Mat_<uchar>(2, 20, uchar{0})), std::invalid_argument);
+    EXPECT_THROW(writer.Append(cv::Mat_<float>(11, 20, 0.0f)), std::invalid_argument);
+    writer.Append(cv::Mat_<float>(4, 20, 0.0f));
+    EXPECT_THROW(writer.Finish(), std::logic_error);  // 4 of 10 rows
+  }
+  EXPECT_THROW(GeoTiffWriter(scratch.path() / "empty.tif", 0, 20, CV_32FC1, georef), std::invalid_argument);
+  EXPECT_THROW(GeoTiffWriter(scratch.path() / "rgb.tif", 4, 4, CV_8UC3, georef), std::invalid_argument);
+  EXPECT_THROW(GeoTiffWriter(scratch.path() / "no" / "dir.tif", 4, 4, CV_8UC1, georef), InputError);
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(scratch.path())) ++files;
+  EXPECT_EQ(files, 4u);  // whole, whole8, bands, bands8
+}
+
 TEST(GeoTiffTest, EightAndSixteenBitRastersRoundTrip) {
   const testing::ScratchDir scratch;
   cv::Mat_<std::uint8_t> bytes(37, 41);

@@ -249,6 +249,142 @@ TEST(MosaicTest, SwathSourceGivesTheSameMosaicsOneSwathAtATime) {
             static_cast<double>(memory[0].grid.rows) * memory[0].grid.cols);
 }
 
+// A mosaic drawn band by band: every band's cells are BuildMosaic's, bit for bit (both blends,
+// with and without sub-cells, bands one consistency cell high and larger, 1 and 3 threads, along
+// DR with its turning pings and along the truth), the bands come in order and cover the grid
+// once, the consistency numbers are BuildMosaic's, and each band loads only the pings it needs.
+TEST(MosaicTest, BandsAreTheMosaicsCellsBitForBit) {
+  const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
+  const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
+  const Front dr = MakeFront(r.survey, Logged(r.survey));
+  int pings = 0;
+  for (const image::CanonicalSwath& c : dr.canonical) pings += c.intensity.rows;
+  struct Case {
+    Blend blend;
+    double resolution_m, band_memory_mib;
+    int threads;
+    const Front* along;
+  };
+  const std::vector<Case> cases = {{Blend::kBestRange, 0.25, 0.0, 1, &dr},   {Blend::kBestRange, 0.25, 0.3, 3, &truth},
+                                   {Blend::kBestRange, 0.5, 0.0, 3, &truth}, {Blend::kAverage, 0.25, 0.2, 1, &dr},
+                                   {Blend::kAverage, 0.5, 0.05, 2, &dr},     {Blend::kBestRange, 0.25, 64.0, 2, &dr}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << (c.blend == Blend::kBestRange ? "best range" : "average") << ", "
+                                      << c.resolution_m << " m, " << c.band_memory_mib << " MiB bands, " << c.threads
+                                      << " threads, " << (c.along == &dr ? "DR" : "truth"));
+    MosaicOptions o;
+    o.blend = c.blend;
+    o.resolution_m = c.resolution_m;
+    o.band_memory_mib = c.band_memory_mib;
+    o.threads = c.threads;
+    const Mosaic whole = BuildMosaic(dr.canonical, c.along->geos, o);
+    SwathSource source = InMemory(dr.canonical, o.turns);
+    int64_t rows_loaded = 0;
+    const auto load_pings = source.load_pings;
+    source.load_pings = [&](int s, int begin, int end) {
+      rows_loaded += end - begin;
+      return load_pings(s, begin, end);
+    };
+    cv::Mat_<float> intensity(whole.grid.rows, whole.grid.cols, 123.0f);
+    cv::Mat_<uchar> coverage(whole.grid.rows, whole.grid.cols, uchar{77});
+    int next_row = 0, bands = 0;
+    const Mosaic banded = DrawMosaicInBands(source, c.along->geos, o, [&](const MosaicBand& band) {
+      ASSERT_EQ(band.row0, next_row);
+      ASSERT_EQ(band.intensity.cols, whole.grid.cols);
+      ASSERT_EQ(band.coverage.size(), band.intensity.size());
+      band.intensity.copyTo(intensity.rowRange(band.row0, band.row0 + band.intensity.rows));
+      band.coverage.copyTo(coverage.rowRange(band.row0, band.row0 + band.coverage.rows));
+      next_row += band.intensity.rows;
+      ++bands;
+    });
+    EXPECT_EQ(next_row, whole.grid.rows);
+    EXPECT_TRUE(banded.intensity.empty());
+    EXPECT_EQ(banded.grid.rows, whole.grid.rows);
+    EXPECT_EQ(banded.grid.north_max_m, whole.grid.north_max_m);
+    EXPECT_EQ(std::memcmp(intensity.data, whole.intensity.data, whole.intensity.total() * sizeof(float)), 0);
+    EXPECT_EQ(cv::norm(coverage, whole.coverage, cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::countNonZero(whole.coverage >= 2), 1000);
+    if (c.band_memory_mib == 0.0) {
+      EXPECT_EQ(bands, (whole.grid.rows + whole.layer_factor - 1) / whole.layer_factor);  // 1 m bands
+      // Each band loads its own pings, not the survey's: all bands together load the pings a
+      // few times over (a swath's footprint is ~25 m high in a 1 m band), not bands x pings.
+      EXPECT_LT(rows_loaded, static_cast<int64_t>(pings) * bands / 4) << bands << " bands";
+    } else if (c.band_memory_mib == 64.0) {
+      EXPECT_EQ(bands, 1);
+    } else {
+      EXPECT_GT(bands, 2);
+    }
+    // The consistency layers: the same numbers for each pair.
+    const ConsistencyReport a = MeasureConsistency(whole, {}), b = MeasureConsistency(banded, {});
+    EXPECT_EQ(a.mean_ncc, b.mean_ncc);
+    ASSERT_EQ(a.pairs.size(), b.pairs.size());
+    ASSERT_GT(a.scored_pairs, 0);
+    for (size_t k = 0; k < a.pairs.size(); ++k) {
+      EXPECT_EQ(a.pairs[k].ncc, b.pairs[k].ncc);
+      EXPECT_EQ(a.pairs[k].shared_cells, b.pairs[k].shared_cells);
+    }
+    ASSERT_EQ(banded.layers.size(), whole.layers.size());
+    for (size_t s = 0; s < whole.layers.size(); ++s) {  // every cell a swath sees, the same
+      const SwathLayer &lw = whole.layers[s], &lb = banded.layers[s];
+      int seen = 0;
+      for (int row = 0; row < lw.cells.height; ++row)
+        for (int col = 0; col < lw.cells.width; ++col) {
+          if (lw.seen(row, col) == 0) continue;
+          ++seen;
+          const cv::Point at = cv::Point(col, row) + lw.cells.tl() - lb.cells.tl();
+          ASSERT_TRUE(cv::Rect(cv::Point(), lb.cells.size()).contains(at)) << "swath " << s;
+          EXPECT_EQ(lb.seen(at), lw.seen(row, col));
+          EXPECT_EQ(lb.log_mean(at), lw.log_mean(row, col));
+        }
+      EXPECT_GT(seen, 1000) << "swath " << s;
+    }
+  }
+  // Stopping: a band callback that throws stops the drawing there.
+  int called = 0;
+  MosaicOptions small_bands;
+  small_bands.band_memory_mib = 0.0;
+  EXPECT_THROW(DrawMosaicInBands(InMemory(dr.canonical, small_bands.turns), dr.geos, small_bands,
+                                 [&](const MosaicBand&) {
+                                   if (++called == 3) throw std::runtime_error("stop");
+                                 }),
+               std::runtime_error);
+  EXPECT_EQ(called, 3);
+  small_bands.band_memory_mib = -1.0;
+  EXPECT_THROW(DrawMosaicInBands(InMemory(dr.canonical, small_bands.turns), dr.geos, small_bands, {}),
+               std::invalid_argument);
+}
+
+// The overviews made band by band, the bands ending anywhere in an overview pixel's rows, are the
+// pictures of the whole mosaic.
+TEST(MosaicTest, OverviewsBandByBandArePicturesOfTheWholeMosaic) {
+  Mosaic m;
+  m.grid = {0.0, 0.0, 0.25, 1001, 302};
+  m.intensity = cv::Mat_<float>(1001, 302);
+  m.coverage = cv::Mat_<uchar>(1001, 302);
+  for (int r = 0; r < m.grid.rows; ++r)
+    for (int c = 0; c < m.grid.cols; ++c) {
+      m.intensity(r, c) = (r * 7 + c * 3) % 13 == 0 ? std::nanf("") : 0.5f + static_cast<float>((r * c) % 17) * 0.1f;
+      m.coverage(r, c) = static_cast<uchar>((r / 5 + c / 7) % 5);
+    }
+  for (const int max_size_px : {500, 2000}) {  // 3 x 3 cells per pixel, and one
+    const cv::Mat whole = RenderMosaic(m, max_size_px), whole_coverage = RenderCoverage(m, max_size_px);
+    for (const int band_rows : {1, 4, 7, 250, 1001}) {
+      Overviews overviews(m.grid, max_size_px, 2);
+      for (int row0 = 0; row0 < m.grid.rows; row0 += band_rows) {
+        const int rows = std::min(band_rows, m.grid.rows - row0);
+        overviews.Add({row0, m.intensity.rowRange(row0, row0 + rows), m.coverage.rowRange(row0, row0 + rows)});
+      }
+      const cv::Mat picture = overviews.RenderMosaic(), coverage = overviews.RenderCoverage();
+      ASSERT_EQ(picture.size(), whole.size());
+      EXPECT_EQ(cv::norm(picture, whole, cv::NORM_INF), 0.0) << band_rows << " rows per band, " << max_size_px;
+      EXPECT_EQ(cv::norm(coverage, whole_coverage, cv::NORM_INF), 0.0) << band_rows << " rows per band";
+    }
+  }
+  Overviews overviews(m.grid, 500);
+  EXPECT_THROW(overviews.Add({4, m.intensity.rowRange(4, 8), m.coverage.rowRange(4, 8)}), std::invalid_argument);
+  EXPECT_THROW(overviews.AddIntensity(0, cv::Mat_<float>(3, 301, 1.0f)), std::invalid_argument);
+}
+
 TEST(MosaicTest, TruthIsMoreConsistentThanDeadReckoningOnSmall) {
   const sim::SimulationResult r = sim::Simulate(sim::PresetOptions("small"));
   const Front truth = MakeFront(r.survey, r.survey.truth->trajectory);
