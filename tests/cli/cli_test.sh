@@ -251,10 +251,13 @@ for f in trajectory_slam.csv matches.csv loop_closures.csv mosaic_dr.tif mosaic_
   cmp -s "$work/run1/$f" "$work/run_disk/$f" || fail "run --canonical-memory 0 wrote a different $f"
 done
 [ -z "$(ls -A "$work/tmp")" ] || fail "run --canonical-memory 0 left files in TMPDIR: $(ls -A "$work/tmp")"
-# ... and with the two mosaics drawn one after the other (--mosaic-memory 0).
-expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --canonical-memory 0 --mosaic-memory 0 --out "$work/run_disk_seq"
-for f in trajectory_slam.csv mosaic_dr.tif mosaic_dr.png mosaic_slam.tif mosaic_slam.png mosaic_slam_coverage.tif mosaic_dr_coverage.png; do
-  cmp -s "$work/run1/$f" "$work/run_disk_seq/$f" || fail "run --canonical-memory 0 --mosaic-memory 0 wrote a different $f"
+# ... and with the mosaics drawn in the smallest bands (--mosaic-memory 0: 1 m of rows at a time),
+# alongside each other and (--threads 1) one after the other: the same bytes.
+for threads in 0 1; do
+  expect 0 "" -- env TMPDIR="$work/tmp" "$bin" run "$work/a" --canonical-memory 0 --mosaic-memory 0 --threads $threads --out "$work/run_disk_seq$threads"
+  for f in trajectory_slam.csv mosaic_dr.tif mosaic_dr.png mosaic_slam.tif mosaic_slam.png mosaic_slam_coverage.tif mosaic_dr_coverage.png mosaic_dr_coverage.tif; do
+    cmp -s "$work/run1/$f" "$work/run_disk_seq$threads/$f" || fail "run --canonical-memory 0 --mosaic-memory 0 --threads $threads wrote a different $f"
+  done
 done
 [ -z "$(ls -A "$work/tmp")" ] || fail "run --mosaic-memory 0 left files in TMPDIR: $(ls -A "$work/tmp")"
 expect 2 "mosaic-memory" -- "$bin" run "$work/a" --mosaic-memory -1 --out "$work/r"
