@@ -38,6 +38,16 @@ cv::Mat_<float> FloatRaster() {
   return image;
 }
 
+// 1100 x 777: 5 x 4 tiles, the last row and column partial; NaN every 11th diagonal.
+cv::Mat_<float> FiveByFourTiles() {
+  cv::Mat_<float> image(1100, 777);
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c)
+      image(r, c) = (r + c) % 11 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                      : std::sin(0.01f * static_cast<float>(r * c)) * 100.0f + static_cast<float>(c);
+  return image;
+}
+
 bool SameCrs(const std::string& a, const std::string& b) {
   OGRSpatialReference srs_a;
   OGRSpatialReference srs_b;
@@ -130,11 +140,7 @@ TEST(GeoTiffTest, WritesTiledDeflateWithTheDocumentedGeotransform) {
 // written (NaN nodata, CRS and all).
 TEST(GeoTiffTest, ThreadsDoNotChangeTheFile) {
   const testing::ScratchDir scratch;
-  cv::Mat_<float> image(1100, 777);  // 5 x 4 tiles, the last row and column partial
-  for (int r = 0; r < image.rows; ++r)
-    for (int c = 0; c < image.cols; ++c)
-      image(r, c) = (r + c) % 11 == 0 ? std::numeric_limits<float>::quiet_NaN()
-                                      : std::sin(0.01f * static_cast<float>(r * c)) * 100.0f + static_cast<float>(c);
+  const cv::Mat_<float> image = FiveByFourTiles();
   RasterGeoreference georef;
   georef.north_max_m = 500.0;
   georef.east_min_m = -250.0;
@@ -175,11 +181,7 @@ TEST(GeoTiffTest, ThreadsDoNotChangeTheFile) {
 // is in place until Finish, and a writer given up leaves no file.
 TEST(GeoTiffTest, WriterAppendingRowsInChunksWritesWriteGeoTiffsFile) {
   const testing::ScratchDir scratch;
-  cv::Mat_<float> image(1100, 777);  // 5 x 4 tiles, the last row and column partial
-  for (int r = 0; r < image.rows; ++r)
-    for (int c = 0; c < image.cols; ++c)
-      image(r, c) = (r + c) % 11 == 0 ? std::numeric_limits<float>::quiet_NaN()
-                                      : std::sin(0.01f * static_cast<float>(r * c)) * 100.0f + static_cast<float>(c);
+  const cv::Mat_<float> image = FiveByFourTiles();
   cv::Mat_<uchar> bytes(image.size());
   for (int r = 0; r < image.rows; ++r)
     for (int c = 0; c < image.cols; ++c) bytes(r, c) = static_cast<uchar>((r / 3 + c / 5) % 7);
