@@ -296,6 +296,39 @@ TEST(GeoJsonTest, TextIsTheJsonLibrarysDocumentWithShortestNumbers) {
     EXPECT_EQ(parsed["features"][k]["properties"]["x"].get<double>(), numbers[k]) << k;
 }
 
+// The trajectories written to their file one trajectory and a megabyte at a time are
+// TrajectoriesGeoJson's text, byte for byte, for a text of several megabytes (flushed many times)
+// and for a tiny one; a file that cannot be made names itself and leaves nothing behind.
+TEST(GeoJsonTest, FileWrittenInPiecesIsTheText) {
+  const ScratchDir scratch;
+  const geo::LocalFrame frame(Origin());
+  std::vector<Trajectory> long_dr(3);
+  for (int s = 0; s < 3; ++s)
+    for (int p = 0; p < 4000; ++p)
+      long_dr[s].push_back(Ping(100.0 + p, 50.0 * s, 0.1 * p, 12.0 + 0.001 * p, s % 2 ? -kPi / 2 : kPi / 2));
+  std::vector<Trajectory> long_slam = long_dr;  // (const below)
+  for (Trajectory& swath : long_slam)
+    for (PingNav& p : swath) p.position_m += Eigen::Vector3d(0.3, -0.2, 0.0);
+  const std::vector<Trajectory> dr = DrTrajectory(), slam = SlamTrajectory();
+  using Pair = std::pair<const std::vector<Trajectory>*, const std::vector<Trajectory>*>;
+  for (const Pair& pair : {Pair{&long_dr, &long_slam}, Pair{&dr, &slam}}) {
+    const std::vector<Trajectory>* a = pair.first;
+    const std::vector<Trajectory>* b = pair.second;
+    const std::string text = TrajectoriesGeoJson({{"dr", *a}, {"slam", *b}}, frame);
+    WriteTrajectoriesGeoJsonFile(scratch.path() / "t.geojson", {{"dr", *a}, {"slam", *b}}, frame);
+    EXPECT_EQ(ReadText(scratch.path() / "t.geojson"), text) << text.size() << " bytes";
+    if (a == &long_dr) {
+      EXPECT_GT(text.size(), 4u << 20);  // flushed several times
+    }
+  }
+  const fs::path blocked = scratch.path() / "t.geojson" / "x.geojson";  // a file is in the way
+  EXPECT_TRUE(Contains(InputErrorMessage([&] { WriteTrajectoriesGeoJsonFile(blocked, {{"dr", dr}}, frame); }),
+                       blocked.string()));
+  int files = 0;
+  Files(scratch.path(), &files);
+  EXPECT_EQ(files, 1);
+}
+
 TEST(GeoJsonTest, FilesReadBackWithGdal) {
   const ScratchDir scratch;
   const geo::LocalFrame frame(Origin());

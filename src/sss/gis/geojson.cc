@@ -3,10 +3,16 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <memory>
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "sss/core/error.h"
 #include "sss/io/atomic_file.h"
 
 namespace sss::gis {
@@ -93,43 +99,101 @@ void AppendValue(std::string& out, const FieldValue& value) {
 
 }  // namespace
 
-std::string GeoJson(const std::vector<Layer>& layers, const std::string& name) {
-  std::string text =
-      R"({"type":"FeatureCollection","name":)" + Json(name).dump() + R"(,"features":[)";
-  size_t positions = 0;
-  for (const Layer& layer : layers)
-    for (const Feature& feature : layer.features) positions += feature.positions.size();
-  text.reserve(text.size() + positions * 64);
-  bool first = true;
-  for (const Layer& layer : layers) {
+namespace {
+
+// A FeatureCollection written layer by layer into `text`; `flush`, when given, takes the text
+// so far whenever it exceeds kFlushBytes (so that a file's text need not be in memory whole).
+class FeatureCollection {
+ public:
+  static constexpr size_t kFlushBytes = size_t{1} << 20;
+
+  FeatureCollection(const std::string& name, std::function<void(std::string&)> flush = {})
+      : flush_(std::move(flush)) {
+    text_ = R"({"type":"FeatureCollection","name":)" + Json(name).dump() + R"(,"features":[)";
+  }
+
+  void Add(const Layer& layer) {
+    if (!flush_) {
+      size_t positions = 0;
+      for (const Feature& feature : layer.features) positions += feature.positions.size();
+      text_.reserve(text_.size() + positions * 64);
+    }
     std::vector<std::string> keys;  // "name": of each field, escaped once
     for (const Field& field : layer.fields) keys.push_back(Json(field.name).dump() + ":");
     for (const Feature& feature : layer.features) {
-      text += first ? "\n" : ",\n";
-      first = false;
-      text += R"({"type":"Feature","geometry":{"type":)";
+      text_ += first_ ? "\n" : ",\n";
+      first_ = false;
+      text_ += R"({"type":"Feature","geometry":{"type":)";
       if (layer.geometry == GeometryType::kPoint) {
-        text += R"("Point","coordinates":)";
-        AppendPosition(text, feature.positions.at(0));
+        text_ += R"("Point","coordinates":)";
+        AppendPosition(text_, feature.positions.at(0));
       } else {
-        text += R"("LineString","coordinates":[)";
+        text_ += R"("LineString","coordinates":[)";
         for (size_t k = 0; k < feature.positions.size(); ++k) {
-          if (k > 0) text += ',';
-          AppendPosition(text, feature.positions[k]);
+          if (k > 0) text_ += ',';
+          AppendPosition(text_, feature.positions[k]);
         }
-        text += ']';
+        text_ += ']';
       }
-      text += R"(},"properties":{)";
+      text_ += R"(},"properties":{)";
       for (size_t k = 0; k < layer.fields.size(); ++k) {
-        if (k > 0) text += ',';
-        text += keys[k];
-        AppendValue(text, feature.values.at(k));
+        if (k > 0) text_ += ',';
+        text_ += keys[k];
+        AppendValue(text_, feature.values.at(k));
       }
-      text += "}}";
+      text_ += "}}";
+      if (flush_ && text_.size() > kFlushBytes) flush_(text_);
     }
   }
-  text += "\n]}\n";
-  return text;
+
+  // The rest of the text (all of it without `flush`).
+  std::string& Finish() {
+    text_ += "\n]}\n";
+    return text_;
+  }
+
+ private:
+  std::function<void(std::string&)> flush_;
+  std::string text_;
+  bool first_ = true;
+};
+
+// Writes the FeatureCollection `name` of the layers `layers_of(k)`, k = 0 .. count - 1, made one
+// at a time, to `path` atomically, a megabyte at a time.
+void WriteFeatureCollection(const std::filesystem::path& path, const std::string& name, int count,
+                            const std::function<std::vector<Layer>(int k)>& layers_of) {
+  io::AtomicFile file(path);
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, Closer> out(std::fopen(file.temp_path().c_str(), "wb"));
+  if (out == nullptr) throw InputError(path.string(), "", std::string("cannot write file: ") + std::strerror(errno));
+  auto put = [&](std::string& text) {
+    if (!text.empty() && std::fwrite(text.data(), 1, text.size(), out.get()) != text.size())
+      throw InputError(path.string(), "", "cannot write file: a short write (is the disk full?)");
+    text.clear();
+  };
+  FeatureCollection collection(name, put);
+  for (int k = 0; k < count; ++k)
+    for (const Layer& layer : layers_of(k)) collection.Add(layer);
+  put(collection.Finish());
+  if (std::fclose(out.release()) != 0)
+    throw InputError(path.string(), "", std::string("cannot write file: ") + std::strerror(errno));
+  file.Commit();
+}
+
+}  // namespace
+
+std::string GeoJson(const std::vector<Layer>& layers, const std::string& name) {
+  FeatureCollection collection(name);
+  for (const Layer& layer : layers) collection.Add(layer);
+  return std::move(collection.Finish());
+}
+
+void WriteTrajectoriesGeoJsonFile(const std::filesystem::path& path, const std::vector<NamedTrajectory>& trajectories,
+                                  const geo::LocalFrame& frame) {
+  WriteFeatureCollection(path, "trajectories", static_cast<int>(trajectories.size()),
+                         [&](int k) { return TrajectoryLayers({trajectories[k]}, frame); });
 }
 
 std::string TrajectoriesGeoJson(const std::vector<NamedTrajectory>& trajectories,

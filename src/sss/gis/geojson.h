@@ -22,6 +22,12 @@ std::string GeoJson(const std::vector<Layer>& layers, const std::string& name);
 std::string TrajectoriesGeoJson(const std::vector<NamedTrajectory>& trajectories,
                                 const geo::LocalFrame& frame);
 
+// The same written to `path` atomically, one trajectory's layers at a time and a megabyte of text
+// at a time (`campaign`'s file is 74 MB), byte for byte TrajectoriesGeoJson's text. Throws
+// sss::InputError naming `path` when it cannot be written.
+void WriteTrajectoriesGeoJsonFile(const std::filesystem::path& path, const std::vector<NamedTrajectory>& trajectories,
+                                  const geo::LocalFrame& frame);
+
 // loop_closures.geojson: LoopClosureLayer(closures, trajectory, frame), named "loop_closures".
 std::string LoopClosuresGeoJson(std::span<const slam::LoopClosure> closures,
                                 std::span<const Trajectory> trajectory,

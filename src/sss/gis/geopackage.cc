@@ -9,6 +9,7 @@
 #include <ogrsf_frmts.h>
 
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <regex>
 #include <stdexcept>
@@ -142,8 +143,8 @@ void RemoveSqliteSidecars(const fs::path& path) {
 }
 
 // Creates the GeoPackage at `temp_path`; GDAL errors become an InputError naming `path`.
-void WriteWithGdal(const fs::path& temp_path, const fs::path& path,
-                   const std::vector<Layer>& layers) {
+void WriteWithGdal(const fs::path& temp_path, const fs::path& path, int count,
+                   const std::function<std::vector<Layer>(int k)>& layers_of) {
   io::ScopedGdalErrors errors;
   auto fail = [&](const std::string& what) {
     throw InputError(path.string(), "", "cannot write GeoPackage: " + errors.Describe(what));
@@ -156,7 +157,11 @@ void WriteWithGdal(const fs::path& temp_path, const fs::path& path,
 
   io::GdalDatasetPtr dataset(driver->Create(temp_path.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
   if (dataset == nullptr) fail("GDAL cannot create the file (does the directory exist?)");
-  for (const Layer& layer : layers) WriteLayer(dataset.get(), layer, wgs84, fail);
+  for (int k = 0; k < count; ++k)  // the layers made a group at a time (the run's: per trajectory)
+    for (const Layer& layer : layers_of(k)) {
+      CheckLayer(layer);
+      WriteLayer(dataset.get(), layer, wgs84, fail);
+    }
   dataset.reset();  // GDALClose finalises the file; its errors are collected too
   if (errors.Failed()) fail("GDAL reported errors while writing");
 }
@@ -172,19 +177,21 @@ std::string GeoPackageOptions::Check() const {
   return "";
 }
 
-void WriteGeoPackage(const fs::path& path, const std::vector<Layer>& layers,
-                     const GeoPackageOptions& options) {
+namespace {
+
+// WriteGeoPackage of the layers `layers_of(k)`, k = 0 .. count - 1, each group made when written.
+void WriteGeoPackageOf(const fs::path& path, int count, const std::function<std::vector<Layer>(int k)>& layers_of,
+                       const GeoPackageOptions& options) {
   if (const std::string error = options.Check(); !error.empty()) {
     throw std::invalid_argument("WriteGeoPackage: " + error);
   }
-  for (const Layer& layer : layers) CheckLayer(layer);
   io::RegisterGdalAndCodecsOnce();
   std::optional<ScopedThreadConfigOption> timestamp;
   if (!options.last_change_utc.empty())
     timestamp.emplace("OGR_CURRENT_DATE", options.last_change_utc);
   io::WriteFileAtomicallyWith(path, [&](const fs::path& temp_path) {
     try {
-      WriteWithGdal(temp_path, path, layers);
+      WriteWithGdal(temp_path, path, count, layers_of);
     } catch (...) {
       RemoveSqliteSidecars(temp_path);
       throw;
@@ -193,13 +200,24 @@ void WriteGeoPackage(const fs::path& path, const std::vector<Layer>& layers,
   });
 }
 
+}  // namespace
+
+void WriteGeoPackage(const fs::path& path, const std::vector<Layer>& layers,
+                     const GeoPackageOptions& options) {
+  for (const Layer& layer : layers) CheckLayer(layer);
+  WriteGeoPackageOf(path, 1, [&](int) { return layers; }, options);
+}
+
 void WriteRunGeoPackage(const fs::path& path, const std::vector<NamedTrajectory>& trajectories,
                         std::span<const slam::LoopClosure> closures,
                         std::span<const Trajectory> closure_trajectory,
                         const geo::LocalFrame& frame, const GeoPackageOptions& options) {
-  std::vector<Layer> layers = TrajectoryLayers(trajectories, frame);
-  layers.push_back(LoopClosureLayer(closures, closure_trajectory, frame));
-  WriteGeoPackage(path, layers, options);
+  // One trajectory's layers at a time (`campaign`'s ping points take ~50 MB per trajectory as layers).
+  const int n = static_cast<int>(trajectories.size());
+  WriteGeoPackageOf(path, n + 1, [&](int k) {
+    return k < n ? TrajectoryLayers({trajectories[k]}, frame)
+                 : std::vector<Layer>{LoopClosureLayer(closures, closure_trajectory, frame)};
+  }, options);
 }
 
 }  // namespace sss::gis

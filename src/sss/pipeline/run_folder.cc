@@ -170,7 +170,7 @@ std::vector<RunFileTask> RunFileTasks(const RunResult& r) {
     auto g = std::make_shared<const Gis>(
         Gis{geo::LocalFrame(*r.survey->origin), {{"dr", r.dr}, {"slam", r.graph.corrected}}});
     files.push_back({"trajectories.geojson", [g](const fs::path& path) {
-                       gis::WriteGeoJsonFile(path, gis::TrajectoriesGeoJson(g->both, g->frame));
+                       gis::WriteTrajectoriesGeoJsonFile(path, g->both, g->frame);
                      }});
     files.push_back({"loop_closures.geojson", [&r, g](const fs::path& path) {
                        gis::WriteGeoJsonFile(path, gis::LoopClosuresGeoJson(r.closures.problems, r.graph.corrected, g->frame));
