@@ -694,15 +694,6 @@ GroundGrid MosaicGrid(const SwathSource& swaths, const std::vector<image::SwathG
   return GridAround(swaths, geos, o);
 }
 
-double MosaicBytes(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& geos,
-                   const MosaicOptions& o) {
-  const GroundGrid grid = GridAround(swaths, geos, o);
-  const double k = SubCells(o);
-  const double cells = static_cast<double>(grid.rows) * grid.cols;
-  const double per_fine_cell = o.blend == Blend::kBestRange ? sizeof(float) + sizeof(Score) : sizeof(double) + sizeof(uint16_t);
-  return cells * (k * k * per_fine_cell + 1.0);
-}
-
 UsableBins UsableBinsOf(const image::CanonicalSwath& canonical, TurnPings turns) {
   const RangeAxis& axis = canonical.ground_axis;
   const cv::Mat_<uchar>& mask = turns == TurnPings::kInclude ? canonical.mask_with_turns : canonical.mask;

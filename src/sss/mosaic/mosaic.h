@@ -137,13 +137,6 @@ std::vector<Mosaic> BuildMosaics(const std::vector<image::CanonicalSwath>& canon
 GroundGrid MosaicGrid(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
                       const MosaicOptions& options);
 
-// The bytes a mosaic of `swaths` along `georeferences` holds at most while it is drawn: its
-// accumulators over the grid's bounding box (best range: 4 + 2 bytes per sub-cell, average: 8 + 2)
-// and the coverage (1 per cell); pages no swath reaches are not taken (LazyZeroMat), so the
-// resident memory is less. For deciding how many mosaics to draw at once.
-double MosaicBytes(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
-                   const MosaicOptions& options);
-
 // The same from a SwathSource: the memory is the mosaics plus the swaths of one batch of
 // `threads` jobs (one swath when two mosaics are drawn on two threads).
 std::vector<Mosaic> BuildMosaics(const SwathSource& swaths,
@@ -165,8 +158,8 @@ struct MosaicBand {
 // thread, in row order; it may throw to stop). Returns the mosaic without its pixels: the grid,
 // the consistency grid and every swath's layer (MeasureConsistency gives BuildMosaic's numbers).
 // Each band's cells are the cells of BuildMosaic's mosaic, bit for bit. Memory: one band's
-// accumulators, one swath window and one range of pings per thread, and the layers (~1/16 of
-// one byte per mosaic cell a swath sees at 0.25 m cells, 1 m consistency cells).
+// accumulators, one swath window and one range of pings per thread, and the layers (6 bytes per
+// consistency cell of each swath's bounding box).
 Mosaic DrawMosaicInBands(const SwathSource& swaths, const std::vector<image::SwathGeoreference>& georeferences,
                          const MosaicOptions& options, const std::function<void(const MosaicBand&)>& band_done);
 
