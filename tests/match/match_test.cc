@@ -227,7 +227,8 @@ TEST(MatchTest, SimdGivesTheScalarMatches) {
 
 // Swaths made a few at a time (the pipelined tasks of MatchSurveyInGroups) give the all-at-once
 // matches and keypoints, call each callback once per swath, and never hold more than `group`
-// swaths between their waterfall and their keypoints.
+// swaths between their waterfall and their keypoints. Without keep_features the matches are the
+// same, every swath's keypoints are let go, and the swath in most pairs is made first.
 TEST(MatchTest, GroupsGiveTheAllAtOnceMatches) {
   sim::SimulatorOptions so = sim::PresetOptions("small");
   so.seed = 2;
@@ -237,16 +238,26 @@ TEST(MatchTest, GroupsGiveTheAllAtOnceMatches) {
   ASSERT_GE(n, 3);
   const SurveyMatches whole = MatchSurveyInGroups(survey, nav, {}, 0);
   ASSERT_GT(whole.pixel_matches.size(), 50u);
-  for (const auto& [group, threads] : std::vector<std::pair<int, int>>{{1, 2}, {2, 2}, {2, 3}}) {
-    SCOPED_TRACE(testing::Message() << "group " << group << ", threads " << threads);
+  std::vector<int> pairs_of(n, 0);
+  for (const image::SwathOverlap& p : whole.overlapping_pairs) ++pairs_of[p.swath_a], ++pairs_of[p.swath_b];
+  const int most_paired = static_cast<int>(std::max_element(pairs_of.begin(), pairs_of.end()) - pairs_of.begin());
+  ASSERT_NE(most_paired, 0);  // (so that the order is seen to change)
+  struct Case {
+    int group, threads;
+    bool keep_features;
+  };
+  for (const Case c : {Case{1, 2, true}, Case{2, 2, true}, Case{2, 3, true}, Case{1, 2, false}, Case{2, 3, false}}) {
+    const int group = c.group;
+    SCOPED_TRACE(testing::Message() << "group " << group << ", threads " << c.threads << ", keep " << c.keep_features);
     SurveyMatchOptions o;
-    o.threads = threads;
+    o.threads = c.threads;
+    o.keep_features = c.keep_features;
     std::mutex mutex;
     int in_flight = 0, most_in_flight = 0;
-    std::vector<int> needed(n, 0), done(n, 0), detected(n, 0);
+    std::vector<int> needed(n, 0), done(n, 0), detected(n, 0), needed_order;
     auto group_needed = [&](int first, int last) {
       std::lock_guard<std::mutex> lock(mutex);
-      for (int s = first; s < last; ++s) ++needed[s], ++in_flight;
+      for (int s = first; s < last; ++s) ++needed[s], ++in_flight, needed_order.push_back(s);
       most_in_flight = std::max(most_in_flight, in_flight);
     };
     auto swath_done = [&](int s) {
@@ -264,7 +275,12 @@ TEST(MatchTest, GroupsGiveTheAllAtOnceMatches) {
     EXPECT_EQ(done, std::vector<int>(n, 1));
     EXPECT_EQ(detected, std::vector<int>(n, 1));
     ASSERT_EQ(m.overlapping_pairs.size(), whole.overlapping_pairs.size());
+    EXPECT_EQ(needed_order.front(), c.keep_features ? 0 : most_paired);
     for (int s = 0; s < n; ++s) {
+      if (!c.keep_features) {
+        EXPECT_TRUE(m.features[s].keypoints.empty() && m.features[s].descriptors.empty()) << "swath " << s;
+        continue;
+      }
       ASSERT_EQ(m.features[s].keypoints.size(), whole.features[s].keypoints.size()) << "swath " << s;
       EXPECT_EQ(cv::norm(m.features[s].descriptors, whole.features[s].descriptors, cv::NORM_INF), 0.0);
     }

@@ -94,6 +94,29 @@ void MatchPlannedPair(SurveyMatches& out, const PairPlan& plan, int k, const Sur
   out.pairs[k] = MatchSwathPair(plan.swaths[p.swath_a], plan.swaths[p.swath_b], o.matching);
 }
 
+// The order the swaths are detected in when their keypoints are let go as their pairs are done:
+// first the swath in most pairs, then each time the one with most partners detected before it
+// (ties: the lower index), so that partners come soon after each other. `campaign`: its cross
+// line (in every line's pairs) first, then the lines in turn, so the keypoints of the cross line
+// and about two lines are held at a time instead of every line's until the cross line, flown last.
+std::vector<int> DetectionOrder(const std::vector<std::vector<int>>& partners) {
+  const int n = static_cast<int>(partners.size());
+  std::vector<int> order, earlier(n, 0);  // earlier[s]: partners of s already in the order
+  std::vector<bool> placed(n, false);
+  for (int k = 0; k < n; ++k) {
+    int best = -1;
+    for (int s = 0; s < n; ++s) {
+      if (placed[s]) continue;
+      const auto key = [&](int t) { return std::pair(k == 0 ? partners[t].size() : size_t(earlier[t]), -t); };
+      if (best < 0 || key(s) > key(best)) best = s;
+    }
+    placed[best] = true;
+    order.push_back(best);
+    for (const int t : partners[best]) ++earlier[t];
+  }
+  return order;
+}
+
 // All pairs' matches in raw waterfall coordinates, pair by pair.
 void CollectPixelMatches(SurveyMatches& out) {
   for (const PairMatches& pair : out.pairs)
@@ -131,9 +154,18 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
     pairs_of[out.overlapping_pairs[k].swath_a].push_back(k);
     pairs_of[out.overlapping_pairs[k].swath_b].push_back(k);
   }
+  // Without keep_features, a swath's keypoints go once its last pair is matched (`unmatched`).
+  std::vector<int> unmatched(n), order(n);
+  for (int s = 0; s < n; ++s) unmatched[s] = static_cast<int>(pairs_of[s].size()), order[s] = s;
+  if (!o.keep_features) {
+    std::vector<std::vector<int>> partners(n);
+    for (const image::SwathOverlap& p : out.overlapping_pairs)
+      partners[p.swath_a].push_back(p.swath_b), partners[p.swath_b].push_back(p.swath_a);
+    order = DetectionOrder(partners);
+  }
   std::mutex mutex;
   std::condition_variable changed;
-  int next_swath = 0, in_flight = 0;
+  int next_swath = 0, in_flight = 0;  // next_swath: of `order`
   std::vector<bool> swath_detected(n, false);
   std::set<int> ready_pairs;
   std::vector<std::exception_ptr> swath_error(n), pair_error(pairs);
@@ -158,14 +190,24 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
           error = std::current_exception();
         }
         const double seconds = SecondsSince(t);
+        SwathFeatures released[2];
         lock.lock();
         matching_s += seconds;
         if (error) pair_error[k] = error, failed = true;
+        if (!o.keep_features) {
+          const image::SwathOverlap& p = out.overlapping_pairs[k];
+          int r = 0;
+          for (const int s : {p.swath_a, p.swath_b})
+            if (--unmatched[s] == 0) released[r++] = std::move(out.features[s]);
+        }
         changed.notify_all();
+        lock.unlock();  // (the keypoints freed outside the lock)
+        for (SwathFeatures& f : released) f = {};
+        lock.lock();
         continue;
       }
       if (next_swath < n && in_flight < group) {
-        const int s = next_swath++;
+        const int s = order[next_swath++];
         ++in_flight;
         lock.unlock();
         std::exception_ptr error;
@@ -193,6 +235,7 @@ void MatchPipelined(const Survey* survey, const std::vector<Trajectory>& traject
           swath_error[s] = error, failed = true;
         } else {
           swath_detected[s] = true;
+          if (!o.keep_features && unmatched[s] == 0) out.features[s] = {};  // in no pair
           for (const int k : pairs_of[s]) {
             const image::SwathOverlap& p = out.overlapping_pairs[k];
             if (swath_detected[p.swath_a] && swath_detected[p.swath_b]) ready_pairs.insert(k);

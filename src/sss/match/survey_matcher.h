@@ -22,6 +22,11 @@ struct SurveyMatchOptions {
   FeatureOptions features;
   MatchOptions matching;
   int threads = 0;  // 0 = all cores
+  // false: each swath's keypoints and descriptors are let go as soon as every pair it is in is
+  // matched (SurveyMatches::features then empty), and the swaths are detected in an order that
+  // brings each swath's partners soon after it (so that a survey's keypoints are held for the
+  // overlap being matched, not for the survey; the matches are the same in any order).
+  bool keep_features = true;
 
   std::string Check() const;
 };

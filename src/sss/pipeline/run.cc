@@ -337,6 +337,8 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
   options.relative.threads = options.graph.threads = options.matching.threads = options.mosaic.threads =
       options.threads;
   if (const std::string e = options.Check(); !e.empty()) throw InputError("", "", e);
+  // Without keep_features each swath's keypoints go as soon as its pairs are matched.
+  options.matching.keep_features = request.keep_features;
   // The folder is checked (and its temporary sibling made) before any work.
   std::optional<RunFolder> folder;
   if (!request.out.empty()) folder.emplace(request.out, /*flush_on_a_thread=*/options.threads != 1);
