@@ -646,14 +646,17 @@ RunResult Run(const RunRequest& request, const RunCallbacks& callbacks) {
     r.mosaic_dr = std::move(m[0]);
     r.mosaic_slam = std::move(m[1]);
     std::vector<std::pair<std::string, double>> parts;
+    // (Streamed, a mosaic's files are written as it is drawn: no part of their own.)
     if (draw_alongside_s > 0.0) {
-      parts = {{"DR mosaic drawn alongside the back end", draw_alongside_s}, {"SLAM mosaic drawn", r.mosaic_slam->draw_s}};
+      parts = {{streamed ? "DR mosaic drawn and written alongside the back end" : "DR mosaic drawn alongside the back end",
+                draw_alongside_s},
+               {streamed ? "SLAM mosaic drawn and written" : "SLAM mosaic drawn", r.mosaic_slam->draw_s}};
       if (run_files_early > 0) parts.emplace_back("run files written meanwhile", run_files_early_s);
-      if (!files_in_one_pool) parts.emplace_back("files", files_s);
+      if (!files_in_one_pool && !streamed) parts.emplace_back("files", files_s);
     } else {
-      parts = {{"draw", r.mosaic_dr->draw_s},
-               {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s},
-               {"files", files_s}};
+      parts = {{streamed ? "drawn and written" : "draw", r.mosaic_dr->draw_s},
+               {"consistency", r.mosaic_dr->consistency_s + r.mosaic_slam->consistency_s}};
+      if (!streamed) parts.emplace_back("files", files_s);
     }
     stages.Done("mosaics",
                 fmt::format("consistency DR {:.3f} -> SLAM {:.3f}", r.mosaic_dr->mean_ncc, r.mosaic_slam->mean_ncc),
