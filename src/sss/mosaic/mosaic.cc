@@ -983,7 +983,7 @@ Mosaic DrawMosaicInBands(const SwathSource& swaths, const std::vector<image::Swa
       part = {};
     }
     Mosaic band = FinishMosaic(b, o);
-    band_done(MosaicBand{row0, std::move(band.intensity), std::move(band.coverage)});
+    if (band_done) band_done(MosaicBand{row0, std::move(band.intensity), std::move(band.coverage)});
     b.mosaic = std::move(band);
     b.mosaic.intensity.release();
     b.mosaic.coverage.release();
