@@ -100,9 +100,10 @@ cv::Mat Overviews::RenderCoverage() const {
 }
 
 cv::Mat RenderMosaic(const Mosaic& mosaic, int max_size_px, int threads) {
-  if (mosaic.intensity.empty()) {
+  if (mosaic.intensity.empty() || OverviewFactor(mosaic.grid, max_size_px) == 1) {
+    // Every cell fits: the picture of the intensity itself (Overviews would copy it first).
     viz::WaterfallPreviewOptions options;
-    options.max_width_px = 1;
+    options.max_width_px = std::max(mosaic.intensity.cols, 1);
     return viz::RenderWaterfallPreview(mosaic.intensity, options);
   }
   Overviews overviews(mosaic.grid, max_size_px, threads);
